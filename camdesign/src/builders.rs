@@ -1,0 +1,552 @@
+//! Builders: a filleted closed polyline, and the OSCAR family of `k` identical jumps.
+
+use std::f64::consts::TAU;
+
+use crate::error::LawError;
+use crate::law::CamLaw;
+use crate::{Arc, Bend, Line, Segment};
+
+/// Lines shorter than this (m) left between two fillets that use them up are dropped.
+const MIN_LINE: f64 = 1e-13;
+
+#[derive(Clone, Copy)]
+struct P {
+    s: f64,
+    h: f64,
+}
+
+struct Fillet {
+    t1: P,
+    t2: P,
+    centre: P,
+    radius: f64,
+    bend: Bend,
+}
+
+/// A closed polyline law with a tangent circular fillet at each corner.
+///
+/// `corners` are `(θ, h)` in rad and m: the first at θ = 0, θ strictly increasing and below
+/// 2π, `h ≥ 0`; the law closes from the last corner back to `(2π, h_0)`. `fillets` holds one
+/// radius per corner, m, in the developed plane of `pitch_radius` (0 = sharp corner). Each
+/// fillet is the circle tangent to both lines at the corner, solved exactly; a fillet that
+/// does not fit on its lines (together with the fillet at the other end of the line) is a
+/// [`LawError::FilletTooLarge`] naming both corners and the excess.
+pub fn polyline(
+    pitch_radius: f64,
+    corners: &[(f64, f64)],
+    fillets: &[f64],
+) -> Result<CamLaw, LawError> {
+    if !(pitch_radius.is_finite() && pitch_radius > 0.0) {
+        return Err(LawError::InvalidInput {
+            name: "pitch radius",
+            value: pitch_radius,
+            rule: "must be a finite length above 0".into(),
+        });
+    }
+    let m = corners.len();
+    if m < 2 {
+        return Err(LawError::BadCorner {
+            corner: m,
+            rule: "a closed polyline needs at least 2 corners".into(),
+        });
+    }
+    if fillets.len() != m {
+        return Err(LawError::InvalidInput {
+            name: "fillet radii",
+            value: fillets.len() as f64,
+            rule: format!("there must be one fillet radius per corner ({m})"),
+        });
+    }
+    for (i, &(t, h)) in corners.iter().enumerate() {
+        let bad = |rule: String| Err(LawError::BadCorner { corner: i, rule });
+        if !t.is_finite() || !h.is_finite() {
+            return bad("θ and h must be finite numbers".into());
+        }
+        if i == 0 && t != 0.0 {
+            return bad(format!(
+                "the first corner must be at θ = 0, not {:.6}°",
+                t.to_degrees()
+            ));
+        }
+        if i > 0 && t <= corners[i - 1].0 {
+            return bad(format!(
+                "θ must increase strictly: {:.6}° follows {:.6}°",
+                t.to_degrees(),
+                corners[i - 1].0.to_degrees()
+            ));
+        }
+        if t >= TAU {
+            return bad(format!("θ = {:.6}° must be below 360°", t.to_degrees()));
+        }
+        if h < 0.0 {
+            return bad(format!("lift h = {} mm must not be negative", h * 1e3));
+        }
+    }
+    for (i, &r) in fillets.iter().enumerate() {
+        if !(r.is_finite() && r >= 0.0) {
+            return Err(LawError::BadCorner {
+                corner: i,
+                rule: format!("fillet radius {} mm must be a finite length ≥ 0", r * 1e3),
+            });
+        }
+    }
+    let len = TAU * pitch_radius;
+    let pts: Vec<P> = corners
+        .iter()
+        .map(|&(t, h)| P {
+            s: t * pitch_radius,
+            h,
+        })
+        .collect();
+    let at = |i: isize| -> P {
+        let mi = m as isize;
+        let k = i.rem_euclid(mi) as usize;
+        let wraps = i.div_euclid(mi) as f64;
+        P {
+            s: pts[k].s + wraps * len,
+            h: pts[k].h,
+        }
+    };
+    let unit = |a: P, b: P| {
+        let (ds, dh) = (b.s - a.s, b.h - a.h);
+        let l = ds.hypot(dh);
+        (ds / l, dh / l, l)
+    };
+    // Tangent length and fillet at every corner.
+    let mut tangent = vec![0.0; m];
+    let mut arcs: Vec<Option<Fillet>> = Vec::with_capacity(m);
+    for i in 0..m {
+        let (p, prev, next) = (at(i as isize), at(i as isize - 1), at(i as isize + 1));
+        let (ax, ay, _) = unit(prev, p);
+        let (bx, by, _) = unit(p, next);
+        let turn = (ax * by - ay * bx).atan2(ax * bx + ay * by);
+        let rho = fillets[i];
+        if rho == 0.0 || turn.abs() < 1e-15 {
+            arcs.push(None);
+            continue;
+        }
+        let t = rho * (0.5 * turn.abs()).tan();
+        tangent[i] = t;
+        let t1 = P {
+            s: p.s - t * ax,
+            h: p.h - t * ay,
+        };
+        let t2 = P {
+            s: p.s + t * bx,
+            h: p.h + t * by,
+        };
+        // centre on the inner side: left normal for a left turn (valley), right for a crest
+        let (nx, ny, bend) = if turn > 0.0 {
+            (-ay, ax, Bend::Concave)
+        } else {
+            (ay, -ax, Bend::Convex)
+        };
+        let centre = P {
+            s: t1.s + rho * nx,
+            h: t1.h + rho * ny,
+        };
+        arcs.push(Some(Fillet {
+            t1,
+            t2,
+            centre,
+            radius: rho,
+            bend,
+        }));
+    }
+    // Fillets must fit on the line between consecutive corners.
+    for i in 0..m {
+        let j = (i + 1) % m;
+        let (_, _, l) = unit(at(i as isize), at(i as isize + 1));
+        let need = tangent[i] + tangent[j];
+        if need > l * (1.0 + 1e-12) + 1e-15 {
+            let f = l / need;
+            return Err(LawError::FilletTooLarge {
+                first: i,
+                first_theta_deg: corners[i].0.to_degrees(),
+                first_radius_mm: fillets[i] * 1e3,
+                second: j,
+                second_theta_deg: corners[j].0.to_degrees(),
+                second_radius_mm: fillets[j] * 1e3,
+                needed_mm: need * 1e3,
+                available_mm: l * 1e3,
+                over_mm: (need - l) * 1e3,
+                first_fit_mm: fillets[i] * f * 1e3,
+                second_fit_mm: fillets[j] * f * 1e3,
+            });
+        }
+    }
+    let arc_of = |f: &Fillet| Arc::new(f.centre.s, f.centre.h, f.radius, f.t1.s, f.t2.s, f.bend);
+    let mut segs = Vec::with_capacity(2 * m + 1);
+    // corner 0 straddles θ = 0: its fillet is split, the part after 0 first, the rest last.
+    if let Some(f) = &arcs[0] {
+        let a = arc_of(f);
+        segs.push(Segment::Arc(Arc { s0: 0.0, ..a }));
+    }
+    for i in 0..m {
+        if i > 0 {
+            if let Some(f) = &arcs[i] {
+                segs.push(Segment::Arc(arc_of(f)));
+            }
+        }
+        let start = arcs[i].as_ref().map_or(pts[i], |f| f.t2);
+        let end = if i + 1 < m {
+            arcs[i + 1].as_ref().map_or(pts[i + 1], |f| f.t1)
+        } else {
+            arcs[0].as_ref().map_or(
+                P {
+                    s: len,
+                    h: pts[0].h,
+                },
+                |f| P {
+                    s: f.t1.s + len,
+                    h: f.t1.h,
+                },
+            )
+        };
+        if end.s - start.s > MIN_LINE {
+            segs.push(Segment::Line(Line::new(start.s, start.h, end.s, end.h)));
+        }
+    }
+    if let Some(f) = &arcs[0] {
+        let a = arc_of(f).shifted(len);
+        segs.push(Segment::Arc(Arc { s1: len, ..a }));
+    }
+    CamLaw::new(pitch_radius, segs)
+}
+
+/// Parameters of the OSCAR family (SI; fractions of one revolution, per jump).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OscarParams {
+    /// Number of identical jumps per revolution, `k ≥ 1`.
+    pub jumps: u32,
+    /// Stroke `H`, m.
+    pub stroke: f64,
+    /// Advance (fall) fraction `a` per jump, of one revolution, measured on the sharp polyline.
+    pub advance_fraction: f64,
+    /// Dwell fraction `w` per jump, of one revolution.
+    pub dwell_fraction: f64,
+    /// Fillet radius at every corner, m (0 = sharp).
+    pub blend: f64,
+}
+
+impl OscarParams {
+    /// Sharp corners `(θ, h)` of the law (rad, m): per jump `j`, `(j/k, 0)`,
+    /// `(j/k + 1/k − a − w, H)` and `(j/k + 1/k − w, 0)` in revolutions, the last dropped
+    /// when `w = 0`.
+    pub fn corners(&self) -> Vec<(f64, f64)> {
+        let k = self.jumps as f64;
+        let (a, w, hh) = (self.advance_fraction, self.dwell_fraction, self.stroke);
+        let mut c = Vec::with_capacity(3 * self.jumps as usize);
+        for j in 0..self.jumps {
+            let j = j as f64;
+            c.push((TAU * (j / k), 0.0));
+            c.push((TAU * (j / k + 1.0 / k - a - w), hh));
+            if w > 0.0 {
+                c.push((TAU * (j / k + 1.0 / k - w), 0.0));
+            }
+        }
+        c
+    }
+
+    /// Checks every parameter's range.
+    pub fn validate(&self) -> Result<(), LawError> {
+        let bad = |name, value, rule: &str| {
+            Err(LawError::InvalidInput {
+                name,
+                value,
+                rule: rule.into(),
+            })
+        };
+        if self.jumps == 0 {
+            return bad("jumps", 0.0, "must be at least 1");
+        }
+        let per = 1.0 / self.jumps as f64;
+        if !(self.stroke.is_finite() && self.stroke > 0.0) {
+            return bad("stroke", self.stroke, "must be a finite length above 0");
+        }
+        if !(self.advance_fraction.is_finite()
+            && self.advance_fraction > 0.0
+            && self.advance_fraction < per)
+        {
+            return Err(LawError::InvalidInput {
+                name: "advance fraction",
+                value: self.advance_fraction,
+                rule: format!("must lie in (0, 1/k) = (0, {per:.6}) of a revolution"),
+            });
+        }
+        if !(self.dwell_fraction.is_finite() && self.dwell_fraction >= 0.0) {
+            return bad("dwell fraction", self.dwell_fraction, "must be ≥ 0");
+        }
+        let rise = per - self.advance_fraction - self.dwell_fraction;
+        if !(rise > 0.0) {
+            return Err(LawError::InvalidInput {
+                name: "dwell fraction",
+                value: self.dwell_fraction,
+                rule: format!(
+                    "advance + dwell = {:.6} leaves no rise in a jump of 1/k = {per:.6} revolution",
+                    self.advance_fraction + self.dwell_fraction
+                ),
+            });
+        }
+        if !(self.blend.is_finite() && self.blend >= 0.0) {
+            return bad("blend", self.blend, "must be a finite radius ≥ 0");
+        }
+        Ok(())
+    }
+}
+
+/// The OSCAR family: `k` identical jumps of a linear rise (retraction) of `1/k − a − w`, a
+/// linear fall (advance) of `a` and a dwell of `w` per jump, lift 0 → H → 0, one fillet radius
+/// at every corner. θ = 0 is the corner where the dwell ends and the first rise starts.
+pub fn oscar(pitch_radius: f64, p: &OscarParams) -> Result<CamLaw, LawError> {
+    p.validate()?;
+    let corners = p.corners();
+    let fillets = vec![p.blend; corners.len()];
+    polyline(pitch_radius, &corners, &fillets)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::LiftCurve;
+    use approx::assert_relative_eq;
+
+    const R: f64 = 0.010;
+
+    #[test]
+    fn polyline_sharp_triangle_exact() {
+        let law = polyline(R, &[(0.0, 0.0), (3.0, 0.01)], &[0.0, 0.0]).unwrap();
+        assert_eq!(law.segments().len(), 2);
+        assert_relative_eq!(law.h(1.5), 0.005, epsilon = 1e-15);
+        assert_relative_eq!(law.dh_dtheta(1.0), 0.01 / 3.0, epsilon = 1e-15);
+    }
+
+    #[test]
+    fn polyline_fillet_is_tangent_with_right_radius() {
+        let law = polyline(R, &[(0.0, 0.0), (3.0, 0.01)], &[0.002, 0.001]).unwrap();
+        // corner 0 is split across θ = 0: arc, line, arc, line, arc
+        assert_eq!(law.segments().len(), 5);
+        let mut arcs = 0;
+        for g in law.segments() {
+            if let Segment::Arc(a) = g {
+                arcs += 1;
+                // the centre is at distance R from both adjacent lines
+                assert!(a.radius == 0.002 || a.radius == 0.001);
+            }
+        }
+        assert_eq!(arcs, 3);
+        assert!(law.corners().is_empty(), "every corner filleted");
+        // the crest arc apex lies below the sharp corner
+        let (_, hi) = law.lift_range();
+        assert!(hi < 0.01 && hi > 0.0099);
+    }
+
+    #[test]
+    fn polyline_fillet_centre_distance_to_lines() {
+        // one corner at (θ=3, h=10 mm); line from origin and line to (2π·R, 0)
+        let law = polyline(R, &[(0.0, 0.0), (3.0, 0.01)], &[0.0, 0.002]).unwrap();
+        let a = law
+            .segments()
+            .iter()
+            .find_map(|g| {
+                if let Segment::Arc(a) = g {
+                    Some(*a)
+                } else {
+                    None
+                }
+            })
+            .unwrap();
+        let dist = |s0: f64, h0: f64, s1: f64, h1: f64| {
+            let (ds, dh) = (s1 - s0, h1 - h0);
+            ((a.cs - s0) * dh - (a.ch - h0) * ds).abs() / ds.hypot(dh)
+        };
+        assert_relative_eq!(dist(0.0, 0.0, 3.0 * R, 0.01), 0.002, epsilon = 1e-15);
+        assert_relative_eq!(dist(3.0 * R, 0.01, TAU * R, 0.0), 0.002, epsilon = 1e-15);
+        assert_eq!(a.bend, Bend::Convex);
+    }
+
+    #[test]
+    fn polyline_fillet_too_large_names_corners() {
+        let err = polyline(
+            R,
+            &[(0.0, 0.0), (0.1, 0.001), (3.0, 0.01)],
+            &[0.0, 0.05, 0.05],
+        )
+        .unwrap_err();
+        match err {
+            LawError::FilletTooLarge {
+                first,
+                second,
+                over_mm,
+                first_fit_mm,
+                ..
+            } => {
+                assert_eq!((first, second), (0, 1));
+                assert!(over_mm > 0.0);
+                assert!(first_fit_mm == 0.0);
+            }
+            e => panic!("wrong error {e}"),
+        }
+        // the suggested radii fit
+        if let Err(LawError::FilletTooLarge {
+            first_fit_mm,
+            second_fit_mm,
+            ..
+        }) = polyline(
+            R,
+            &[(0.0, 0.0), (2.0, 0.01), (2.1, 0.0)],
+            &[0.0, 0.01, 0.01],
+        ) {
+            let ok = polyline(
+                R,
+                &[(0.0, 0.0), (2.0, 0.01), (2.1, 0.0)],
+                &[
+                    0.0,
+                    first_fit_mm * 1e-3 * 0.999,
+                    second_fit_mm * 1e-3 * 0.999,
+                ],
+            );
+            assert!(ok.is_ok(), "{ok:?}");
+        } else {
+            panic!("expected a fillet error");
+        }
+    }
+
+    #[test]
+    fn polyline_rejects_bad_corners() {
+        assert!(matches!(
+            polyline(R, &[(0.1, 0.0), (1.0, 0.01)], &[0.0; 2]),
+            Err(LawError::BadCorner { corner: 0, .. })
+        ));
+        assert!(matches!(
+            polyline(R, &[(0.0, 0.0), (0.0, 0.01)], &[0.0; 2]),
+            Err(LawError::BadCorner { corner: 1, .. })
+        ));
+        assert!(matches!(
+            polyline(R, &[(0.0, 0.0), (7.0, 0.01)], &[0.0; 2]),
+            Err(LawError::BadCorner { corner: 1, .. })
+        ));
+        assert!(matches!(
+            polyline(R, &[(0.0, 0.0), (1.0, -0.01)], &[0.0; 2]),
+            Err(LawError::BadCorner { corner: 1, .. })
+        ));
+        assert!(matches!(
+            polyline(R, &[(0.0, 0.0)], &[0.0]),
+            Err(LawError::BadCorner { .. })
+        ));
+        assert!(matches!(
+            polyline(R, &[(0.0, 0.0), (1.0, 0.01)], &[0.0]),
+            Err(LawError::InvalidInput { .. })
+        ));
+        assert!(matches!(
+            polyline(R, &[(0.0, 0.0), (1.0, 0.01)], &[0.0, -1.0]),
+            Err(LawError::BadCorner { corner: 1, .. })
+        ));
+    }
+
+    #[test]
+    fn oscar_sharp_law_matches_definition() {
+        let p = OscarParams {
+            jumps: 2,
+            stroke: 0.01,
+            advance_fraction: 0.085,
+            dwell_fraction: 0.01,
+            blend: 0.0,
+        };
+        let law = oscar(R, &p).unwrap();
+        assert_eq!(law.segments().len(), 6);
+        let d = law.duty();
+        assert_relative_eq!(d.retract, 2.0 * (0.5 - 0.085 - 0.01), epsilon = 1e-12);
+        assert_relative_eq!(d.advance, 0.17, epsilon = 1e-12);
+        assert_relative_eq!(d.dwell, 0.02, epsilon = 1e-12);
+        assert_relative_eq!(law.stroke(), 0.01, epsilon = 1e-15);
+        // the top of the first rise
+        assert_relative_eq!(law.h(TAU * (0.5 - 0.095)), 0.01, epsilon = 1e-15);
+        // w = 0 drops the closing corner
+        let p0 = OscarParams {
+            dwell_fraction: 0.0,
+            ..p
+        };
+        assert_eq!(p0.corners().len(), 4);
+        assert_eq!(oscar(R, &p0).unwrap().segments().len(), 4);
+    }
+
+    #[test]
+    fn oscar_blended_law_is_tangent_everywhere() {
+        let p = OscarParams {
+            jumps: 3,
+            stroke: 0.01,
+            advance_fraction: 0.085,
+            dwell_fraction: 0.005714,
+            blend: 0.0002,
+        };
+        let law = oscar(R, &p).unwrap();
+        assert!(law.corners().is_empty());
+        for w in law.segments().windows(2) {
+            assert_relative_eq!(w[0].end(), w[1].start(), epsilon = 1e-12);
+            assert_relative_eq!(w[0].h_end(), w[1].h_start(), epsilon = 1e-12);
+            assert_relative_eq!(
+                w[0].dh(w[0].end()).atan(),
+                w[1].dh(w[1].start()).atan(),
+                epsilon = 1e-9
+            );
+        }
+    }
+
+    #[test]
+    fn oscar_rejects_out_of_range() {
+        let ok = OscarParams {
+            jumps: 1,
+            stroke: 0.01,
+            advance_fraction: 0.085,
+            dwell_fraction: 0.0,
+            blend: 0.0,
+        };
+        assert!(oscar(R, &OscarParams { jumps: 0, ..ok }).is_err());
+        assert!(
+            oscar(
+                R,
+                &OscarParams {
+                    advance_fraction: 1.2,
+                    ..ok
+                }
+            )
+            .is_err()
+        );
+        assert!(
+            oscar(
+                R,
+                &OscarParams {
+                    advance_fraction: 0.0,
+                    ..ok
+                }
+            )
+            .is_err()
+        );
+        assert!(
+            oscar(
+                R,
+                &OscarParams {
+                    dwell_fraction: 0.95,
+                    ..ok
+                }
+            )
+            .is_err()
+        );
+        assert!(oscar(R, &OscarParams { stroke: -1.0, ..ok }).is_err());
+        assert!(
+            oscar(
+                R,
+                &OscarParams {
+                    blend: f64::NAN,
+                    ..ok
+                }
+            )
+            .is_err()
+        );
+        assert!(matches!(
+            oscar(R, &OscarParams { blend: 0.5, ..ok }),
+            Err(LawError::FilletTooLarge { .. })
+        ));
+    }
+}

@@ -1,0 +1,49 @@
+//! camdesign: exact cam laws of lines and circular arcs, their kinematics, duty fractions,
+//! geometry and thrust, for spring-loaded face cams driving phase-shifted sliders.
+//!
+//! Conventions (DESIGN.md §1): SI units, `θ ∈ [0, 2π)`, slider `i` of `n` sees
+//! `h(θ − 2π i / n)`, lift `h ≥ 0` is the slider's backward displacement (rising lift =
+//! retraction), thrust is positive forward. A law lives in the developed plane of the pitch
+//! cylinder, `s = r_p θ`, where its segments are true lines and arcs.
+//!
+//! ```
+//! use camdesign::{oscar, OscarParams, ideal_mean_thrust};
+//! // The paper's single-jump cam: n = 12, stroke 10 mm, r_p = 10 mm.
+//! let law = oscar(0.010, &OscarParams {
+//!     jumps: 1, stroke: 0.010, advance_fraction: 0.085, dwell_fraction: 0.005714, blend: 0.0,
+//! }).unwrap();
+//! let duty = law.duty();
+//! assert!((duty.asymmetry() - 0.824286).abs() < 1e-6);
+//! let thrust = ideal_mean_thrust(&duty, 12, 0.14, 0.0);
+//! assert!((thrust - 1.3848).abs() < 1e-4);
+//! // steepest reversal angle at the inner contact radius 9 mm
+//! assert!(law.max_fall_angle(0.009).to_degrees() > 64.0);
+//! ```
+
+mod arc;
+mod builders;
+mod duty;
+mod error;
+mod geometry;
+mod kinematics;
+mod law;
+mod line;
+mod segment;
+mod thrust;
+
+pub use crate::arc::{Arc, Bend};
+pub use crate::builders::{OscarParams, oscar, polyline};
+pub use crate::duty::DutyFractions;
+pub use crate::error::LawError;
+pub use crate::geometry::RadiusSummary;
+pub use crate::kinematics::{Kinematics, slider_phase};
+pub use crate::law::{CamLaw, Corner, LiftState};
+pub use crate::line::{FLAT_SLOPE, Line};
+pub use crate::segment::{LiftCurve, Segment, SlopeSplit};
+pub use crate::thrust::ideal_mean_thrust;
+
+/// C0 tolerance of a law's joints and of its closure, m.
+pub const GEOMETRY_TOLERANCE: f64 = 1e-9;
+
+/// C1 tolerance where an arc meets a neighbour: the largest kink in slope angle, rad.
+pub const TANGENT_TOLERANCE: f64 = 1e-9;

@@ -1,1 +1,69 @@
-fn main() {}
+//! camforge: design, analyse, optimise and export spring-loaded face cams driving
+//! phase-shifted sliders. The binary is glue: argument parsing, spec loading and reports.
+
+mod analyze;
+mod spec;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Spring-loaded face cams for phase-shifted sliders (OSCAR capsule robots and kin).
+#[derive(Debug, Parser)]
+#[command(name = "camforge", version, about)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Analyse the law of a spec: duty fractions, slope angles, radii, ideal thrust.
+    Analyze {
+        /// The TOML spec file.
+        spec: PathBuf,
+        /// Print machine-readable JSON instead of the report.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// Exit codes: 0 success, 1 internal failure, 2 bad input, 3 infeasible design.
+fn exit_code(err: &anyhow::Error) -> u8 {
+    if err.downcast_ref::<spec::SpecError>().is_some() {
+        2
+    } else {
+        1
+    }
+}
+
+fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Analyze { spec, json } => analyze::run(&spec, json),
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(exit_code(&e))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn verify_app() {
+        Cli::command().debug_assert();
+    }
+}

@@ -183,10 +183,10 @@ pub fn polyline(
         segs.push(Segment::Arc(Arc { s0: 0.0, ..a }));
     }
     for i in 0..m {
-        if i > 0 {
-            if let Some(f) = &arcs[i] {
-                segs.push(Segment::Arc(arc_of(f)));
-            }
+        if i > 0
+            && let Some(f) = &arcs[i]
+        {
+            segs.push(Segment::Arc(arc_of(f)));
         }
         let start = arcs[i].as_ref().map_or(pts[i], |f| f.t2);
         let end = if i + 1 < m {

@@ -147,6 +147,12 @@ impl CamLaw {
             }
         }
         let mut segs: Vec<Segment> = off.into_iter().flatten().collect();
+        if segs.is_empty() {
+            return Err(LawError::Undercut {
+                theta_deg: 0.0,
+                reason: "nothing of the law survives the offset".into(),
+            });
+        }
         for g in &segs {
             if !(g.length() > 1e-13) {
                 return Err(LawError::Undercut {
@@ -209,17 +215,18 @@ impl CamLaw {
             return Ok(());
         }
         for g in self.segments() {
-            if let Segment::Arc(a) = g {
-                if a.bend == Bend::Concave && a.radius < tool_radius - GEOMETRY_TOLERANCE {
-                    return Err(LawError::Undercut {
-                        theta_deg: self.theta_of(0.5 * (a.s0 + a.s1)).to_degrees(),
-                        reason: format!(
-                            "valley radius {:.4} mm is smaller than the tool radius {} mm",
-                            a.radius * 1e3,
-                            tool_radius * 1e3
-                        ),
-                    });
-                }
+            if let Segment::Arc(a) = g
+                && a.bend == Bend::Concave
+                && a.radius < tool_radius - GEOMETRY_TOLERANCE
+            {
+                return Err(LawError::Undercut {
+                    theta_deg: self.theta_of(0.5 * (a.s0 + a.s1)).to_degrees(),
+                    reason: format!(
+                        "valley radius {:.4} mm is smaller than the tool radius {} mm",
+                        a.radius * 1e3,
+                        tool_radius * 1e3
+                    ),
+                });
             }
         }
         if let Some(c) = self.corners().iter().find(|c| !c.is_convex()) {
@@ -253,15 +260,15 @@ fn snap_ends(segs: &mut [Segment], period: f64) {
         Segment::Line(l) => l.s1 = s,
         Segment::Arc(a) => a.s1 = s,
     };
-    if let Some(g) = segs.first_mut() {
-        if g.start().abs() < 1e-12 {
-            set_start(g, 0.0);
-        }
+    if let Some(g) = segs.first_mut()
+        && g.start().abs() < 1e-12
+    {
+        set_start(g, 0.0);
     }
-    if let Some(g) = segs.last_mut() {
-        if (g.end() - period).abs() < 1e-12 {
-            set_end(g, period);
-        }
+    if let Some(g) = segs.last_mut()
+        && (g.end() - period).abs() < 1e-12
+    {
+        set_end(g, period);
     }
     for k in 1..segs.len() {
         let e = segs[k - 1].end();

@@ -269,10 +269,11 @@ impl CamLaw {
             };
             take(g.h_start());
             take(g.h_end());
-            if let Segment::Arc(a) = g {
-                if a.cs > a.s0 && a.cs < a.s1 {
-                    take(a.h(a.cs));
-                }
+            if let Segment::Arc(a) = g
+                && a.cs > a.s0
+                && a.cs < a.s1
+            {
+                take(a.h(a.cs));
             }
         }
         (lo, hi)

@@ -1,0 +1,288 @@
+//! `camforge analyze`: the law's duty fractions, slope angles, radii and ideal thrust.
+
+use std::path::Path;
+
+use camdesign::{CamLaw, ideal_mean_thrust};
+use serde::Serialize;
+
+use crate::spec::{self, Design, LawKind};
+
+/// The analysis report; its JSON keys are a contract (keep them, add to them).
+#[derive(Debug, Serialize)]
+pub struct Report {
+    /// Design name.
+    pub name: String,
+    /// Spec file.
+    pub spec: String,
+    /// Number of sliders.
+    pub sliders: usize,
+    /// Law summary.
+    pub law: LawReport,
+    /// Exact duty fractions.
+    pub duty: DutyReport,
+    /// Slope angles and radii (angles at the inner contact radius).
+    pub geometry: GeometryReport,
+    /// Cam surface touched by the follower tip.
+    pub surface: SurfaceReport,
+    /// Wall friction per slider, as used by the thrust models.
+    pub wall: WallReport,
+    /// Ideal friction-limited thrust.
+    pub ideal: IdealReport,
+}
+
+/// Wall friction per slider.
+#[derive(Debug, Serialize)]
+pub struct WallReport {
+    /// Kinetic friction limit `mu_k N`, N.
+    pub friction_limit_n: f64,
+    /// Static friction limit `mu_s N`, N.
+    pub static_limit_n: f64,
+    /// Loss per slider `F_loss`, N.
+    pub loss_n: f64,
+}
+
+/// Law summary.
+#[derive(Debug, Serialize)]
+pub struct LawReport {
+    /// `oscar` or `polyline`.
+    pub family: &'static str,
+    /// Jumps per revolution (oscar only).
+    pub jumps: Option<u32>,
+    /// Stroke `max h − min h`, mm.
+    pub stroke_mm: f64,
+    /// Cycle mean lift, mm.
+    pub mean_lift_mm: f64,
+    /// Pitch radius, mm.
+    pub pitch_radius_mm: f64,
+    /// Number of line and arc segments.
+    pub segments: usize,
+    /// Number of sharp corners (unfilleted).
+    pub sharp_corners: usize,
+}
+
+/// Duty fractions.
+#[derive(Debug, Serialize)]
+pub struct DutyReport {
+    /// `d_ret`.
+    pub retract: f64,
+    /// `d_adv`.
+    pub advance: f64,
+    /// `d_dwell`.
+    pub dwell: f64,
+    /// `Δd = d_ret − d_adv`.
+    pub asymmetry: f64,
+}
+
+/// Steepest slope angles at one radius.
+#[derive(Debug, Serialize)]
+pub struct SlopeAt {
+    /// Contact radius, mm.
+    pub radius_mm: f64,
+    /// Steepest rise (retraction) angle, degrees.
+    pub max_rise_angle_deg: f64,
+    /// Steepest fall (advance) angle, degrees.
+    pub max_fall_angle_deg: f64,
+}
+
+/// Geometry of the law (pitch curve).
+#[derive(Debug, Serialize)]
+pub struct GeometryReport {
+    /// Steepest rise angle at the inner contact radius, degrees.
+    pub max_rise_angle_deg: f64,
+    /// Steepest fall angle at the inner contact radius, degrees.
+    pub max_fall_angle_deg: f64,
+    /// Smallest valley radius in the developed plane, mm (0 = sharp corner; null = none).
+    pub min_concave_radius_mm: Option<f64>,
+    /// Smallest crest radius, mm (0 = sharp corner; null = none).
+    pub min_convex_radius_mm: Option<f64>,
+    /// Angles at the inner, pitch and outer contact radii.
+    pub slope_angles: [SlopeAt; 3],
+}
+
+/// The cam surface (law offset by the tip radius).
+#[derive(Debug, Serialize)]
+pub struct SurfaceReport {
+    /// Follower tip radius, mm.
+    pub tip_radius_mm: f64,
+    /// Smallest valley radius of the surface, mm.
+    pub min_concave_radius_mm: Option<f64>,
+    /// Smallest crest radius of the surface, mm.
+    pub min_convex_radius_mm: Option<f64>,
+}
+
+/// Ideal thrust.
+#[derive(Debug, Serialize)]
+pub struct IdealReport {
+    /// Cycle mean capsule thrust, N: `n (mu_k N Δd − F_loss)`.
+    pub mean_n: f64,
+    /// Mean thrust / (n mu_k N); null when mu_k N = 0.
+    pub mean_normalized: Option<f64>,
+}
+
+fn mm(v: f64) -> f64 {
+    v * 1e3
+}
+
+fn slope_at(law: &CamLaw, r: f64) -> SlopeAt {
+    SlopeAt {
+        radius_mm: mm(r),
+        max_rise_angle_deg: law.max_rise_angle(r).to_degrees(),
+        max_fall_angle_deg: law.max_fall_angle(r).to_degrees(),
+    }
+}
+
+/// Builds the report of a validated design.
+pub fn report(d: &Design, spec_path: &Path) -> Report {
+    let law = &d.law;
+    let duty = law.duty();
+    let radii = law.radii();
+    let sradii = d.surface.radii();
+    let (family, jumps) = match &d.law_kind {
+        LawKind::Oscar(p) => ("oscar", Some(p.jumps)),
+        LawKind::Polyline { .. } => ("polyline", None),
+    };
+    let mean = ideal_mean_thrust(&duty, d.sliders, d.friction_limit, d.loss);
+    let scale = d.sliders as f64 * d.friction_limit;
+    Report {
+        name: d.name.clone(),
+        spec: spec_path.display().to_string(),
+        sliders: d.sliders,
+        law: LawReport {
+            family,
+            jumps,
+            stroke_mm: mm(law.stroke()),
+            mean_lift_mm: mm(law.mean_lift()),
+            pitch_radius_mm: mm(d.pitch_radius),
+            segments: law.segments().len(),
+            sharp_corners: law.corners().len(),
+        },
+        duty: DutyReport {
+            retract: duty.retract,
+            advance: duty.advance,
+            dwell: duty.dwell,
+            asymmetry: duty.asymmetry(),
+        },
+        geometry: GeometryReport {
+            max_rise_angle_deg: law.max_rise_angle(d.inner_radius).to_degrees(),
+            max_fall_angle_deg: law.max_fall_angle(d.inner_radius).to_degrees(),
+            min_concave_radius_mm: radii.min_concave.map(mm),
+            min_convex_radius_mm: radii.min_convex.map(mm),
+            slope_angles: [
+                slope_at(law, d.inner_radius),
+                slope_at(law, d.pitch_radius),
+                slope_at(law, d.outer_radius),
+            ],
+        },
+        surface: SurfaceReport {
+            tip_radius_mm: mm(d.tip_radius),
+            min_concave_radius_mm: sradii.min_concave.map(mm),
+            min_convex_radius_mm: sradii.min_convex.map(mm),
+        },
+        wall: WallReport {
+            friction_limit_n: d.friction_limit,
+            static_limit_n: d.static_limit,
+            loss_n: d.loss,
+        },
+        ideal: IdealReport {
+            mean_n: mean,
+            mean_normalized: (scale > 0.0).then(|| mean / scale),
+        },
+    }
+}
+
+fn radius_text(r: Option<f64>, sharp: usize) -> String {
+    match r {
+        None => "none".into(),
+        Some(0.0) => format!(
+            "0 mm ({sharp} sharp corner{})",
+            if sharp == 1 { "" } else { "s" }
+        ),
+        Some(v) => format!("{v:.4} mm"),
+    }
+}
+
+/// Human-readable report.
+pub fn render(r: &Report, d: &Design) -> String {
+    let radii = d.law.radii();
+    let mut o = String::new();
+    o += &format!("camforge analyze: {} ({})\n\n", r.name, r.spec);
+    let jumps = r.law.jumps.map_or(String::new(), |k| format!(", k = {k}"));
+    o += &format!(
+        "law        {}{jumps}, stroke {:.4} mm, mean lift {:.4} mm, r_p {:.3} mm, {} segments, {} sharp corners\n",
+        r.law.family,
+        r.law.stroke_mm,
+        r.law.mean_lift_mm,
+        r.law.pitch_radius_mm,
+        r.law.segments,
+        r.law.sharp_corners
+    );
+    if let LawKind::Oscar(p) = &d.law_kind
+        && (r.law.stroke_mm - mm(p.stroke)).abs() > 1e-9
+    {
+        o += &format!(
+            "note       the fillets cut the corners: the stroke is {:.4} mm, not the {:.4} mm of the sharp polyline\n",
+            r.law.stroke_mm,
+            mm(p.stroke)
+        );
+    }
+    o += &format!("sliders    {}\n\n", r.sliders);
+    o += "duty       retract    advance    dwell      asymmetry\n";
+    o += &format!(
+        "           {:<10.6} {:<10.6} {:<10.6} {:.6}\n\n",
+        r.duty.retract, r.duty.advance, r.duty.dwell, r.duty.asymmetry
+    );
+    o += "slope angle (deg)   radius (mm)   steepest rise   steepest fall\n";
+    for (label, s) in ["inner", "pitch", "outer"]
+        .iter()
+        .zip(&r.geometry.slope_angles)
+    {
+        o += &format!(
+            "  {label:<17} {:<13.3} {:<15.3} {:.3}\n",
+            s.radius_mm, s.max_rise_angle_deg, s.max_fall_angle_deg
+        );
+    }
+    o += "\nradii of the law (developed plane at r_p)\n";
+    o += &format!(
+        "  smallest crest    {}\n",
+        radius_text(r.geometry.min_convex_radius_mm, radii.sharp_convex)
+    );
+    o += &format!(
+        "  smallest valley   {}\n",
+        radius_text(r.geometry.min_concave_radius_mm, radii.sharp_concave)
+    );
+    if d.tip_radius > 0.0 {
+        let sr = d.surface.radii();
+        o += &format!(
+            "cam surface for a tip of radius {:.4} mm\n",
+            r.surface.tip_radius_mm
+        );
+        o += &format!(
+            "  smallest crest    {}\n",
+            radius_text(r.surface.min_convex_radius_mm, sr.sharp_convex)
+        );
+        o += &format!(
+            "  smallest valley   {}\n",
+            radius_text(r.surface.min_concave_radius_mm, sr.sharp_concave)
+        );
+    }
+    o += &format!(
+        "\nideal thrust (friction-limited)\n  mean {:.4} N = {} × ({} N × {:.6} − {} N)\n",
+        r.ideal.mean_n, r.sliders, d.friction_limit, r.duty.asymmetry, d.loss
+    );
+    if let Some(nm) = r.ideal.mean_normalized {
+        o += &format!("  normalised mean thrust / (n mu_k N) = {nm:.6}\n");
+    }
+    o
+}
+
+/// Runs the subcommand.
+pub fn run(path: &Path, json: bool) -> anyhow::Result<()> {
+    let design = spec::load(path)?;
+    let r = report(&design, path);
+    if json {
+        println!("{}", serde_json::to_string_pretty(&r)?);
+    } else {
+        print!("{}", render(&r, &design));
+    }
+    Ok(())
+}

@@ -1,0 +1,621 @@
+//! The TOML spec: its serde shape (units in key names), validation with precise messages,
+//! and conversion to the SI [`Design`] the libraries work on.
+//!
+//! Each section is a struct of its own with `deny_unknown_fields`; adding a section is a new
+//! struct, a field of [`SpecFile`] and a block in [`SpecFile::validate`].
+
+pub mod locate;
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use camdesign::{CamLaw, LawError, OscarParams};
+use serde::Deserialize;
+
+use self::locate::{line_col, parse_path, path_at, path_string, span_of_nearest};
+
+/// Largest slider count accepted (guards memory in later analyses).
+pub const MAX_SLIDERS: usize = 1000;
+/// Largest jump count accepted.
+pub const MAX_JUMPS: u32 = 360;
+/// Largest number of polyline corners accepted.
+pub const MAX_CORNERS: usize = 10_000;
+
+/// A spec that could not be read, parsed or validated: says where and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpecError {
+    /// The spec file.
+    pub file: PathBuf,
+    /// 1-based line and column, when known.
+    pub at: Option<(usize, usize)>,
+    /// Dotted key path, when known.
+    pub key: Option<String>,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for SpecError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file.display())?;
+        if let Some((l, c)) = self.at {
+            write!(f, ":{l}:{c}")?;
+        }
+        write!(f, ": ")?;
+        if let Some(k) = &self.key {
+            write!(f, "key `{k}`: ")?;
+        }
+        write!(f, "{}", self.message)
+    }
+}
+
+impl std::error::Error for SpecError {}
+
+/// A validation failure before it is located in the file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Invalid {
+    /// Dotted key path (`law.points[2]`).
+    pub key: String,
+    /// The rule broken, with the value.
+    pub rule: String,
+}
+
+fn invalid(key: impl Into<String>, rule: impl Into<String>) -> Invalid {
+    Invalid {
+        key: key.into(),
+        rule: rule.into(),
+    }
+}
+
+/// The spec file as written (mm, degrees, N), before validation.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpecFile {
+    /// Optional name of the design.
+    pub name: Option<String>,
+    /// The capsule: slider count and radii.
+    pub capsule: CapsuleSection,
+    /// The lift law.
+    pub law: LawSection,
+    /// Wall friction per slider.
+    #[serde(default)]
+    pub wall: WallSection,
+    /// The follower (slider tip).
+    #[serde(default)]
+    pub follower: FollowerSection,
+}
+
+/// `[capsule]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CapsuleSection {
+    /// Number of sliders `n`.
+    pub sliders: i64,
+    /// Pitch radius `r_p`, mm: where the slider tip meets the cam.
+    pub pitch_radius_mm: f64,
+    /// Inner edge of the tip footprint, mm (default `r_p`).
+    pub contact_inner_radius_mm: Option<f64>,
+    /// Outer edge of the tip footprint, mm (default `r_p`).
+    pub contact_outer_radius_mm: Option<f64>,
+}
+
+/// Law families.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Family {
+    /// `k` identical jumps of rise, fall and dwell.
+    Oscar,
+    /// An explicit closed polyline of corners with fillets.
+    Polyline,
+}
+
+/// `[law]`: keys for both families; validation says which belong to which.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LawSection {
+    /// `oscar` or `polyline`.
+    pub family: Family,
+    /// oscar: jumps per revolution `k`.
+    pub jumps: Option<i64>,
+    /// oscar: stroke `H`, mm.
+    pub stroke_mm: Option<f64>,
+    /// oscar: advance fraction `a` per jump, of a revolution.
+    pub advance_fraction: Option<f64>,
+    /// oscar: dwell fraction `w` per jump (default 0).
+    pub dwell_fraction: Option<f64>,
+    /// Fillet radius at every corner, mm (default 0).
+    pub blend_mm: Option<f64>,
+    /// polyline: one fillet radius per corner, mm.
+    pub blends_mm: Option<Vec<f64>>,
+    /// polyline: corners `[theta_deg, h_mm]`.
+    pub points: Option<Vec<[f64; 2]>>,
+}
+
+/// `[wall]`: friction limits per slider.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct WallSection {
+    /// Kinetic friction limit `mu_k N`, N (default 0.14, the paper).
+    pub friction_limit_n: f64,
+    /// Static friction limit `mu_s N`, N (default 0.08, the paper's measured stick threshold).
+    pub static_limit_n: f64,
+    /// Internal loss per slider `F_loss`, N (default 0).
+    pub loss_n: f64,
+}
+
+impl Default for WallSection {
+    fn default() -> Self {
+        WallSection {
+            friction_limit_n: 0.14,
+            static_limit_n: 0.08,
+            loss_n: 0.0,
+        }
+    }
+}
+
+/// `[follower]`: the slider tip.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FollowerSection {
+    /// Tip radius `rho`, mm (0 = knife edge): the cam surface is the law offset by it.
+    pub tip_radius_mm: f64,
+}
+
+/// How the law was specified (for reports).
+#[derive(Debug, Clone, PartialEq)]
+pub enum LawKind {
+    /// The OSCAR family with its parameters (SI).
+    Oscar(OscarParams),
+    /// A polyline with this many corners.
+    Polyline {
+        /// Number of corners.
+        corners: usize,
+    },
+}
+
+/// A validated design in SI units.
+#[derive(Debug, Clone)]
+pub struct Design {
+    /// Name from the spec, or the file stem.
+    pub name: String,
+    /// Number of sliders `n`.
+    pub sliders: usize,
+    /// Pitch radius, m.
+    pub pitch_radius: f64,
+    /// Inner contact radius, m.
+    pub inner_radius: f64,
+    /// Outer contact radius, m.
+    pub outer_radius: f64,
+    /// The lift law (pitch curve of the tip centre).
+    pub law: CamLaw,
+    /// How the law was given.
+    pub law_kind: LawKind,
+    /// Kinetic friction limit per slider `mu_k N`, N.
+    pub friction_limit: f64,
+    /// Static friction limit per slider `mu_s N`, N.
+    pub static_limit: f64,
+    /// Loss per slider, N.
+    pub loss: f64,
+    /// Follower tip radius, m.
+    pub tip_radius: f64,
+    /// Cam surface touched by the tip (equal to the law for a knife edge).
+    pub surface: CamLaw,
+}
+
+fn finite_at_least(key: &str, v: f64, min: f64, unit: &str) -> Result<f64, Invalid> {
+    if !v.is_finite() || v < min {
+        return Err(invalid(
+            key,
+            format!("{v} {unit} must be a finite number ≥ {min}"),
+        ));
+    }
+    Ok(v)
+}
+
+fn positive(key: &str, v: f64, unit: &str) -> Result<f64, Invalid> {
+    if !v.is_finite() || v <= 0.0 {
+        return Err(invalid(
+            key,
+            format!("{v} {unit} must be a finite number above 0"),
+        ));
+    }
+    Ok(v)
+}
+
+/// mm → m. Division by 1000 (not multiplication by 1e-3) keeps decimal inputs such as 9.0
+/// mm correctly rounded (0.009 m, not 0.009000000000000001).
+fn m(mm: f64) -> f64 {
+    mm / 1000.0
+}
+
+impl SpecFile {
+    /// Checks every value and builds the SI design. `stem` names a design without `name`.
+    pub fn validate(&self, stem: &str) -> Result<Design, Invalid> {
+        let c = &self.capsule;
+        if c.sliders < 1 || c.sliders as u64 > MAX_SLIDERS as u64 {
+            return Err(invalid(
+                "capsule.sliders",
+                format!("{} must be an integer from 1 to {MAX_SLIDERS}", c.sliders),
+            ));
+        }
+        let rp = positive("capsule.pitch_radius_mm", c.pitch_radius_mm, "mm")?;
+        let r_in = match c.contact_inner_radius_mm {
+            Some(v) => positive("capsule.contact_inner_radius_mm", v, "mm")?,
+            None => rp,
+        };
+        let r_out = match c.contact_outer_radius_mm {
+            Some(v) => positive("capsule.contact_outer_radius_mm", v, "mm")?,
+            None => rp,
+        };
+        if r_in > rp {
+            return Err(invalid(
+                "capsule.contact_inner_radius_mm",
+                format!("{r_in} mm must not exceed the pitch radius {rp} mm"),
+            ));
+        }
+        if r_out < rp {
+            return Err(invalid(
+                "capsule.contact_outer_radius_mm",
+                format!("{r_out} mm must not be below the pitch radius {rp} mm"),
+            ));
+        }
+        let w = &self.wall;
+        let friction_limit =
+            finite_at_least("wall.friction_limit_n", w.friction_limit_n, 0.0, "N")?;
+        let static_limit = finite_at_least("wall.static_limit_n", w.static_limit_n, 0.0, "N")?;
+        let loss = finite_at_least("wall.loss_n", w.loss_n, 0.0, "N")?;
+        let tip = m(finite_at_least(
+            "follower.tip_radius_mm",
+            self.follower.tip_radius_mm,
+            0.0,
+            "mm",
+        )?);
+        let pitch_radius = m(rp);
+        let (law, law_kind) = self.law.build(pitch_radius)?;
+        let surface = law
+            .surface(tip)
+            .map_err(|e| invalid("follower.tip_radius_mm", e.to_string()))?;
+        Ok(Design {
+            name: self.name.clone().unwrap_or_else(|| stem.to_string()),
+            sliders: c.sliders as usize,
+            pitch_radius,
+            inner_radius: m(r_in),
+            outer_radius: m(r_out),
+            law,
+            law_kind,
+            friction_limit,
+            static_limit,
+            loss,
+            tip_radius: tip,
+            surface,
+        })
+    }
+}
+
+impl LawSection {
+    fn reject_keys(&self, family: &str, keys: &[(&str, bool)]) -> Result<(), Invalid> {
+        if let Some((k, _)) = keys.iter().find(|(_, present)| *present) {
+            return Err(invalid(
+                format!("law.{k}"),
+                format!("is not a key of family \"{family}\""),
+            ));
+        }
+        Ok(())
+    }
+
+    fn build(&self, pitch_radius: f64) -> Result<(CamLaw, LawKind), Invalid> {
+        match self.family {
+            Family::Oscar => self.build_oscar(pitch_radius),
+            Family::Polyline => self.build_polyline(pitch_radius),
+        }
+    }
+
+    fn build_oscar(&self, pitch_radius: f64) -> Result<(CamLaw, LawKind), Invalid> {
+        self.reject_keys(
+            "oscar",
+            &[
+                ("points", self.points.is_some()),
+                ("blends_mm", self.blends_mm.is_some()),
+            ],
+        )?;
+        let jumps = self
+            .jumps
+            .ok_or_else(|| invalid("law.jumps", "is required for family \"oscar\""))?;
+        if jumps < 1 || jumps > MAX_JUMPS as i64 {
+            return Err(invalid(
+                "law.jumps",
+                format!("{jumps} must be an integer from 1 to {MAX_JUMPS}"),
+            ));
+        }
+        let stroke = positive(
+            "law.stroke_mm",
+            self.stroke_mm
+                .ok_or_else(|| invalid("law.stroke_mm", "is required for family \"oscar\""))?,
+            "mm",
+        )?;
+        let per = 1.0 / jumps as f64;
+        let a = self
+            .advance_fraction
+            .ok_or_else(|| invalid("law.advance_fraction", "is required for family \"oscar\""))?;
+        if !(a.is_finite() && a > 0.0 && a < per) {
+            return Err(invalid(
+                "law.advance_fraction",
+                format!("{a} must lie strictly between 0 and 1/jumps = {per:.6} of a revolution"),
+            ));
+        }
+        let w = finite_at_least(
+            "law.dwell_fraction",
+            self.dwell_fraction.unwrap_or(0.0),
+            0.0,
+            "",
+        )?;
+        if a + w >= per {
+            return Err(invalid(
+                "law.dwell_fraction",
+                format!(
+                    "{w}: advance + dwell = {} leaves no rise in a jump of 1/jumps = {per:.6} revolution",
+                    a + w
+                ),
+            ));
+        }
+        let blend = finite_at_least("law.blend_mm", self.blend_mm.unwrap_or(0.0), 0.0, "mm")?;
+        let p = OscarParams {
+            jumps: jumps as u32,
+            stroke: m(stroke),
+            advance_fraction: a,
+            dwell_fraction: w,
+            blend: m(blend),
+        };
+        let law =
+            camdesign::oscar(pitch_radius, &p).map_err(|e| law_error(e, "law.blend_mm", None))?;
+        Ok((law, LawKind::Oscar(p)))
+    }
+
+    fn build_polyline(&self, pitch_radius: f64) -> Result<(CamLaw, LawKind), Invalid> {
+        self.reject_keys(
+            "polyline",
+            &[
+                ("jumps", self.jumps.is_some()),
+                ("stroke_mm", self.stroke_mm.is_some()),
+                ("advance_fraction", self.advance_fraction.is_some()),
+                ("dwell_fraction", self.dwell_fraction.is_some()),
+            ],
+        )?;
+        let pts = self
+            .points
+            .as_ref()
+            .ok_or_else(|| invalid("law.points", "is required for family \"polyline\""))?;
+        if pts.len() < 2 || pts.len() > MAX_CORNERS {
+            return Err(invalid(
+                "law.points",
+                format!(
+                    "has {} corners; a closed polyline needs 2 to {MAX_CORNERS}",
+                    pts.len()
+                ),
+            ));
+        }
+        let blends: Vec<f64> = match (&self.blend_mm, &self.blends_mm) {
+            (Some(_), Some(_)) => {
+                return Err(invalid(
+                    "law.blends_mm",
+                    "give either blend_mm or blends_mm, not both",
+                ));
+            }
+            (Some(b), None) => vec![finite_at_least("law.blend_mm", *b, 0.0, "mm")?; pts.len()],
+            (None, Some(v)) => {
+                if v.len() != pts.len() {
+                    return Err(invalid(
+                        "law.blends_mm",
+                        format!(
+                            "has {} radii but law.points has {} corners: give one per corner",
+                            v.len(),
+                            pts.len()
+                        ),
+                    ));
+                }
+                v.iter()
+                    .enumerate()
+                    .map(|(i, &b)| finite_at_least(&format!("law.blends_mm[{i}]"), b, 0.0, "mm"))
+                    .collect::<Result<_, _>>()?
+            }
+            (None, None) => vec![0.0; pts.len()],
+        };
+        let corners: Vec<(f64, f64)> = pts.iter().map(|[t, h]| (t.to_radians(), m(*h))).collect();
+        let fillets: Vec<f64> = blends.iter().map(|&b| m(b)).collect();
+        let blend_key = if self.blends_mm.is_some() {
+            "law.blends_mm"
+        } else {
+            "law.blend_mm"
+        };
+        let law = camdesign::polyline(pitch_radius, &corners, &fillets)
+            .map_err(|e| law_error(e, blend_key, Some("law.points")))?;
+        Ok((law, LawKind::Polyline { corners: pts.len() }))
+    }
+}
+
+/// Attaches a builder error to the spec key it comes from.
+fn law_error(e: LawError, blend_key: &str, points_key: Option<&str>) -> Invalid {
+    let key = match (&e, points_key) {
+        (
+            LawError::FilletTooLarge {
+                first,
+                second,
+                first_radius_mm,
+                ..
+            },
+            _,
+        ) => {
+            if blend_key.ends_with("blends_mm") {
+                let c = if *first_radius_mm > 0.0 {
+                    first
+                } else {
+                    second
+                };
+                format!("{blend_key}[{c}]")
+            } else {
+                blend_key.to_string()
+            }
+        }
+        (LawError::BadCorner { corner, .. }, Some(p)) => format!("{p}[{corner}]"),
+        (_, Some(p)) => p.to_string(),
+        (_, None) => "law".to_string(),
+    };
+    invalid(key, e.to_string())
+}
+
+/// Reads, parses and validates a spec file.
+pub fn load(path: &Path) -> Result<Design, SpecError> {
+    let src = std::fs::read_to_string(path).map_err(|e| SpecError {
+        file: path.to_path_buf(),
+        at: None,
+        key: None,
+        message: format!("cannot read the spec: {e}"),
+    })?;
+    let stem = path.file_stem().map_or_else(
+        || "design".to_string(),
+        |s| s.to_string_lossy().into_owned(),
+    );
+    parse(path, &src, &stem)
+}
+
+/// Parses and validates spec text (`path` only names it in messages).
+pub fn parse(path: &Path, src: &str, stem: &str) -> Result<Design, SpecError> {
+    let spec: SpecFile = toml::from_str(src).map_err(|e| {
+        let span = e.span();
+        let key = span
+            .as_ref()
+            .map(|s| path_at(src, s))
+            .filter(|p| !p.is_empty())
+            .map(|p| path_string(&p));
+        let message = e.message().trim();
+        SpecError {
+            file: path.to_path_buf(),
+            at: span.map(|s| line_col(src, s.start)),
+            message: if key.is_some() {
+                message.to_string()
+            } else {
+                format!("invalid TOML: {message}")
+            },
+            key,
+        }
+    })?;
+    spec.validate(stem).map_err(|inv| {
+        let steps = parse_path(&inv.key);
+        let at = span_of_nearest(src, &steps).map(|s| line_col(src, s.start));
+        SpecError {
+            file: path.to_path_buf(),
+            at,
+            key: Some(inv.key),
+            message: inv.rule,
+        }
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    const K1: &str = r#"
+name = "t"
+[capsule]
+sliders = 12
+pitch_radius_mm = 10.0
+contact_inner_radius_mm = 9.0
+[law]
+family = "oscar"
+jumps = 1
+stroke_mm = 10.0
+advance_fraction = 0.085
+dwell_fraction = 0.005714
+"#;
+
+    fn err(src: &str) -> SpecError {
+        parse(Path::new("s.toml"), src, "s").unwrap_err()
+    }
+
+    #[test]
+    fn spec_parses_and_converts_units() {
+        let d = parse(Path::new("s.toml"), K1, "s").unwrap();
+        assert_eq!(d.sliders, 12);
+        assert_eq!(d.pitch_radius, 0.01);
+        assert_eq!(d.inner_radius, 0.009);
+        assert_eq!(d.outer_radius, 0.01);
+        assert!((d.law.stroke() - 0.01).abs() < 1e-15);
+        assert_eq!(d.friction_limit, 0.14);
+    }
+
+    #[test]
+    fn spec_range_errors_name_line_and_key() {
+        let e = err(&K1.replace("advance_fraction = 0.085", "advance_fraction = 1.2"));
+        assert_eq!(e.key.as_deref(), Some("law.advance_fraction"));
+        assert_eq!(e.at, Some((11, 1)));
+        let e = err(&K1.replace("sliders = 12", "sliders = 0"));
+        assert_eq!(e.key.as_deref(), Some("capsule.sliders"));
+        assert_eq!(e.at, Some((4, 1)));
+    }
+
+    #[test]
+    fn spec_serde_errors_name_key() {
+        let e = err(&K1.replace("sliders = 12", "sliders = 12\nslidres = 3"));
+        assert_eq!(e.key.as_deref(), Some("capsule.slidres"));
+        assert_eq!(e.at.unwrap().0, 5);
+        assert!(e.message.contains("unknown field"), "{}", e.message);
+        let e = err(&K1.replace("stroke_mm = 10.0", "stroke_mm = \"ten\""));
+        assert_eq!(e.key.as_deref(), Some("law.stroke_mm"));
+        let e = err(&K1.replace("[law]", "[law"));
+        assert!(e.at.is_some());
+    }
+
+    proptest! {
+        #![proptest_config(proptest::test_runner::Config::with_cases(400))]
+        /// Any number in any numeric slot, or any line deleted: an answer, never a panic.
+        #[test]
+        fn spec_never_panics_on_mutated_numbers(
+            slot in 0usize..8,
+            value in prop_oneof![
+                any::<f64>().prop_map(|v| format!("{v:?}")),
+                (-1_000_000i64..1_000_000).prop_map(|v| v.to_string()),
+                Just("nan".to_string()),
+                Just("-inf".to_string()),
+                Just("1e308".to_string()),
+                "[a-z\\[\\]\"=., 0-9]{0,12}",
+            ],
+            drop_line in 0usize..20,
+        ) {
+            let numbers = ["12", "10.0", "9.0", "1", "10.0", "0.085", "0.005714", "0.0"];
+            let keys = ["sliders", "pitch_radius_mm", "contact_inner_radius_mm", "jumps", "stroke_mm",
+                "advance_fraction", "dwell_fraction", "blend_mm"];
+            let mut src = K1.to_string() + "blend_mm = 0.0\n";
+            let from = format!("{} = {}", keys[slot], numbers[slot]);
+            src = src.replace(&from, &format!("{} = {value}", keys[slot]));
+            let dropped: Vec<&str> = src.lines().enumerate().filter(|(i, _)| *i != drop_line).map(|(_, l)| l).collect();
+            for text in [src.clone(), dropped.join("\n")] {
+                if let Err(e) = parse(Path::new("s.toml"), &text, "s") {
+                    prop_assert!(!e.message.is_empty());
+                    prop_assert!(e.at.is_some(), "no line for {e} in\n{text}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn spec_polyline_and_family_keys() {
+        let poly = K1.replace(
+            "jumps = 1\nstroke_mm = 10.0\nadvance_fraction = 0.085\ndwell_fraction = 0.005714\n",
+            "points = [[0.0, 0.0], [300.0, 10.0], [330.0, 0.0]]\nblends_mm = [0.0, 0.3, 0.2]\n",
+        )
+        .replace("family = \"oscar\"", "family = \"polyline\"");
+        let d = parse(Path::new("s.toml"), &poly, "s").unwrap();
+        assert!(matches!(d.law_kind, LawKind::Polyline { corners: 3 }));
+        let e = err(&poly.replace(
+            "blends_mm = [0.0, 0.3, 0.2]",
+            "blends_mm = [0.0, 30.0, 0.2]",
+        ));
+        assert_eq!(e.key.as_deref(), Some("law.blends_mm[1]"));
+        let e = err(&poly.replace("[300.0, 10.0]", "[300.0, -1.0]"));
+        assert_eq!(e.key.as_deref(), Some("law.points[1]"));
+        let e = err(&K1.replace("jumps = 1", "jumps = 1\npoints = [[0.0, 0.0], [1.0, 1.0]]"));
+        assert_eq!(e.key.as_deref(), Some("law.points"));
+        assert!(e.message.contains("not a key of family"));
+    }
+}

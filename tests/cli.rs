@@ -1,0 +1,154 @@
+//! End-to-end tests of the `camforge` binary: reports, JSON keys, and bad specs.
+//!
+//! Every `tests/bad/NAME.toml` must make `camforge analyze` exit with code 2 and print
+//! exactly `tests/bad/NAME.stderr`. After a reviewed change of a message, regenerate them with
+//! `CAMFORGE_BLESS=1 cargo test --test cli`.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn camforge(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_camforge"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run camforge")
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = camforge(args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("valid JSON")
+}
+
+#[test]
+fn analyze_json_has_contract_keys_and_paper_values() {
+    let v = json(&["analyze", "examples/oscar-k1.toml", "--json"]);
+    for key in ["retract", "advance", "dwell", "asymmetry"] {
+        assert!(v["duty"][key].is_f64(), "duty.{key}");
+    }
+    for key in ["max_rise_angle_deg", "max_fall_angle_deg"] {
+        assert!(v["geometry"][key].is_f64(), "geometry.{key}");
+    }
+    for key in ["min_concave_radius_mm", "min_convex_radius_mm"] {
+        assert!(v["geometry"].get(key).is_some(), "geometry.{key}");
+    }
+    let d = &v["duty"];
+    let sum = d["retract"].as_f64().unwrap()
+        + d["advance"].as_f64().unwrap()
+        + d["dwell"].as_f64().unwrap();
+    assert!((sum - 1.0).abs() < 1e-12);
+    let asym = d["asymmetry"].as_f64().unwrap();
+    assert!((asym - 0.82).abs() < 0.01, "paper: Δd ≈ 0.82, got {asym}");
+    let mean = v["ideal"]["mean_n"].as_f64().unwrap();
+    assert!((mean - 12.0 * 0.14 * asym).abs() < 1e-12);
+    assert!((mean - 1.38).abs() < 0.02, "paper: ≈ 1.38 N, got {mean}");
+    // sharp corners: radius 0, angle at the inner radius steeper than at the pitch radius
+    assert_eq!(v["geometry"]["min_convex_radius_mm"].as_f64(), Some(0.0));
+    let inner = v["geometry"]["max_fall_angle_deg"].as_f64().unwrap();
+    let pitch = v["geometry"]["slope_angles"][1]["max_fall_angle_deg"]
+        .as_f64()
+        .unwrap();
+    assert!(inner > pitch);
+    let expected = (10.0 / (std::f64::consts::TAU * 0.085) / 9.0f64)
+        .atan()
+        .to_degrees();
+    assert!((inner - expected).abs() < 1e-9);
+}
+
+#[test]
+fn analyze_examples_match_paper_asymmetries() {
+    for (k, paper) in [(1, 0.82), (2, 0.64), (3, 0.48)] {
+        let v = json(&["analyze", &format!("examples/oscar-k{k}.toml"), "--json"]);
+        let asym = v["duty"]["asymmetry"].as_f64().unwrap();
+        assert!(
+            (asym - paper).abs() < 0.01,
+            "k = {k}: Δd = {asym}, paper {paper}"
+        );
+        let mean = v["ideal"]["mean_n"].as_f64().unwrap();
+        assert!((mean - 12.0 * 0.14 * asym).abs() < 1e-12, "k = {k}");
+        assert_eq!(v["law"]["jumps"].as_u64(), Some(k));
+    }
+}
+
+#[test]
+fn analyze_report_is_readable() {
+    let out = camforge(&["analyze", "examples/oscar-k1.toml"]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("OSCAR single-jump cam"));
+    assert!(text.contains("0.824286"), "{text}");
+    assert!(text.contains("mean 1.3848 N"), "{text}");
+    assert!(
+        text.contains("smallest crest    0 mm (1 sharp corner)"),
+        "{text}"
+    );
+}
+
+#[test]
+fn analyze_missing_file_is_bad_input() {
+    let out = camforge(&["analyze", "tests/bad/does-not-exist.toml"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        err.starts_with("error: tests/bad/does-not-exist.toml: cannot read the spec"),
+        "{err}"
+    );
+}
+
+#[test]
+fn analyze_bad_specs_exit_2_with_exact_messages() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad");
+    let bless = std::env::var_os("CAMFORGE_BLESS").is_some();
+    let mut specs: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    specs.sort();
+    assert!(specs.len() >= 10, "the bad-spec corpus went missing");
+    let mut failures = Vec::new();
+    for spec in specs {
+        let rel = format!("tests/bad/{}", spec.file_name().unwrap().to_string_lossy());
+        let out = camforge(&["analyze", &rel]);
+        let stderr = String::from_utf8(out.stderr).unwrap();
+        if out.status.code() != Some(2) {
+            failures.push(format!(
+                "{rel}: exit {:?}, stderr {stderr}",
+                out.status.code()
+            ));
+            continue;
+        }
+        if stderr.contains("panicked") {
+            failures.push(format!("{rel}: panic: {stderr}"));
+        }
+        let expected_path = spec.with_extension("stderr");
+        if bless {
+            std::fs::write(&expected_path, &stderr).unwrap();
+            continue;
+        }
+        let expected = std::fs::read_to_string(&expected_path).unwrap_or_default();
+        if expected != stderr {
+            failures.push(format!(
+                "{rel}:\n  expected: {expected}  got:      {stderr}"
+            ));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{}\n(rerun with CAMFORGE_BLESS=1 after reviewing)",
+        failures.join("\n")
+    );
+}
+
+#[test]
+fn cli_usage_error_exits_2() {
+    let out = camforge(&["analyze"]);
+    assert_eq!(out.status.code(), Some(2));
+    let out = camforge(&["frobnicate"]);
+    assert_eq!(out.status.code(), Some(2));
+}

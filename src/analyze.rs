@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use camdesign::{CamLaw, ideal_mean_thrust};
+use camdesign::{CamLaw, IdealThrust, SmoothedThrust};
 use serde::Serialize;
 
 use crate::spec::{self, Design, LawKind};
@@ -110,14 +110,54 @@ pub struct SurfaceReport {
     pub min_convex_radius_mm: Option<f64>,
 }
 
-/// Ideal thrust.
+/// Ideal thrust, exact from the switching angles.
 #[derive(Debug, Serialize)]
 pub struct IdealReport {
     /// Cycle mean capsule thrust, N: `n (mu_k N Δd − F_loss)`.
     pub mean_n: f64,
     /// Mean thrust / (n mu_k N); null when mu_k N = 0.
     pub mean_normalized: Option<f64>,
+    /// Standard deviation over the cycle, N.
+    pub std_n: f64,
+    /// Coefficient of variation std / |mean|; null when the mean is 0.
+    pub ripple_cv: Option<f64>,
+    /// Highest minus lowest thrust, N.
+    pub peak_to_peak_n: f64,
+    /// Lowest thrust, N.
+    pub min_n: f64,
+    /// Highest thrust, N.
+    pub max_n: f64,
+    /// Local maxima of the thrust per revolution.
+    pub peaks_per_rev: usize,
+    /// Fewest sliders retracting at once.
+    pub retracting_min: usize,
+    /// Most sliders retracting at once.
+    pub retracting_max: usize,
+    /// Fewest sliders advancing at once.
+    pub advancing_min: usize,
+    /// Most sliders advancing at once.
+    pub advancing_max: usize,
+    /// The smoothed reversal `f(λ)` when `wall.smoothing_lambda > 0`.
+    pub smoothed: Option<SmoothedReport>,
 }
+
+/// Ideal thrust with the paper's smoothed force reversal.
+#[derive(Debug, Serialize)]
+pub struct SmoothedReport {
+    /// λ.
+    pub lambda: f64,
+    /// Exact cycle mean, N.
+    pub mean_n: f64,
+    /// Standard deviation (sampled at 36 000 points per revolution), N.
+    pub std_n: f64,
+    /// std / |mean|.
+    pub ripple_cv: Option<f64>,
+    /// Peak-to-peak (sampled), N.
+    pub peak_to_peak_n: f64,
+}
+
+/// Samples per revolution for the smoothed thrust.
+const SMOOTHED_SAMPLES: usize = 36_000;
 
 fn mm(v: f64) -> f64 {
     v * 1e3
@@ -141,8 +181,25 @@ pub fn report(d: &Design, spec_path: &Path) -> Report {
         LawKind::Oscar(p) => ("oscar", Some(p.jumps)),
         LawKind::Polyline { .. } => ("polyline", None),
     };
-    let mean = ideal_mean_thrust(&duty, d.sliders, d.friction_limit, d.loss);
-    let scale = d.sliders as f64 * d.friction_limit;
+    let ideal = IdealThrust::new(law, d.sliders, d.friction_limit, d.loss);
+    let scale = ideal.scale();
+    let smoothed = (d.smoothing > 0.0).then(|| {
+        let s = SmoothedThrust::new(
+            law,
+            d.sliders,
+            d.friction_limit,
+            d.loss,
+            d.smoothing,
+            SMOOTHED_SAMPLES,
+        );
+        SmoothedReport {
+            lambda: s.lambda,
+            mean_n: s.exact_mean,
+            std_n: s.std,
+            ripple_cv: (s.exact_mean != 0.0).then(|| s.std / s.exact_mean.abs()),
+            peak_to_peak_n: s.peak_to_peak,
+        }
+    });
     Report {
         name: d.name.clone(),
         spec: spec_path.display().to_string(),
@@ -184,8 +241,19 @@ pub fn report(d: &Design, spec_path: &Path) -> Report {
             loss_n: d.loss,
         },
         ideal: IdealReport {
-            mean_n: mean,
-            mean_normalized: (scale > 0.0).then(|| mean / scale),
+            mean_n: ideal.mean,
+            mean_normalized: (scale > 0.0).then(|| ideal.mean / scale),
+            std_n: ideal.std,
+            ripple_cv: ideal.ripple_cv(),
+            peak_to_peak_n: ideal.peak_to_peak(),
+            min_n: ideal.min,
+            max_n: ideal.max,
+            peaks_per_rev: ideal.peaks_per_rev,
+            retracting_min: ideal.retracting_range.0,
+            retracting_max: ideal.retracting_range.1,
+            advancing_min: ideal.advancing_range.0,
+            advancing_max: ideal.advancing_range.1,
+            smoothed,
         },
     }
 }
@@ -269,8 +337,28 @@ pub fn render(r: &Report, d: &Design) -> String {
         "\nideal thrust (friction-limited)\n  mean {:.4} N = {} × ({} N × {:.6} − {} N)\n",
         r.ideal.mean_n, r.sliders, d.friction_limit, r.duty.asymmetry, d.loss
     );
-    if let Some(nm) = r.ideal.mean_normalized {
+    let i = &r.ideal;
+    if let Some(nm) = i.mean_normalized {
         o += &format!("  normalised mean thrust / (n mu_k N) = {nm:.6}\n");
+    }
+    o += &format!(
+        "  std {:.4} N, ripple cv {}, range {:.4}..{:.4} N (peak-to-peak {:.4} N), {} peaks per revolution\n",
+        i.std_n,
+        i.ripple_cv.map_or("n/a".to_string(), |c| format!("{c:.4}")),
+        i.min_n,
+        i.max_n,
+        i.peak_to_peak_n,
+        i.peaks_per_rev
+    );
+    o += &format!(
+        "  sliders retracting {}..{}, advancing {}..{}\n",
+        i.retracting_min, i.retracting_max, i.advancing_min, i.advancing_max
+    );
+    if let Some(sm) = &i.smoothed {
+        o += &format!(
+            "  smoothed reversal f(λ = {}): mean {:.4} N, std {:.4} N, peak-to-peak {:.4} N\n",
+            sm.lambda, sm.mean_n, sm.std_n, sm.peak_to_peak_n
+        );
     }
     o
 }

@@ -47,6 +47,29 @@ fn analyze_json_has_contract_keys_and_paper_values() {
     let mean = v["ideal"]["mean_n"].as_f64().unwrap();
     assert!((mean - 12.0 * 0.14 * asym).abs() < 1e-12);
     assert!((mean - 1.38).abs() < 0.02, "paper: ≈ 1.38 N, got {mean}");
+    let ideal = &v["ideal"];
+    for key in ["mean_normalized", "std_n", "ripple_cv", "peak_to_peak_n"] {
+        assert!(ideal[key].is_f64(), "ideal.{key}");
+    }
+    for key in [
+        "peaks_per_rev",
+        "retracting_min",
+        "retracting_max",
+        "advancing_min",
+        "advancing_max",
+    ] {
+        assert!(ideal[key].is_u64(), "ideal.{key}");
+    }
+    assert_eq!(
+        ideal["peaks_per_rev"].as_u64(),
+        Some(12),
+        "the paper: 12 ripple peaks for k = 1, n = 12"
+    );
+    assert!((ideal["mean_normalized"].as_f64().unwrap() - asym).abs() < 1e-12);
+    // the exact step function: 10 − 1, 10 − 2 or 11 − 1 sliders (see camdesign::thrust tests)
+    assert!((ideal["std_n"].as_f64().unwrap() - 0.0518).abs() < 1e-4);
+    assert!((ideal["ripple_cv"].as_f64().unwrap() - 0.0374).abs() < 1e-4);
+    assert!((ideal["peak_to_peak_n"].as_f64().unwrap() - 0.28).abs() < 1e-12);
     // sharp corners: radius 0, angle at the inner radius steeper than at the pitch radius
     assert_eq!(v["geometry"]["min_convex_radius_mm"].as_f64(), Some(0.0));
     let inner = v["geometry"]["max_fall_angle_deg"].as_f64().unwrap();

@@ -29,6 +29,7 @@ mod kinematics;
 mod law;
 mod line;
 mod segment;
+pub mod stickslip;
 mod thrust;
 
 pub use crate::arc::{Arc, Bend};
@@ -40,7 +41,10 @@ pub use crate::kinematics::{Kinematics, slider_phase};
 pub use crate::law::{CamLaw, Corner, LiftState};
 pub use crate::line::{FLAT_SLOPE, Line};
 pub use crate::segment::{LiftCurve, Segment, SlopeSplit};
-pub use crate::thrust::ideal_mean_thrust;
+pub use crate::thrust::{
+    EVENT_TOLERANCE, IdealThrust, Motion, MotionPhase, SmoothedThrust, ThrustStep,
+    ideal_mean_thrust,
+};
 
 /// C0 tolerance of a law's joints and of its closure, m.
 pub const GEOMETRY_TOLERANCE: f64 = 1e-9;

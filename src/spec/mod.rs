@@ -140,6 +140,8 @@ pub struct WallSection {
     pub static_limit_n: f64,
     /// Internal loss per slider `F_loss`, N (default 0).
     pub loss_n: f64,
+    /// The paper's smoothing parameter λ ∈ [0, 1] of the force reversal (default 0 = sharp).
+    pub smoothing_lambda: f64,
 }
 
 impl Default for WallSection {
@@ -148,6 +150,7 @@ impl Default for WallSection {
             friction_limit_n: 0.14,
             static_limit_n: 0.08,
             loss_n: 0.0,
+            smoothing_lambda: 0.0,
         }
     }
 }
@@ -195,6 +198,8 @@ pub struct Design {
     pub static_limit: f64,
     /// Loss per slider, N.
     pub loss: f64,
+    /// Smoothing λ of the ideal force reversal.
+    pub smoothing: f64,
     /// Follower tip radius, m.
     pub tip_radius: f64,
     /// Cam surface touched by the tip (equal to the law for a knife edge).
@@ -263,6 +268,13 @@ impl SpecFile {
             finite_at_least("wall.friction_limit_n", w.friction_limit_n, 0.0, "N")?;
         let static_limit = finite_at_least("wall.static_limit_n", w.static_limit_n, 0.0, "N")?;
         let loss = finite_at_least("wall.loss_n", w.loss_n, 0.0, "N")?;
+        let smoothing = w.smoothing_lambda;
+        if !(0.0..=1.0).contains(&smoothing) {
+            return Err(invalid(
+                "wall.smoothing_lambda",
+                format!("{smoothing} must lie in [0, 1]"),
+            ));
+        }
         let tip = m(finite_at_least(
             "follower.tip_radius_mm",
             self.follower.tip_radius_mm,
@@ -285,6 +297,7 @@ impl SpecFile {
             friction_limit,
             static_limit,
             loss,
+            smoothing,
             tip_radius: tip,
             surface,
         })

@@ -2,7 +2,9 @@
 //! phase-shifted sliders. The binary is glue: argument parsing, spec loading and reports.
 
 mod analyze;
+mod output;
 mod spec;
+mod sweep_cmd;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -29,6 +31,9 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Design-space maps of the ideal model (CSV).
+    #[command(subcommand)]
+    Sweep(sweep_cmd::SweepKind),
 }
 
 /// Exit codes: 0 success, 1 internal failure, 2 bad input, 3 infeasible design.
@@ -43,6 +48,7 @@ fn exit_code(err: &anyhow::Error) -> u8 {
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Analyze { spec, json } => analyze::run(&spec, json),
+        Command::Sweep(kind) => sweep_cmd::run(&kind),
     }
 }
 

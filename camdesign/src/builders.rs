@@ -9,6 +9,11 @@ use crate::{Arc, Bend, Line, Segment};
 /// Lines shorter than this (m) left between two fillets that use them up are dropped.
 const MIN_LINE: f64 = 1e-13;
 
+/// Fillet radii below this (m, 1 µm) are sharp corners: no cutter or wire makes them, and the
+/// tangency of so small an arc cannot be verified to [`crate::TANGENT_TOLERANCE`] in floating
+/// point (the slope at its ends is a ratio of differences of ~1e-17 m).
+pub const MIN_FILLET_RADIUS: f64 = 1e-6;
+
 #[derive(Clone, Copy)]
 struct P {
     s: f64,
@@ -27,7 +32,8 @@ struct Fillet {
 ///
 /// `corners` are `(θ, h)` in rad and m: the first at θ = 0, θ strictly increasing and below
 /// 2π, `h ≥ 0`; the law closes from the last corner back to `(2π, h_0)`. `fillets` holds one
-/// radius per corner, m, in the developed plane of `pitch_radius` (0 = sharp corner). Each
+/// radius per corner, m, in the developed plane of `pitch_radius` (0, or anything below
+/// [`MIN_FILLET_RADIUS`], = sharp corner). Each
 /// fillet is the circle tangent to both lines at the corner, solved exactly; a fillet that
 /// does not fit on its lines (together with the fillet at the other end of the line) is a
 /// [`LawError::FilletTooLarge`] naming both corners and the excess.
@@ -121,7 +127,7 @@ pub fn polyline(
         let (bx, by, _) = unit(p, next);
         let turn = (ax * by - ay * bx).atan2(ax * bx + ay * by);
         let rho = fillets[i];
-        if rho == 0.0 || turn.abs() < 1e-15 {
+        if rho < MIN_FILLET_RADIUS || turn.abs() < 1e-15 {
             arcs.push(None);
             continue;
         }

@@ -30,10 +30,11 @@ mod law;
 mod line;
 mod segment;
 pub mod stickslip;
+pub mod sweep;
 mod thrust;
 
 pub use crate::arc::{Arc, Bend};
-pub use crate::builders::{OscarParams, oscar, polyline};
+pub use crate::builders::{MIN_FILLET_RADIUS, OscarParams, oscar, polyline};
 pub use crate::duty::DutyFractions;
 pub use crate::error::LawError;
 pub use crate::geometry::RadiusSummary;

@@ -137,31 +137,6 @@ impl CamLaw {
     }
 }
 
-/// One switching boundary of the single-slider law: at `theta` the motion changes.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Boundary {
-    theta: f64,
-    from: Motion,
-    to: Motion,
-}
-
-fn boundaries(phases: &[MotionPhase]) -> Vec<Boundary> {
-    let m = phases.len();
-    let mut out = Vec::with_capacity(m);
-    for j in 0..m {
-        let prev = phases[(j + m - 1) % m].motion;
-        let cur = phases[j].motion;
-        if prev != cur {
-            out.push(Boundary {
-                theta: phases[j].start,
-                from: prev,
-                to: cur,
-            });
-        }
-    }
-    out
-}
-
 fn motion_in(phases: &[MotionPhase], theta: f64) -> Motion {
     let t = theta.rem_euclid(TAU);
     let i = phases.partition_point(|p| p.start <= t).saturating_sub(1);
@@ -222,85 +197,61 @@ impl IdealThrust {
     ) -> IdealThrust {
         let n = sliders.max(1);
         let period = TAU / n as f64;
-        let mut events: Vec<(f64, Boundary)> = boundaries(phases)
-            .into_iter()
-            .map(|b| {
-                let mut p = b.theta.rem_euclid(period);
+        let m_ph = phases.len();
+        // every boundary of the single-slider law, reduced into [0, P)
+        let mut events: Vec<(f64, Motion, Motion)> = Vec::with_capacity(m_ph);
+        for j in 0..m_ph {
+            let (from, to) = (phases[(j + m_ph - 1) % m_ph].motion, phases[j].motion);
+            if from != to {
+                let mut p = phases[j].start.rem_euclid(period);
                 if period - p < EVENT_TOLERANCE {
                     p = 0.0;
                 }
-                (p, b)
-            })
-            .collect();
+                events.push((p, from, to));
+            }
+        }
         events.sort_by(|a, b| a.0.total_cmp(&b.0));
-        // cluster event positions (positions within P of each other were snapped to 0 above)
-        let mut clusters: Vec<(f64, std::ops::Range<usize>)> = Vec::new();
-        for (k, (p, _)) in events.iter().enumerate() {
-            match clusters.last_mut() {
-                Some((q, r)) if p - *q < EVENT_TOLERANCE => r.end = k + 1,
-                _ => clusters.push((*p, k..k + 1)),
-            }
+        // counts are signed so that the events of one cluster may be applied in any order
+        let force = |c: &[i64; 3]| friction_limit * (c[0] - c[1]) as f64 - n as f64 * loss;
+        let step = |s: f64, e: f64, c: &[i64; 3]| ThrustStep {
+            start: s,
+            end: e,
+            retracting: c[0].max(0) as usize,
+            advancing: c[1].max(0) as usize,
+            thrust: force(c),
+        };
+        let q0 = events.first().map_or(0.0, |e| e.0);
+        // end of the first cluster: events closer than the tolerance are one event
+        let mut k = 0;
+        while k < events.len() && events[k].0 - q0 < EVENT_TOLERANCE {
+            k += 1;
         }
-        let force = |c: &[usize; 3]| friction_limit * (c[0] as f64 - c[1] as f64) - n as f64 * loss;
-        let mut steps = Vec::new();
-        if clusters.len() <= 1 {
-            let at = clusters.first().map_or(0.0, |c| c.0);
-            let mut c = [0usize; 3];
-            for i in 0..n {
-                c[motion_in(phases, at + 0.5 * period - i as f64 * period).index()] += 1;
-            }
-            steps.push(ThrustStep {
-                start: 0.0,
-                end: period,
-                retracting: c[0],
-                advancing: c[1],
-                thrust: force(&c),
-            });
-        } else {
-            let m = clusters.len();
-            let (q0, q1) = (clusters[0].0, clusters[1].0);
-            let mid = 0.5 * (q0 + q1);
-            let mut c = [0usize; 3];
-            for i in 0..n {
-                c[motion_in(phases, mid - i as f64 * period).index()] += 1;
-            }
-            let mut raw = Vec::with_capacity(m);
-            for j in 0..m {
-                let start = clusters[j].0;
-                let end = if j + 1 < m {
-                    clusters[j + 1].0
-                } else {
-                    q0 + period
-                };
-                if j > 0 {
-                    for (_, b) in &events[clusters[j].1.clone()] {
-                        c[b.from.index()] -= 1;
-                        c[b.to.index()] += 1;
-                    }
-                }
-                raw.push((start, end, c));
-            }
-            // rotate so the steps start at 0: the last step wraps past the period
-            for (start, end, c) in raw {
-                let step = |s: f64, e: f64| ThrustStep {
-                    start: s,
-                    end: e,
-                    retracting: c[0],
-                    advancing: c[1],
-                    thrust: force(&c),
-                };
-                if end > period + EVENT_TOLERANCE {
-                    steps.push(step(start, period));
-                    steps.insert(0, step(0.0, end - period));
-                } else {
-                    steps.push(step(start, end.min(period)));
-                }
-            }
-            if let Some(first) = steps.first_mut() {
-                first.start = 0.0;
-            }
-            steps.retain(|s| s.end > s.start);
+        let q1 = events.get(k).map_or(q0 + period, |e| e.0);
+        let mid = 0.5 * (q0 + q1);
+        let mut c = [0i64; 3];
+        for i in 0..n {
+            c[motion_in(phases, mid - i as f64 * period).index()] += 1;
         }
+        let mut steps = Vec::with_capacity(events.len() + 2);
+        let mut start = q0;
+        while k < events.len() {
+            let q = events[k].0;
+            steps.push(step(start, q, &c));
+            while k < events.len() && events[k].0 - q < EVENT_TOLERANCE {
+                let (_, from, to) = events[k];
+                c[from.index()] -= 1;
+                c[to.index()] += 1;
+                k += 1;
+            }
+            start = q;
+        }
+        // the last step runs to q0 + P: its part beyond P is the first step [0, q0)
+        steps.push(step(start, period, &c));
+        if q0 > 0.0 {
+            steps.push(step(0.0, q0, &c));
+            steps.rotate_right(1);
+        }
+        steps.retain(|s| s.end > s.start);
         let mean = steps
             .iter()
             .map(|s| s.thrust * (s.end - s.start))

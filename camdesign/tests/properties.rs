@@ -2,9 +2,7 @@
 
 use std::f64::consts::TAU;
 
-use camdesign::{
-    Bend, CamLaw, FLAT_SLOPE, LawError, LiftCurve, OscarParams, Segment, oscar, polyline,
-};
+use camdesign::{CamLaw, FLAT_SLOPE, LawError, LiftCurve, OscarParams, Segment, oscar, polyline};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 
@@ -14,8 +12,12 @@ const C0_TOL: f64 = 1e-9;
 const JOINT_S_TOL: f64 = 1e-12;
 /// C1 tolerance where an arc is involved, rad of slope angle.
 const C1_TOL: f64 = 1e-9;
-/// Midpoint samples per revolution for the dense checks.
+/// Midpoint samples per revolution for the duty check (its sampling error is at most half a
+/// sample per class change, < 25 changes here: < 6.3e-5).
 const DENSE: usize = 200_000;
+/// Midpoint samples per revolution for the mean-lift and extreme checks (their tolerances
+/// scale with the sample spacing).
+const DENSE_LIGHT: usize = 100_000;
 /// Allowed gap between exact and sampled duty fractions.
 const DUTY_SAMPLING_TOL: f64 = 1e-4;
 
@@ -226,7 +228,11 @@ fn check_chain(law: &CamLaw) -> TestResult {
     for j in 0..n {
         let prev = &segs[(j + n - 1) % n];
         let cur = &segs[j];
-        prop_assert!(cur.length() > 0.0, "segment {j} has length {}", cur.length());
+        prop_assert!(
+            cur.length() > 0.0,
+            "segment {j} has length {}",
+            cur.length()
+        );
         if j > 0 {
             prop_assert!(
                 (cur.start() - prev.end()).abs() <= JOINT_S_TOL,
@@ -378,11 +384,11 @@ fn slope_variation(law: &CamLaw) -> f64 {
 }
 
 fn check_mean_lift(law: &CamLaw) -> TestResult {
-    let s = dense(law, DENSE);
+    let s = dense(law, DENSE_LIGHT);
     let exact = law.mean_lift();
     // Midpoint rule: each cell of width c errs by at most c²/4 times the variation of the
     // slope inside it, so the mean errs by at most V c² / (4 period).
-    let c = law.period() / DENSE as f64;
+    let c = law.period() / DENSE_LIGHT as f64;
     let tol = 1e-9 * exact.abs() + slope_variation(law) * c * c / (4.0 * law.period()) + 1e-15;
     prop_assert!(
         (exact - s.mean_h).abs() <= tol,
@@ -394,21 +400,25 @@ fn check_mean_lift(law: &CamLaw) -> TestResult {
 
 /// Stroke and the steepest slope angles against dense samples.
 fn check_extremes(law: &CamLaw, radius: f64) -> TestResult {
-    let s = dense(law, DENSE);
+    let s = dense(law, DENSE_LIGHT);
     let r_p = law.pitch_radius();
-    // sampled slopes never exceed the exact extremes; the extremes sit on lines (the fillets'
-    // slopes lie between those of their lines), which are longer than a sample cell
+    // The extremes sit on lines (a fillet's slope lies between those of its lines), which
+    // are longer than a sample cell, so samples reach them; but a fillet's end slope may
+    // differ from its line's by the C1 tolerance (in the developed-plane slope angle), which
+    // maps to at most max(k, 1/k) times that at `radius`, with k = r_p / radius.
     let rise = law.max_rise_angle(radius);
     let fall = law.max_fall_angle(radius);
     let sampled_rise = (s.dh_hi.max(0.0) / radius).atan();
     let sampled_fall = ((-s.dh_lo).max(0.0) / radius).atan();
+    let k = r_p / radius;
+    let tol = C1_TOL * k.max(1.0 / k) + 1e-12;
     prop_assert!(
-        (rise - sampled_rise).abs() <= 1e-12,
-        "max rise angle {rise} vs sampled {sampled_rise}"
+        (rise - sampled_rise).abs() <= tol,
+        "max rise angle {rise} vs sampled {sampled_rise} (tolerance {tol})"
     );
     prop_assert!(
-        (fall - sampled_fall).abs() <= 1e-12,
-        "max fall angle {fall} vs sampled {sampled_fall}"
+        (fall - sampled_fall).abs() <= tol,
+        "max fall angle {fall} vs sampled {sampled_fall} (tolerance {tol})"
     );
     // stroke: samples lie inside the exact range, and within half a cell times the
     // steepest slope of each extreme
@@ -422,7 +432,7 @@ fn check_extremes(law: &CamLaw, radius: f64) -> TestResult {
         s.h_hi
     );
     let steepest = s.dh_hi.abs().max(s.dh_lo.abs()) / r_p; // dh/ds
-    let c = law.period() / DENSE as f64;
+    let c = law.period() / DENSE_LIGHT as f64;
     let tol = c * steepest + 1e-15;
     prop_assert!(
         stroke - sampled <= tol && sampled <= stroke + 1e-15,
@@ -476,7 +486,7 @@ proptest! {
     fn oscar_chain_is_closed_continuous_and_tangent(c in oscar_case()) {
         let law = oscar_law(&c)?;
         check_chain(&law)?;
-        if c.params.blend > 0.0 {
+        if c.params.blend >= camdesign::MIN_FILLET_RADIUS {
             prop_assert!(law.corners().is_empty(), "blended law has sharp corners");
         }
     }
@@ -530,7 +540,7 @@ proptest! {
     fn oscar_extremes_match_dense_samples(c in oscar_case(), radius in 0.002f64..0.03) {
         let law = oscar_law(&c)?;
         check_extremes(&law, radius)?;
-        if c.params.blend == 0.0 {
+        if c.params.blend < camdesign::MIN_FILLET_RADIUS {
             prop_assert!((law.stroke() - c.params.stroke).abs() <= 1e-15);
         } else {
             prop_assert!(law.stroke() < c.params.stroke);
@@ -561,7 +571,12 @@ proptest! {
 
     #[test]
     fn oscar_blend_is_accepted_iff_it_fits(
-        c in oscar_case_with(prop_oneof![0.0f64..0.98, 1.02f64..1.5]),
+        c in oscar_case_with(prop_oneof![
+            0.0f64..0.98,
+            0.999f64..0.9999,
+            1.0001f64..1.001,
+            1.02f64..1.5,
+        ]),
     ) {
         match oscar(c.r_p, &c.params) {
             Ok(_) => prop_assert!(c.fill < 1.0, "accepted a blend {} × too large: {c:?}", c.fill),
@@ -613,6 +628,56 @@ proptest! {
                 "surface point at θ = {t} is {d} from the pitch curve, tip {tip}");
             prop_assert!(h <= law.h(t) - tip + 1e-12,
                 "surface {h} not a tip radius below the pitch {} at θ = {t}", law.h(t));
+        }
+    }
+}
+
+/// Fillets far below any manufacturable radius fit, so the builders must accept them. They
+/// used to fail their own C1 check with `NotTangent`: an arc's slope
+/// `−(s − s_c)/√(R² − (s − s_c)²)` is evaluated from absolute abscissae (~1e-2 m, rounding
+/// ~1e-17 m) and loses ~ulp / (R cos ψ) of slope angle near a steep tangent point. Fillets
+/// below `MIN_FILLET_RADIUS` (1 µm) are now sharp corners.
+#[test]
+fn builders_accept_tiny_fillets() {
+    let paper = OscarParams {
+        jumps: 1,
+        stroke: 0.010,
+        advance_fraction: 0.085,
+        dwell_fraction: 0.005714,
+        blend: 5e-9,
+    };
+    let steep = OscarParams {
+        jumps: 6,
+        stroke: 0.020,
+        advance_fraction: 0.0034,
+        dwell_fraction: 0.01 / 6.0,
+        blend: 1e-7,
+    };
+    for (r_p, p) in [(0.010, paper), (0.005, steep)] {
+        if let Err(e) = oscar(r_p, &p) {
+            panic!("oscar refused a fitting blend of {} m: {e}", p.blend);
+        }
+    }
+    if let Err(e) = polyline(0.01, &[(0.0, 0.0), (3.0, 0.01)], &[1e-9, 1e-9]) {
+        panic!("polyline refused fitting 1 nm fillets: {e}");
+    }
+    // below MIN_FILLET_RADIUS a fillet is a sharp corner; at and above it a true arc that
+    // passes the C1 check, even on a steep (89.7°) fall
+    let sharp = oscar(
+        0.005,
+        &OscarParams {
+            blend: 0.99 * camdesign::MIN_FILLET_RADIUS,
+            ..steep
+        },
+    )
+    .unwrap();
+    assert_eq!(sharp.corners().len(), 18);
+    for f in [1.0, 1.5, 3.0, 10.0] {
+        let b = f * camdesign::MIN_FILLET_RADIUS;
+        for (r_p, p) in [(0.010, paper), (0.005, steep)] {
+            let law = oscar(r_p, &OscarParams { blend: b, ..p })
+                .unwrap_or_else(|e| panic!("blend {b}: {e}"));
+            assert!(law.corners().is_empty());
         }
     }
 }

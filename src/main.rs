@@ -5,6 +5,7 @@ mod analyze;
 mod output;
 mod spec;
 mod sweep_cmd;
+mod torque_cmd;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -31,6 +32,8 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Forces, separation, motor torque with the springs' assist, motor operating point.
+    Torque(torque_cmd::TorqueArgs),
     /// Design-space maps of the ideal model (CSV).
     #[command(subcommand)]
     Sweep(sweep_cmd::SweepKind),
@@ -38,7 +41,7 @@ pub enum Command {
 
 /// Exit codes: 0 success, 1 internal failure, 2 bad input, 3 infeasible design.
 fn exit_code(err: &anyhow::Error) -> u8 {
-    if err.downcast_ref::<spec::SpecError>().is_some() {
+    if err.downcast_ref::<spec::SpecError>().is_some() || err.downcast_ref::<sweep_cmd::BadArgument>().is_some() {
         2
     } else {
         1
@@ -49,6 +52,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Analyze { spec, json } => analyze::run(&spec, json),
         Command::Sweep(kind) => sweep_cmd::run(&kind),
+        Command::Torque(args) => torque_cmd::run(&args),
     }
 }
 

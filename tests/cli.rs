@@ -175,3 +175,117 @@ fn cli_usage_error_exits_2() {
     let out = camforge(&["frobnicate"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn torque_json_has_contract_keys_and_honest_numbers() {
+    let v = json(&["torque", "examples/oscar-torque.toml", "--json"]);
+    assert_eq!(v["rpm"].as_f64(), Some(10.0));
+    assert_eq!(v["samples"].as_u64(), Some(3600));
+    let t = &v["torque"];
+    for key in [
+        "mean_nm",
+        "min_nm",
+        "max_nm",
+        "rms_nm",
+        "peak_without_assist_nm",
+        "assist_energy_j",
+    ] {
+        assert!(t[key].is_f64(), "torque.{key}");
+    }
+    assert_eq!(v["theta_deg"].as_array().unwrap().len(), 3600);
+    assert_eq!(v["torque_nm"].as_array().unwrap().len(), 3600);
+    // frictionless tip: the mean is the wall and guide friction work, 12 (0.14 + 0.02) 2H / 2π,
+    // while the springs swing the torque by hundreds of mN·m
+    let stroke = json(&["analyze", "examples/oscar-torque.toml", "--json"])["law"]["stroke_mm"]
+        .as_f64()
+        .unwrap()
+        / 1e3;
+    let expected = 12.0 * 0.16 * 2.0 * stroke / std::f64::consts::TAU;
+    assert!(
+        (t["mean_nm"].as_f64().unwrap() - expected).abs() < 1e-9 * expected.max(1.0),
+        "{t}"
+    );
+    assert!(t["max_nm"].as_f64().unwrap() > 0.3 && t["min_nm"].as_f64().unwrap() < -0.3);
+    assert!(t["peak_without_assist_nm"].as_f64().unwrap() >= t["max_nm"].as_f64().unwrap());
+    let sep = &v["separation"];
+    for key in ["min_margin_n", "at_deg", "max_safe_rpm"] {
+        assert!(sep[key].is_f64(), "separation.{key}");
+    }
+    let m = &v["motor"];
+    assert!(m["stalls"].is_boolean());
+    for key in ["peak_demand_nm", "available_nm"] {
+        assert!(m[key].is_f64(), "motor.{key}");
+    }
+    assert!(m.get("operating_rpm").is_some());
+    assert!(v["rocking"]["amplitude_nm"].is_f64());
+}
+
+#[test]
+fn torque_trace_is_written_atomically() {
+    let dir = std::env::temp_dir().join(format!("camforge-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let trace = dir.join("torque.csv");
+    let out = camforge(&[
+        "torque",
+        "examples/oscar-torque.toml",
+        "--samples",
+        "360",
+        "--trace",
+        trace.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&trace).unwrap();
+    let mut lines = text.lines();
+    assert!(
+        lines
+            .next()
+            .unwrap()
+            .starts_with("theta_deg,motor_torque_nm,contact_force_0_n,torque_0_nm")
+    );
+    assert_eq!(lines.count(), 360);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn torque_without_spring_is_bad_input() {
+    let out = camforge(&["torque", "examples/oscar-k1.toml"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(
+        err,
+        "error: examples/oscar-k1.toml: key `spring`: the torque analysis needs a [spring] section (rate_n_per_mm, preload_n)\n"
+    );
+    let out = camforge(&["torque", "examples/oscar-torque.toml", "--rpm", "-3"]);
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn sweep_ripple_csv() {
+    let out = camforge(&[
+        "sweep",
+        "ripple",
+        "--grid",
+        "5",
+        "--jumps",
+        "1",
+        "--sliders",
+        "12",
+    ]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let rows: Vec<&str> = text.lines().collect();
+    assert_eq!(rows.len(), 6);
+    assert!(
+        rows[0].starts_with("jumps,sliders,retract,advance,asymmetry,mean_normalized,ripple_cv")
+    );
+    // Δd = 0: zero mean, no cv
+    let mid: Vec<&str> = rows[3].split(',').collect();
+    assert_eq!(mid[4], "0.000000");
+    assert_eq!(mid[6], "");
+    let out = camforge(&["sweep", "duty-map", "--sliders", "0"]);
+    assert_eq!(out.status.code(), Some(2));
+}

@@ -28,10 +28,12 @@ mod geometry;
 mod kinematics;
 mod law;
 mod line;
+mod motor;
 mod segment;
 pub mod stickslip;
 pub mod sweep;
 mod thrust;
+mod torque;
 
 pub use crate::arc::{Arc, Bend};
 pub use crate::builders::{MIN_FILLET_RADIUS, OscarParams, oscar, polyline};
@@ -41,10 +43,15 @@ pub use crate::geometry::RadiusSummary;
 pub use crate::kinematics::{Kinematics, slider_phase};
 pub use crate::law::{CamLaw, Corner, LiftState};
 pub use crate::line::{FLAT_SLOPE, Line};
+pub use crate::motor::{Motor, OperatingPoint};
 pub use crate::segment::{LiftCurve, Segment, SlopeSplit};
 pub use crate::thrust::{
     EVENT_TOLERANCE, IdealThrust, Motion, MotionPhase, SmoothedThrust, ThrustStep,
     ideal_mean_thrust,
+};
+pub use crate::torque::{
+    ContactState, DriveModel, FollowerSeparation, MotorTorque, SliderLoads,
+    rocking_moment_amplitude,
 };
 
 /// C0 tolerance of a law's joints and of its closure, m.

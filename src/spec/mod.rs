@@ -82,6 +82,13 @@ pub struct SpecFile {
     /// The follower (slider tip).
     #[serde(default)]
     pub follower: FollowerSection,
+    /// The return springs (required by `torque`).
+    pub spring: Option<SpringSection>,
+    /// The drive motor (optional).
+    pub motor: Option<MotorSection>,
+    /// The operating speed.
+    #[serde(default)]
+    pub drive: DriveSection,
 }
 
 /// `[capsule]`.
@@ -142,6 +149,14 @@ pub struct WallSection {
     pub loss_n: f64,
     /// The paper's smoothing parameter λ ∈ [0, 1] of the force reversal (default 0 = sharp).
     pub smoothing_lambda: f64,
+    /// Tissue elongation stiffness `k_tissue`, N/m (default 130, the paper).
+    pub stiffness_n_per_m: f64,
+    /// Tissue damping `c_tissue`, N·s/m (default 6, the paper).
+    pub damping_n_s_per_m: f64,
+    /// Relaxation time while the slider retracts, s (default 0.45, the paper).
+    pub tau_retract_s: f64,
+    /// Relaxation time while the slider advances, s (default 0.02, the paper).
+    pub tau_advance_s: f64,
 }
 
 impl Default for WallSection {
@@ -151,16 +166,89 @@ impl Default for WallSection {
             static_limit_n: 0.08,
             loss_n: 0.0,
             smoothing_lambda: 0.0,
+            stiffness_n_per_m: 130.0,
+            damping_n_s_per_m: 6.0,
+            tau_retract_s: 0.45,
+            tau_advance_s: 0.02,
         }
     }
 }
 
-/// `[follower]`: the slider tip.
+/// `[follower]`: the slider tip and its guide.
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FollowerSection {
     /// Tip radius `rho`, mm (0 = knife edge): the cam surface is the law offset by it.
     pub tip_radius_mm: f64,
+    /// Moving mass per slider, g (default 0: no inertia).
+    pub mass_g: f64,
+    /// Tip–cam friction coefficient `mu_c` (default 0: a roller or a lubricated tip).
+    pub contact_friction: f64,
+    /// Constant friction in the slider guide, N (default 0).
+    pub guide_friction_n: f64,
+}
+
+/// `[spring]`: one return spring per slider.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpringSection {
+    /// Rate `k_s`, N/mm.
+    pub rate_n_per_mm: f64,
+    /// Preload `F0` at `h = 0`, N (default 0).
+    #[serde(default)]
+    pub preload_n: f64,
+}
+
+/// `[motor]`: a DC motor with gearhead.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotorSection {
+    /// Stall torque at the motor shaft, mN·m.
+    pub stall_torque_mnm: f64,
+    /// No-load speed at the motor shaft, rpm.
+    pub no_load_rpm: f64,
+    /// Gear ratio (default 1).
+    #[serde(default = "one")]
+    pub gear_ratio: f64,
+    /// Gearhead efficiency in (0, 1] (default 1).
+    #[serde(default = "one")]
+    pub gear_efficiency: f64,
+    /// Gearhead output torque limit, mN·m (default: no limit).
+    pub max_output_torque_mnm: Option<f64>,
+    /// Constant drag at the cam (bearings), mN·m (default 0).
+    #[serde(default)]
+    pub bearing_loss_mnm: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// `[drive]`: how fast the cam turns.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DriveSection {
+    /// Cam speed, rpm (default 10).
+    pub speed_rpm: f64,
+}
+
+impl Default for DriveSection {
+    fn default() -> Self {
+        DriveSection { speed_rpm: 10.0 }
+    }
+}
+
+/// The tissue (Kelvin–Voigt wall) parameters, SI.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tissue {
+    /// Stiffness, N/m.
+    pub stiffness: f64,
+    /// Damping, N·s/m.
+    pub damping: f64,
+    /// Relaxation time while retracting, s.
+    pub tau_retract: f64,
+    /// Relaxation time while advancing, s.
+    pub tau_advance: f64,
 }
 
 /// How the law was specified (for reports).
@@ -202,6 +290,16 @@ pub struct Design {
     pub smoothing: f64,
     /// Follower tip radius, m.
     pub tip_radius: f64,
+    /// Tissue parameters of the wall.
+    pub tissue: Tissue,
+    /// Loads of each slider, when a `[spring]` is given.
+    pub loads: Option<camdesign::SliderLoads>,
+    /// The motor, when given.
+    pub motor: Option<camdesign::Motor>,
+    /// Bearing loss at the cam, N·m.
+    pub bearing_loss: f64,
+    /// Operating cam speed as given, rpm.
+    pub speed_rpm: f64,
     /// Cam surface touched by the tip (equal to the law for a knife edge).
     pub surface: CamLaw,
 }
@@ -281,6 +379,73 @@ impl SpecFile {
             0.0,
             "mm",
         )?);
+        let tissue = Tissue {
+            stiffness: finite_at_least("wall.stiffness_n_per_m", w.stiffness_n_per_m, 0.0, "N/m")?,
+            damping: finite_at_least("wall.damping_n_s_per_m", w.damping_n_s_per_m, 0.0, "N·s/m")?,
+            tau_retract: positive("wall.tau_retract_s", w.tau_retract_s, "s")?,
+            tau_advance: positive("wall.tau_advance_s", w.tau_advance_s, "s")?,
+        };
+        let f = &self.follower;
+        let mass = finite_at_least("follower.mass_g", f.mass_g, 0.0, "g")? / 1000.0;
+        let contact_friction =
+            finite_at_least("follower.contact_friction", f.contact_friction, 0.0, "")?;
+        let guide_friction =
+            finite_at_least("follower.guide_friction_n", f.guide_friction_n, 0.0, "N")?;
+        let loads = match &self.spring {
+            None => None,
+            Some(sp) => Some(camdesign::SliderLoads {
+                mass,
+                spring_rate: finite_at_least(
+                    "spring.rate_n_per_mm",
+                    sp.rate_n_per_mm,
+                    0.0,
+                    "N/mm",
+                )? * 1000.0,
+                preload: finite_at_least("spring.preload_n", sp.preload_n, 0.0, "N")?,
+                wall_friction: friction_limit,
+                guide_friction,
+                contact_friction,
+            }),
+        };
+        let (motor, bearing_loss) = match &self.motor {
+            None => (None, 0.0),
+            Some(mo) => {
+                let motor = camdesign::Motor {
+                    stall_torque: positive("motor.stall_torque_mnm", mo.stall_torque_mnm, "mN·m")?
+                        / 1000.0,
+                    no_load_speed: positive("motor.no_load_rpm", mo.no_load_rpm, "rpm")?
+                        * std::f64::consts::TAU
+                        / 60.0,
+                    gear_ratio: positive("motor.gear_ratio", mo.gear_ratio, "")?,
+                    gear_efficiency: {
+                        let e = mo.gear_efficiency;
+                        if !(e > 0.0 && e <= 1.0) {
+                            return Err(invalid(
+                                "motor.gear_efficiency",
+                                format!("{e} must lie in (0, 1]"),
+                            ));
+                        }
+                        e
+                    },
+                    max_output_torque: match mo.max_output_torque_mnm {
+                        Some(v) => positive("motor.max_output_torque_mnm", v, "mN·m")? / 1000.0,
+                        None => f64::MAX,
+                    },
+                };
+                (
+                    Some(motor),
+                    finite_at_least("motor.bearing_loss_mnm", mo.bearing_loss_mnm, 0.0, "mN·m")?
+                        / 1000.0,
+                )
+            }
+        };
+        let speed = self.drive.speed_rpm;
+        if !(speed.is_finite() && speed > 0.0 && speed <= 100_000.0) {
+            return Err(invalid(
+                "drive.speed_rpm",
+                format!("{speed} rpm must lie in (0, 100000]"),
+            ));
+        }
         let pitch_radius = m(rp);
         let (law, law_kind) = self.law.build(pitch_radius)?;
         let surface = law
@@ -300,6 +465,11 @@ impl SpecFile {
             smoothing,
             tip_radius: tip,
             surface,
+            tissue,
+            loads,
+            motor,
+            bearing_loss,
+            speed_rpm: speed,
         })
     }
 }

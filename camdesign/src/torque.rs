@@ -1,0 +1,713 @@
+//! Forces on the sliders, follower separation, cam torque with the springs' torque assist, and
+//! the inertial rocking moment (DESIGN.md §4).
+//!
+//! # Force balance of one slider (positive = retraction, the `+h` direction)
+//! The cam pushes the slider with the axial contact force
+//! `F_c = F0 + k_s h + F_wall + F_guide sign(v) + m a`: the spring `F0 + k_s h` pushes it back
+//! onto the cam, the wall traction on the slider opposes its motion (`F_wall = +mu_k N` while
+//! it retracts, `−mu_k N` while it advances, 0 in dwell: the ideal model), the guide friction
+//! likewise, and `m a` is its inertia (`a = ω² d²h/dθ²`). The cam can only push: `F_c ≥ 0`
+//! is contact; where the balance asks for `F_c < 0` the slider leaves the cam, and the torque
+//! below counts `F_c = 0` there (the separated flight itself is not modelled).
+//!
+//! # Torque
+//! In the developed plane at `r_p` the slider crosses the surface, of slope angle
+//! `β = atan(dh/ds)`, always in `+s` (the cam turns one way), so the friction of the tip
+//! (`mu_c = tan φ_c`) always opposes that crossing. The normal force is
+//! `N = F_c / (cos β − mu_c sin β)` and its tangential reaction on the cam gives the drive
+//! torque `T = r_p F_c tan(β + φ_c)` with β signed: on the rise the cam lifts the slider
+//! (`T > 0`), on a fall steeper than `φ_c` the spring drives the cam (`T < 0`, the assist,
+//! reduced by friction: `−r_p F_c tan(|β| − φ_c)`). A slope with `β + φ_c ≥ 90°` at the inner
+//! contact radius would self-lock the cam: refused. Friction torque is taken at `r_p`; the
+//! guide's side load is not coupled to its friction (a constant `F_guide`).
+//!
+//! Without contact friction `T = F_c dh/dθ` exactly, so the motor's work per revolution is
+//! the work done on the sliders: the springs return what they take (`∮ (F0 + k h) dh = 0`),
+//! and what is left is the wall and guide friction `(mu_k N + F_guide) · 2H k` per slider.
+//!
+//! # Exactness
+//! The mean torque is the work per revolution over 2π, integrated per segment: in closed form
+//! on lines (where `F_c` is linear in `h` and β constant), by 24-point Gauss–Legendre on each
+//! arc piece (the integrand is analytic there). Sharp corners carry velocity jumps, whose
+//! impulses are outside a rigid kinematic model: they are excluded from the torque and
+//! reported by the separation analysis (a crest corner separates at any speed).
+
+use std::f64::consts::TAU;
+
+use crate::error::LawError;
+use crate::law::CamLaw;
+use crate::segment::{LiftCurve, Segment};
+use crate::thrust::Motion;
+use crate::{Bend, FLAT_SLOPE};
+
+/// What loads one slider and the cam (SI).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SliderLoads {
+    /// Moving mass per slider `m`, kg.
+    pub mass: f64,
+    /// Spring rate `k_s`, N/m.
+    pub spring_rate: f64,
+    /// Spring preload `F0` at `h = 0`, N.
+    pub preload: f64,
+    /// Wall traction limit `mu_k N` (ideal model), N.
+    pub wall_friction: f64,
+    /// Constant guide friction, N.
+    pub guide_friction: f64,
+    /// Tip–cam friction coefficient `mu_c` (0 for a roller).
+    pub contact_friction: f64,
+}
+
+impl SliderLoads {
+    /// Checks every value is finite and ≥ 0.
+    pub fn validate(&self) -> Result<(), LawError> {
+        for (name, v) in [
+            ("mass", self.mass),
+            ("spring rate", self.spring_rate),
+            ("preload", self.preload),
+            ("wall friction", self.wall_friction),
+            ("guide friction", self.guide_friction),
+            ("contact friction", self.contact_friction),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(LawError::InvalidInput {
+                    name,
+                    value: v,
+                    rule: "must be a finite number ≥ 0".into(),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    fn motion_force(&self, m: Motion) -> f64 {
+        (self.wall_friction + self.guide_friction) * m.sign()
+    }
+}
+
+fn motion_of(dh_ds: f64) -> Motion {
+    if dh_ds.abs() <= FLAT_SLOPE {
+        Motion::Dwell
+    } else if dh_ds > 0.0 {
+        Motion::Retract
+    } else {
+        Motion::Advance
+    }
+}
+
+/// 24-point Gauss–Legendre nodes and weights on [−1, 1] (positive half; symmetric).
+const GL_X: [f64; 12] = [
+    0.064_056_892_862_605_63,
+    0.191_118_867_473_616_3,
+    0.315_042_679_696_163_4,
+    0.433_793_507_626_045_1,
+    0.545_421_471_388_839_5,
+    0.648_093_651_936_975_6,
+    0.740_124_191_578_554_4,
+    0.820_001_985_973_903,
+    0.886_415_527_004_401,
+    0.938_274_552_002_732_8,
+    0.974_728_555_971_309_5,
+    0.995_187_219_997_021_4,
+];
+const GL_W: [f64; 12] = [
+    0.127_938_195_346_752_2,
+    0.125_837_456_346_828_3,
+    0.121_670_472_927_803_4,
+    0.115_505_668_053_725_6,
+    0.107_444_270_115_965_6,
+    0.097_618_652_104_113_9,
+    0.086_190_161_531_953_3,
+    0.073_346_481_411_080_3,
+    0.059_298_584_915_436_8,
+    0.044_277_438_817_419_8,
+    0.028_531_388_628_933_7,
+    0.012_341_229_799_987_2,
+];
+
+fn gauss(a: f64, b: f64, f: impl Fn(f64) -> f64) -> f64 {
+    let (c, h) = (0.5 * (a + b), 0.5 * (b - a));
+    let mut sum = 0.0;
+    for k in 0..12 {
+        sum += GL_W[k] * (f(c - h * GL_X[k]) + f(c + h * GL_X[k]));
+    }
+    sum * h
+}
+
+/// One slider's contact force and torque at a point of the law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactState {
+    /// Axial force balance `F0 + k h + F_wall + F_guide sign v + m a`, N (negative = separation).
+    pub balance: f64,
+    /// Contact force `max(balance, 0)`, N.
+    pub contact: f64,
+    /// Drive torque on the cam, N·m.
+    pub torque: f64,
+}
+
+/// Where the follower is closest to leaving the cam.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FollowerSeparation {
+    /// Smallest force balance over the revolution at the given speed, N (negative = separation).
+    pub min_margin: f64,
+    /// Cam angle of it, rad.
+    pub at_theta: f64,
+    /// Highest cam speed with contact everywhere, rad/s: `None` when no crest limits it
+    /// (contact at every speed), `Some(0.0)` when it separates at any speed.
+    pub max_safe_omega: Option<f64>,
+    /// Why the limit is what it is, in words.
+    pub reason: String,
+    /// Angle where the speed limit binds, rad.
+    pub limit_theta: Option<f64>,
+}
+
+/// Torque of the motor over one revolution.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MotorTorque {
+    /// Sample angles `2πj/samples`, rad.
+    pub theta: Vec<f64>,
+    /// Motor torque at the samples (sum over sliders plus bearing loss), N·m.
+    pub torque: Vec<f64>,
+    /// Exact mean (work per revolution / 2π), N·m.
+    pub mean: f64,
+    /// Smallest sample, N·m.
+    pub min: f64,
+    /// Largest sample (peak drive torque with the assist), N·m.
+    pub max: f64,
+    /// Root mean square of the samples, N·m.
+    pub rms: f64,
+    /// Peak drive torque without the assist: negative slider torques clipped to 0, N·m.
+    pub peak_without_assist: f64,
+    /// Energy the falling sliders return to the cam per revolution, J (exact).
+    pub assist_energy: f64,
+    /// Work per revolution, J (exact).
+    pub work_per_rev: f64,
+}
+
+/// The force and torque model of a capsule: `n` identical sliders on one law.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DriveModel<'a> {
+    law: &'a CamLaw,
+    sliders: usize,
+    loads: SliderLoads,
+    bearing_loss: f64,
+}
+
+impl<'a> DriveModel<'a> {
+    /// Builds the model, refusing loads out of range and slopes that would self-lock the cam at
+    /// the inner contact radius `inner_radius` (m).
+    pub fn new(
+        law: &'a CamLaw,
+        sliders: usize,
+        loads: SliderLoads,
+        bearing_loss: f64,
+        inner_radius: f64,
+    ) -> Result<DriveModel<'a>, LawError> {
+        loads.validate()?;
+        if !(bearing_loss.is_finite() && bearing_loss >= 0.0) {
+            return Err(LawError::InvalidInput {
+                name: "bearing loss",
+                value: bearing_loss,
+                rule: "must be ≥ 0".into(),
+            });
+        }
+        let phi = loads.contact_friction.atan();
+        let rise = law.max_rise_angle(inner_radius);
+        if rise + phi >= std::f64::consts::FRAC_PI_2 {
+            // find where
+            let r = law.pitch_radius();
+            let (at, _) = law.segments().iter().fold((0.0, 0.0), |(at, best), g| {
+                let m = g.max_rise_slope();
+                if m > best {
+                    (g.start() / r, m)
+                } else {
+                    (at, best)
+                }
+            });
+            return Err(LawError::InvalidInput {
+                name: "contact friction",
+                value: loads.contact_friction,
+                rule: format!(
+                    "the cam self-locks: the rise near θ = {:.3}° is {:.3}° steep at the inner radius {:.3} mm and the friction angle is {:.3}°, together ≥ 90°",
+                    at.to_degrees(),
+                    rise.to_degrees(),
+                    inner_radius * 1e3,
+                    phi.to_degrees()
+                ),
+            });
+        }
+        Ok(DriveModel {
+            law,
+            sliders: sliders.max(1),
+            loads,
+            bearing_loss,
+        })
+    }
+
+    /// Contact force and torque of a slider at law abscissa `s` of segment `g` (no phase).
+    fn state_at(&self, g: &Segment, s: f64, motion: Motion, omega: f64) -> ContactState {
+        let l = &self.loads;
+        let r = self.law.pitch_radius();
+        let h = g.h(s);
+        let slope = g.dh(s);
+        let acc = omega * omega * r * r * g.d2h(s);
+        let balance = l.preload + l.spring_rate * h + l.motion_force(motion) + l.mass * acc;
+        let contact = balance.max(0.0);
+        let mu = l.contact_friction;
+        // tan(β + φ) = (tan β + μ) / (1 − μ tan β)
+        let torque = r * contact * (slope + mu) / (1.0 - mu * slope);
+        ContactState {
+            balance,
+            contact,
+            torque,
+        }
+    }
+
+    /// One slider's state at cam angle θ (the slider at phase 0).
+    pub fn slider_state(&self, theta: f64, omega: f64) -> ContactState {
+        let (i, s) = self.law.locate(theta);
+        let g = &self.law.segments()[i];
+        self.state_at(g, s, motion_of(g.dh(s)), omega)
+    }
+
+    /// Pieces of constant motion: every segment, arcs split at the apex and where
+    /// `β = −φ_c` (the torque's sign change), as `(segment, s0, s1, motion)`.
+    fn pieces(&self) -> Vec<(Segment, f64, f64, Motion)> {
+        let mu = self.loads.contact_friction;
+        let mut out = Vec::new();
+        for g in self.law.segments() {
+            match g {
+                Segment::Line(l) => out.push((*g, l.s0, l.s1, motion_of(l.slope()))),
+                Segment::Arc(a) => {
+                    // dh/ds = −σ u / q = −μ  →  u = σ μ R / sqrt(1 + μ²)
+                    let sigma = a.bend.sign();
+                    let u_torque = sigma * mu * a.radius / (1.0 + mu * mu).sqrt();
+                    let mut cuts = vec![a.s0, a.s1];
+                    for c in [a.cs, a.cs + u_torque] {
+                        if c > a.s0 && c < a.s1 {
+                            cuts.push(c);
+                        }
+                    }
+                    cuts.sort_by(f64::total_cmp);
+                    cuts.dedup();
+                    for w in cuts.windows(2) {
+                        let mid = 0.5 * (w[0] + w[1]);
+                        let motion = match (a.bend, mid < a.cs) {
+                            (Bend::Convex, true) | (Bend::Concave, false) => Motion::Retract,
+                            _ => Motion::Advance,
+                        };
+                        out.push((*g, w[0], w[1], motion));
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// Exact work per revolution of one slider, and the part returned by the assist (≥ 0), J.
+    fn single_work(&self, omega: f64) -> (f64, f64) {
+        let r = self.law.pitch_radius();
+        let l = &self.loads;
+        let mut work = 0.0;
+        let mut assist = 0.0;
+        for (g, s0, s1, motion) in self.pieces() {
+            let w = match g {
+                Segment::Line(line) => {
+                    // T = r (A0 + k h) tan(β+φ), h linear; integrate the positive part of F_c
+                    let t = (line.slope() + l.contact_friction)
+                        / (1.0 - l.contact_friction * line.slope());
+                    let a0 = l.preload + l.motion_force(motion);
+                    let (f0, f1) = (
+                        a0 + l.spring_rate * line.h(s0),
+                        a0 + l.spring_rate * line.h(s1),
+                    );
+                    let ds = s1 - s0;
+                    // ∫ max(f, 0) ds for f linear from f0 to f1
+                    let pos = if f0 >= 0.0 && f1 >= 0.0 {
+                        0.5 * (f0 + f1) * ds
+                    } else if f0 <= 0.0 && f1 <= 0.0 {
+                        0.0
+                    } else {
+                        let (p, q) = if f0 > 0.0 { (f0, f1) } else { (f1, f0) };
+                        0.5 * p * ds * p / (p - q)
+                    };
+                    // dθ = ds / r, T = r F tan: ∫ T dθ = ∫ F tan ds
+                    t * pos
+                }
+                Segment::Arc(_) => {
+                    gauss(s0, s1, |s| self.state_at(&g, s, motion, omega).torque) / r
+                }
+            };
+            work += w;
+            if w < 0.0 {
+                assist -= w;
+            }
+        }
+        (work, assist)
+    }
+
+    /// Follower separation at cam speed `omega` (rad/s), exact from the segments.
+    ///
+    /// On a crest arc the balance `A + m ω² d²h/dθ²` is smallest at the piece end farthest from
+    /// the apex (the ratio `A / |d²h/dθ²|` grows with `sqrt(R² − u²)`), on a valley arc at the
+    /// apex side, on a line at an end; so every extreme is at a piece end or an apex.
+    pub fn separation(&self, omega: f64) -> FollowerSeparation {
+        let r = self.law.pitch_radius();
+        let l = &self.loads;
+        let mut min_margin = f64::INFINITY;
+        let mut at_theta = 0.0;
+        let mut omega2_limit = f64::INFINITY;
+        let mut limit_theta = None;
+        let mut reason = String::from("no crest curvature: contact holds at every speed");
+        let mut at_rest_fails = false;
+        for (g, s0, s1, motion) in self.pieces() {
+            let mut pts = vec![s0, s1];
+            if let Segment::Arc(a) = g
+                && a.cs > s0 && a.cs < s1 {
+                    pts.push(a.cs);
+                }
+            for &s in &pts {
+                // evaluate just inside the piece so the motion is the piece's own
+                let st = self.state_at(&g, s, motion, omega);
+                if st.balance < min_margin {
+                    min_margin = st.balance;
+                    at_theta = s / r;
+                }
+                let a_static = l.preload + l.spring_rate * g.h(s) + l.motion_force(motion);
+                if a_static < 0.0 {
+                    at_rest_fails = true;
+                }
+                let b = l.mass * r * r * g.d2h(s);
+                if b < 0.0 && a_static >= 0.0 {
+                    let w2 = a_static / -b;
+                    if w2 < omega2_limit {
+                        omega2_limit = w2;
+                        limit_theta = Some(s / r);
+                        reason = format!("crest curvature at θ = {:.3}°", (s / r).to_degrees());
+                    }
+                }
+            }
+        }
+        if let Some(c) = self.law.corners().iter().find(|c| c.is_convex())
+            && l.mass > 0.0 {
+                omega2_limit = 0.0;
+                limit_theta = Some(c.s / r);
+                reason = format!(
+                    "sharp crest corner at θ = {:.3}°: the slider's velocity jumps there, so it leaves the cam at any speed; blend the corner",
+                    (c.s / r).to_degrees()
+                );
+            }
+        if at_rest_fails {
+            omega2_limit = 0.0;
+            reason = "the spring force does not cover the wall and guide friction on the fall: the slider leaves the cam at any speed; raise the preload".into();
+        }
+        let max_safe_omega = omega2_limit.is_finite().then(|| omega2_limit.sqrt());
+        FollowerSeparation {
+            min_margin,
+            at_theta,
+            max_safe_omega,
+            reason,
+            limit_theta,
+        }
+    }
+
+    /// Motor torque over one revolution at cam speed `omega`, sampled at `samples` angles;
+    /// mean and assist energy exact.
+    pub fn motor_torque(&self, omega: f64, samples: usize) -> MotorTorque {
+        let n = self.sliders;
+        let per = samples.max(1).div_ceil(n);
+        let m = per * n;
+        let theta: Vec<f64> = (0..m).map(|j| TAU * j as f64 / m as f64).collect();
+        let single: Vec<ContactState> =
+            theta.iter().map(|&t| self.slider_state(t, omega)).collect();
+        let mut torque = vec![self.bearing_loss; m];
+        let mut clipped = vec![self.bearing_loss; m];
+        for i in 0..n {
+            let shift = i * per;
+            for j in 0..m {
+                let t = single[(j + m - shift) % m].torque;
+                torque[j] += t;
+                clipped[j] += t.max(0.0);
+            }
+        }
+        let (work1, assist1) = self.single_work(omega);
+        let work = n as f64 * work1 + self.bearing_loss * TAU;
+        let min = torque.iter().copied().fold(f64::INFINITY, f64::min);
+        let max = torque.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let rms = (torque.iter().map(|t| t * t).sum::<f64>() / m as f64).sqrt();
+        let peak_without_assist = clipped.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        MotorTorque {
+            theta,
+            torque,
+            mean: work / TAU,
+            min,
+            max,
+            rms,
+            peak_without_assist,
+            assist_energy: n as f64 * assist1,
+            work_per_rev: work,
+        }
+    }
+
+    /// The loads.
+    pub fn loads(&self) -> &SliderLoads {
+        &self.loads
+    }
+
+    /// Number of sliders.
+    pub fn sliders(&self) -> usize {
+        self.sliders
+    }
+}
+
+/// Amplitude of the transverse (rocking) moment of the sliders' inertial forces about the
+/// capsule centre, N·m: slider `i` at angular position `φ_i` and radius `r_p` carries the
+/// axial force `m a_i`, so `M = Σ m a_i r_p (sin φ_i, −cos φ_i)`; the amplitude is the largest
+/// `|M|` over `samples` angles of a revolution (sampled; sharp corners give impulses that no
+/// sample sees, so blend the law before trusting it).
+pub fn rocking_moment_amplitude(
+    law: &CamLaw,
+    sliders: usize,
+    mass: f64,
+    omega: f64,
+    samples: usize,
+) -> f64 {
+    let n = sliders.max(1);
+    let r = law.pitch_radius();
+    let mut amp: f64 = 0.0;
+    for j in 0..samples.max(1) {
+        let th = TAU * j as f64 / samples.max(1) as f64;
+        let (mut mx, mut my) = (0.0, 0.0);
+        for i in 0..n {
+            let phi = crate::slider_phase(i, n);
+            let a = omega * omega * law.eval(th - phi).d2h;
+            mx += mass * a * r * phi.sin();
+            my -= mass * a * r * phi.cos();
+        }
+        amp = amp.max(mx.hypot(my));
+    }
+    amp
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{OscarParams, oscar};
+    use approx::assert_relative_eq;
+
+    fn law(k: u32, blend: f64) -> CamLaw {
+        oscar(
+            0.010,
+            &OscarParams {
+                jumps: k,
+                stroke: 0.010,
+                advance_fraction: 0.085,
+                dwell_fraction: 0.02,
+                blend,
+            },
+        )
+        .unwrap()
+    }
+
+    fn loads() -> SliderLoads {
+        SliderLoads {
+            mass: 0.0,
+            spring_rate: 5000.0,
+            preload: 2.0,
+            wall_friction: 0.0,
+            guide_friction: 0.0,
+            contact_friction: 0.0,
+        }
+    }
+
+    #[test]
+    fn gauss_integrates_polynomials_exactly() {
+        assert_relative_eq!(
+            gauss(0.0, 2.0, |x| x.powi(20)),
+            2f64.powi(21) / 21.0,
+            max_relative = 1e-13
+        );
+        assert_relative_eq!(
+            gauss(-1.0, 3.0, |x| x.cos()),
+            3f64.sin() + 1f64.sin(),
+            max_relative = 1e-14
+        );
+    }
+
+    #[test]
+    fn torque_is_spring_energy_derivative_without_losses() {
+        for blend in [0.0, 0.0008] {
+            let lw = law(2, blend);
+            let m = DriveModel::new(&lw, 12, loads(), 0.0, 0.009).unwrap();
+            let t = m.motor_torque(1.0, 3600);
+            let x0 = 2.0 / 5000.0;
+            let energy = |th: f64| -> f64 {
+                (0..12)
+                    .map(|i| 0.5 * 5000.0 * (x0 + lw.h(th - crate::slider_phase(i, 12))).powi(2))
+                    .sum()
+            };
+            let e = 1e-7;
+            for j in (0..3600).step_by(7) {
+                let th = t.theta[j] + 0.3e-3; // off the sample grid's corners
+                let direct: f64 = (0..12)
+                    .map(|i| m.slider_state(th - crate::slider_phase(i, 12), 1.0).torque)
+                    .sum();
+                let fd = (energy(th + e) - energy(th - e)) / (2.0 * e);
+                assert_relative_eq!(direct, fd, epsilon = 1e-6, max_relative = 1e-6);
+            }
+            assert!(t.mean.abs() < 1e-12, "mean {}", t.mean);
+            assert!(t.max > 0.1 && t.min < -0.1, "the springs swing the torque");
+        }
+    }
+
+    #[test]
+    fn mean_torque_with_wall_friction_is_friction_work() {
+        for (k, blend) in [(1, 0.0), (3, 0.0), (2, 0.0005)] {
+            let lw = law(k, blend);
+            let l = SliderLoads {
+                wall_friction: 0.14,
+                ..loads()
+            };
+            let m = DriveModel::new(&lw, 12, l, 0.0, 0.009).unwrap();
+            let t = m.motor_torque(1.0, 3600);
+            let travel = 2.0 * lw.stroke() * k as f64;
+            assert_relative_eq!(t.mean, 12.0 * 0.14 * travel / TAU, max_relative = 1e-10);
+        }
+    }
+
+    #[test]
+    fn power_balance_with_every_loss() {
+        let lw = law(1, 0.0008);
+        let l = SliderLoads {
+            mass: 0.0015,
+            spring_rate: 5000.0,
+            preload: 2.0,
+            wall_friction: 0.14,
+            guide_friction: 0.02,
+            contact_friction: 0.1,
+        };
+        let omega = 3.0;
+        let m = DriveModel::new(&lw, 12, l, 0.001, 0.009).unwrap();
+        let t = m.motor_torque(omega, 3600);
+        // dissipated power: wall + guide friction over the travel, contact friction
+        // μ N V_slide with N = F_c / (cos β − μ sin β), V_slide = ω r_p / cos β, bearing loss
+        let r = lw.pitch_radius();
+        let steps = 400_000;
+        let mut contact_loss = 0.0;
+        for j in 0..steps {
+            let th = TAU * (j as f64 + 0.5) / steps as f64;
+            let st = m.slider_state(th, omega);
+            let beta = (lw.dh_dtheta(th) / r).atan();
+            contact_loss +=
+                0.1 * st.contact * omega * r / (beta.cos() * (beta.cos() - 0.1 * beta.sin()));
+        }
+        contact_loss /= steps as f64;
+        let travel = 2.0 * lw.stroke();
+        let friction = (0.14 + 0.02) * travel * omega / TAU;
+        let dissipated = 12.0 * (friction + contact_loss) + 0.001 * omega;
+        assert_relative_eq!(t.mean * omega, dissipated, max_relative = 1e-5);
+        // the sampled mean agrees with the exact one
+        let sampled = t.torque.iter().sum::<f64>() / t.torque.len() as f64;
+        assert_relative_eq!(sampled, t.mean, max_relative = 2e-3);
+    }
+
+    #[test]
+    fn assist_energy_and_clipped_peak() {
+        let lw = law(1, 0.0008);
+        let m = DriveModel::new(&lw, 12, loads(), 0.0, 0.009).unwrap();
+        let t = m.motor_torque(1.0, 3600);
+        // frictionless: the fall returns exactly the spring energy stored on the rise
+        let x0 = 2.0 / 5000.0;
+        let stored = 12.0
+            * (0.5 * 5000.0 * (x0 + 0.01f64.min(lw.stroke())).powi(2) - 0.5 * 5000.0 * x0 * x0);
+        assert_relative_eq!(t.assist_energy, stored, max_relative = 1e-9);
+        assert!(t.peak_without_assist >= t.max);
+    }
+
+    #[test]
+    fn separation_closed_form_on_a_crest() {
+        let lw = law(1, 0.0008);
+        let l = SliderLoads {
+            mass: 0.0015,
+            wall_friction: 0.14,
+            guide_friction: 0.02,
+            ..loads()
+        };
+        let m = DriveModel::new(&lw, 12, l, 0.0, 0.009).unwrap();
+        let sep = m.separation(1.0);
+        let w = sep.max_safe_omega.unwrap();
+        // at the limit speed the balance touches zero, just above it is negative
+        let at = |omega: f64| m.separation(omega).min_margin;
+        assert!(at(0.999 * w) > 0.0);
+        assert!(at(1.001 * w) < 0.0);
+        // dense brute force: no sampled balance below the reported minimum
+        let omega = 0.9 * w;
+        let rep = m.separation(omega);
+        for j in 0..200_000 {
+            let th = TAU * (j as f64 + 0.5) / 200_000.0;
+            assert!(m.slider_state(th, omega).balance >= rep.min_margin - 1e-9);
+        }
+    }
+
+    #[test]
+    fn separation_at_any_speed_on_sharp_crest_or_weak_spring() {
+        let sharp = law(1, 0.0);
+        let l = SliderLoads {
+            mass: 0.0015,
+            ..loads()
+        };
+        let sep = DriveModel::new(&sharp, 12, l, 0.0, 0.009)
+            .unwrap()
+            .separation(1.0);
+        assert_eq!(sep.max_safe_omega, Some(0.0));
+        assert!(sep.reason.contains("sharp crest"), "{}", sep.reason);
+        let weak = SliderLoads {
+            preload: 0.0,
+            spring_rate: 0.0,
+            wall_friction: 0.14,
+            ..l
+        };
+        let sep = DriveModel::new(&law(1, 0.0008), 12, weak, 0.0, 0.009)
+            .unwrap()
+            .separation(1.0);
+        assert_eq!(sep.max_safe_omega, Some(0.0));
+        assert!(sep.min_margin < 0.0);
+        // without mass nothing limits the speed
+        let sep = DriveModel::new(&law(1, 0.0008), 12, loads(), 0.0, 0.009)
+            .unwrap()
+            .separation(1.0);
+        assert_eq!(sep.max_safe_omega, None);
+    }
+
+    #[test]
+    fn self_locking_is_refused() {
+        let steep = oscar(
+            0.004,
+            &OscarParams {
+                jumps: 3,
+                stroke: 0.010,
+                advance_fraction: 0.3,
+                dwell_fraction: 0.0,
+                blend: 0.0,
+            },
+        )
+        .unwrap();
+        let l = SliderLoads {
+            contact_friction: 0.8,
+            ..loads()
+        };
+        let e = DriveModel::new(&steep, 12, l, 0.0, 0.003).unwrap_err();
+        assert!(e.to_string().contains("self-locks"), "{e}");
+        assert!(DriveModel::new(&steep, 12, loads(), 0.0, 0.003).is_ok());
+    }
+
+    #[test]
+    fn rocking_balanced_for_symmetric_jumps() {
+        let m1 = rocking_moment_amplitude(&law(1, 0.0008), 12, 0.0015, 10.0, 7200);
+        let m2 = rocking_moment_amplitude(&law(2, 0.0008), 12, 0.0015, 10.0, 7200);
+        let m3 = rocking_moment_amplitude(&law(3, 0.0008), 12, 0.0015, 10.0, 7200);
+        assert!(m1 > 0.0);
+        // k = 2 and 3 cancel by symmetry (opposite / 120° groups of sliders)
+        assert!(m2 < 1e-12 * m1.max(1.0) + 1e-15, "{m2}");
+        assert!(m3 < 1e-9 * m1, "{m3} vs {m1}");
+    }
+}

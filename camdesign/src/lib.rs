@@ -45,6 +45,10 @@ pub use crate::law::{CamLaw, Corner, LiftState};
 pub use crate::line::{FLAT_SLOPE, Line};
 pub use crate::motor::{Motor, OperatingPoint};
 pub use crate::segment::{LiftCurve, Segment, SlopeSplit};
+pub use crate::stickslip::{
+    KvCoulombWall, PaperWall, SteadyState, StickSlip, StickSlipSettings, StickSlipSummary,
+    StickSlipTrace, TargetSign, WallContact, WallModel, WallParams, WallSample, simulate_capsule,
+};
 pub use crate::thrust::{
     EVENT_TOLERANCE, IdealThrust, Motion, MotionPhase, SmoothedThrust, ThrustStep,
     ideal_mean_thrust,

@@ -362,9 +362,11 @@ impl<'a> DriveModel<'a> {
         for (g, s0, s1, motion) in self.pieces() {
             let mut pts = vec![s0, s1];
             if let Segment::Arc(a) = g
-                && a.cs > s0 && a.cs < s1 {
-                    pts.push(a.cs);
-                }
+                && a.cs > s0
+                && a.cs < s1
+            {
+                pts.push(a.cs);
+            }
             for &s in &pts {
                 // evaluate just inside the piece so the motion is the piece's own
                 let st = self.state_at(&g, s, motion, omega);
@@ -388,14 +390,15 @@ impl<'a> DriveModel<'a> {
             }
         }
         if let Some(c) = self.law.corners().iter().find(|c| c.is_convex())
-            && l.mass > 0.0 {
-                omega2_limit = 0.0;
-                limit_theta = Some(c.s / r);
-                reason = format!(
-                    "sharp crest corner at θ = {:.3}°: the slider's velocity jumps there, so it leaves the cam at any speed; blend the corner",
-                    (c.s / r).to_degrees()
-                );
-            }
+            && l.mass > 0.0
+        {
+            omega2_limit = 0.0;
+            limit_theta = Some(c.s / r);
+            reason = format!(
+                "sharp crest corner at θ = {:.3}°: the slider's velocity jumps there, so it leaves the cam at any speed; blend the corner",
+                (c.s / r).to_degrees()
+            );
+        }
         if at_rest_fails {
             omega2_limit = 0.0;
             reason = "the spring force does not cover the wall and guide friction on the fall: the slider leaves the cam at any speed; raise the preload".into();

@@ -3,6 +3,7 @@
 
 mod analyze;
 mod output;
+mod simulate_cmd;
 mod spec;
 mod sweep_cmd;
 mod torque_cmd;
@@ -34,6 +35,8 @@ pub enum Command {
     },
     /// Forces, separation, motor torque with the springs' assist, motor operating point.
     Torque(torque_cmd::TorqueArgs),
+    /// Viscoelastic stick–slip thrust of the capsule (the paper's model or kv-coulomb).
+    Simulate(simulate_cmd::SimulateArgs),
     /// Design-space maps of the ideal model (CSV).
     #[command(subcommand)]
     Sweep(sweep_cmd::SweepKind),
@@ -41,7 +44,9 @@ pub enum Command {
 
 /// Exit codes: 0 success, 1 internal failure, 2 bad input, 3 infeasible design.
 fn exit_code(err: &anyhow::Error) -> u8 {
-    if err.downcast_ref::<spec::SpecError>().is_some() || err.downcast_ref::<sweep_cmd::BadArgument>().is_some() {
+    if err.downcast_ref::<spec::SpecError>().is_some()
+        || err.downcast_ref::<sweep_cmd::BadArgument>().is_some()
+    {
         2
     } else {
         1
@@ -53,6 +58,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Analyze { spec, json } => analyze::run(&spec, json),
         Command::Sweep(kind) => sweep_cmd::run(&kind),
         Command::Torque(args) => torque_cmd::run(&args),
+        Command::Simulate(args) => simulate_cmd::run(&args),
     }
 }
 

@@ -289,3 +289,52 @@ fn sweep_ripple_csv() {
     let out = camforge(&["sweep", "duty-map", "--sliders", "0"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn simulate_json_contract_and_honest_non_convergence() {
+    let v = json(&["simulate", "examples/oscar-k1.toml", "--json"]);
+    assert_eq!(v["model"].as_str(), Some("paper"));
+    assert_eq!(v["rpm"].as_f64(), Some(10.0));
+    assert_eq!(v["converged"].as_bool(), Some(true));
+    assert!(v["revolutions"].as_u64().unwrap() >= 2);
+    for key in [
+        "mean_thrust_n",
+        "mean_wall_traction_n",
+        "mean_slider_force_n",
+        "mean_elastic_n",
+        "ripple_cv",
+        "ripple_half_p2p_n",
+        "slip_fraction",
+    ] {
+        assert!(v[key].is_f64(), "{key}");
+    }
+    let thrust = v["mean_thrust_n"].as_f64().unwrap();
+    assert_eq!(v["mean_wall_traction_n"].as_f64(), Some(-thrust));
+    // the viscoelastic wall lowers the ideal mean (paper: 1.38 → 1.13 N)
+    assert!(thrust > 0.5 && thrust < v["ideal_mean_n"].as_f64().unwrap());
+    // the printed algorithm runs away at 60 rpm: no number, converged false
+    let v = json(&[
+        "simulate",
+        "examples/oscar-k1.toml",
+        "--rpm",
+        "60",
+        "--json",
+    ]);
+    assert_eq!(v["converged"].as_bool(), Some(false));
+    assert!(v["mean_thrust_n"].is_null());
+    // the well-posed model settles there, bounded by the ideal thrust
+    let v = json(&[
+        "simulate",
+        "examples/oscar-k1.toml",
+        "--rpm",
+        "60",
+        "--model",
+        "kv-coulomb",
+        "--json",
+    ]);
+    assert_eq!(v["converged"].as_bool(), Some(true));
+    let t = v["mean_thrust_n"].as_f64().unwrap();
+    assert!(t > 0.5 && t <= 12.0 * 0.14, "{t}");
+    let out = camforge(&["simulate", "examples/oscar-k1.toml", "--model", "maxwell"]);
+    assert_eq!(out.status.code(), Some(2));
+}

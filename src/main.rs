@@ -2,7 +2,10 @@
 //! phase-shifted sliders. The binary is glue: argument parsing, spec loading and reports.
 
 mod analyze;
+mod optimize_cmd;
 mod output;
+mod plots;
+mod report;
 mod simulate_cmd;
 mod spec;
 mod sweep_cmd;
@@ -37,6 +40,8 @@ pub enum Command {
     Torque(torque_cmd::TorqueArgs),
     /// Viscoelastic stick–slip thrust of the capsule (the paper's model or kv-coulomb).
     Simulate(simulate_cmd::SimulateArgs),
+    /// The best manufacturable law under the spec's limits, verified.
+    Optimize(optimize_cmd::OptimizeArgs),
     /// Design-space maps of the ideal model (CSV).
     #[command(subcommand)]
     Sweep(sweep_cmd::SweepKind),
@@ -48,6 +53,8 @@ fn exit_code(err: &anyhow::Error) -> u8 {
         || err.downcast_ref::<sweep_cmd::BadArgument>().is_some()
     {
         2
+    } else if err.downcast_ref::<optimize_cmd::Infeasible>().is_some() {
+        3
     } else {
         1
     }
@@ -59,6 +66,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Sweep(kind) => sweep_cmd::run(&kind),
         Command::Torque(args) => torque_cmd::run(&args),
         Command::Simulate(args) => simulate_cmd::run(&args),
+        Command::Optimize(args) => optimize_cmd::run(&args),
     }
 }
 

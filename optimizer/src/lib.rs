@@ -1,5 +1,31 @@
-//! optimizer: the search for the best manufacturable cam law under stroke, reversal-angle,
-//! radius, preload and motor-torque limits (DESIGN.md §5).
+//! optimizer: the best manufacturable cam law under stroke, reversal-angle, radius, preload,
+//! separation, ripple and motor-torque limits (DESIGN.md §5).
 //!
-//! Not built yet: the crate exists so the workspace has its final shape. The optimiser issue
-//! fills it with the law families, the Clarabel core and the argmin layer.
+//! # The problem
+//! For each jump count `k`, a law of `k` identical jumps — a dwell, a straight rise, a fall of
+//! one line (`oscar`) or of `m` lines (`fall-chain`), circular fillets at every corner — is
+//! chosen to maximise the duty asymmetry `Δd` (or another objective) subject to the limits.
+//!
+//! - **Convex core** ([`lp`]): with the slope angles fixed, lengths, heights and fillet radii
+//!   enter the duty fractions, stroke, slope limits, fillet fits, dwell and separation bounds
+//!   linearly; Clarabel solves that LP, and the angles are updated from its solution until they
+//!   settle (sequential LP). Its duals give the gain per unit of relaxation of each linear
+//!   limit; a primal-infeasibility certificate names the conflicting limits.
+//! - **Nonlinear layer** ([`search`]): a Nelder–Mead search (argmin) over what the LP cannot
+//!   see — the fall's shape (its slope relative to the limit for `oscar`, the exponent `p` of
+//!   the spring-balancing profile `(F0 + k h)^(−p)` for `fall-chain`) and the spring preload —
+//!   scoring each point by building the law, analysing it (peak motor torque, separation,
+//!   ripple, viscoelastic thrust) and keeping the best point that meets every limit. It is
+//!   deterministic (fixed start simplex, fixed iteration budget) and stops with a reason.
+//! - **Verification**: the winner is rebuilt from its corners and fillets as a polyline law
+//!   (exactly what `--emit-spec` writes), re-analysed from scratch, and every limit checked with
+//!   a stated tolerance; an unverified design is never reported.
+
+mod error;
+pub mod lp;
+mod problem;
+pub mod search;
+
+pub use crate::error::OptimizeError;
+pub use crate::problem::{Capsule, Family, Limits, Objective, Problem};
+pub use crate::search::{Binding, Check, JumpResult, OptimizeResult, optimize};

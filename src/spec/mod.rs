@@ -89,6 +89,86 @@ pub struct SpecFile {
     /// The operating speed.
     #[serde(default)]
     pub drive: DriveSection,
+    /// What to optimise (used by `optimize` and `design`).
+    pub optimize: Option<OptimizeSection>,
+    /// The limits of the optimisation.
+    pub limits: Option<LimitsSection>,
+}
+
+/// One jump count or a list of them.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum JumpsSpec {
+    /// A single `k`.
+    One(i64),
+    /// Several.
+    Many(Vec<i64>),
+}
+
+/// `[optimize]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OptimizeSection {
+    /// `asymmetry` (default), `ideal-thrust`, `viscoelastic-thrust`, `min-ripple`, `min-peak-torque`.
+    #[serde(default = "default_objective")]
+    pub objective: String,
+    /// `oscar` (default) or `fall-chain`.
+    #[serde(default = "default_family")]
+    pub family: String,
+    /// Fall segments of `fall-chain` (default 3).
+    #[serde(default = "default_segments")]
+    pub fall_segments: i64,
+    /// Jump counts to try (default `[1, 2, 3]`).
+    pub jumps: Option<JumpsSpec>,
+}
+
+fn default_objective() -> String {
+    "asymmetry".into()
+}
+fn default_family() -> String {
+    "oscar".into()
+}
+fn default_segments() -> i64 {
+    3
+}
+
+/// `[limits]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LimitsSection {
+    /// Exact stroke, mm.
+    pub stroke_mm: Option<f64>,
+    /// Smallest stroke, mm.
+    pub stroke_min_mm: Option<f64>,
+    /// Largest stroke, mm.
+    pub stroke_max_mm: Option<f64>,
+    /// Steepest fall angle at the inner contact radius, degrees.
+    pub max_fall_angle_deg: f64,
+    /// Steepest rise angle at the inner contact radius, degrees (default 45).
+    #[serde(default = "default_rise")]
+    pub max_rise_angle_deg: f64,
+    /// Smallest fillet radius, mm (default 0).
+    #[serde(default)]
+    pub min_blend_mm: f64,
+    /// Smallest dwell fraction (default 0).
+    #[serde(default)]
+    pub min_dwell_fraction: f64,
+    /// Preload range, N (default: the `[spring]` preload, or 0).
+    pub preload_min_n: Option<f64>,
+    /// Preload range, N.
+    pub preload_max_n: Option<f64>,
+    /// Operating speed for separation and torque, rpm (default `[drive] speed_rpm`).
+    pub speed_rpm: Option<f64>,
+    /// Peak drive torque at the cam, mN·m (default: what the `[motor]` offers at the speed).
+    pub max_motor_torque_mnm: Option<f64>,
+    /// Largest ideal ripple cv.
+    pub max_ripple_cv: Option<f64>,
+    /// Smallest follower contact margin at the speed, N.
+    pub min_separation_margin_n: Option<f64>,
+}
+
+fn default_rise() -> f64 {
+    45.0
 }
 
 /// `[capsule]`.
@@ -300,6 +380,8 @@ pub struct Design {
     pub bearing_loss: f64,
     /// Operating cam speed as given, rpm.
     pub speed_rpm: f64,
+    /// The optimisation problem, when `[optimize]` is given.
+    pub problem: Option<optimizer::Problem>,
     /// Cam surface touched by the tip (equal to the law for a knife edge).
     pub surface: CamLaw,
 }
@@ -470,7 +552,213 @@ impl SpecFile {
             motor,
             bearing_loss,
             speed_rpm: speed,
+            problem: None,
         })
+        .and_then(|mut d| {
+            d.problem = self.problem(&d)?;
+            Ok(d)
+        })
+    }
+}
+
+impl SpecFile {
+    /// The optimisation problem of `[optimize]` and `[limits]`, if asked.
+    fn problem(&self, d: &Design) -> Result<Option<optimizer::Problem>, Invalid> {
+        let Some(o) = &self.optimize else {
+            return Ok(None);
+        };
+        let l = self
+            .limits
+            .as_ref()
+            .ok_or_else(|| invalid("optimize", "needs a [limits] section"))?;
+        let objective = match o.objective.as_str() {
+            "asymmetry" => optimizer::Objective::Asymmetry,
+            "ideal-thrust" => optimizer::Objective::IdealThrust,
+            "viscoelastic-thrust" => optimizer::Objective::ViscoelasticThrust,
+            "min-ripple" => optimizer::Objective::MinRipple,
+            "min-peak-torque" => optimizer::Objective::MinPeakTorque,
+            other => {
+                return Err(invalid(
+                    "optimize.objective",
+                    format!(
+                        "unknown objective \"{other}\": expected asymmetry, ideal-thrust, viscoelastic-thrust, min-ripple or min-peak-torque"
+                    ),
+                ));
+            }
+        };
+        let family = match o.family.as_str() {
+            "oscar" => optimizer::Family::Oscar,
+            "fall-chain" => {
+                if !(2..=12).contains(&o.fall_segments) {
+                    return Err(invalid(
+                        "optimize.fall_segments",
+                        format!("{} must lie in 2..=12", o.fall_segments),
+                    ));
+                }
+                optimizer::Family::FallChain {
+                    segments: o.fall_segments as usize,
+                }
+            }
+            other => {
+                return Err(invalid(
+                    "optimize.family",
+                    format!("unknown family \"{other}\": expected oscar or fall-chain"),
+                ));
+            }
+        };
+        let jumps: Vec<i64> = match &o.jumps {
+            None => vec![1, 2, 3],
+            Some(JumpsSpec::One(k)) => vec![*k],
+            Some(JumpsSpec::Many(v)) => v.clone(),
+        };
+        if jumps.is_empty() || jumps.iter().any(|&k| !(1..=MAX_JUMPS as i64).contains(&k)) {
+            return Err(invalid(
+                "optimize.jumps",
+                format!("{jumps:?}: give jump counts from 1 to {MAX_JUMPS}"),
+            ));
+        }
+        let (smin, smax) = match (l.stroke_mm, l.stroke_min_mm, l.stroke_max_mm) {
+            (Some(s), None, None) => (positive("limits.stroke_mm", s, "mm")?, s),
+            (None, Some(a), Some(b)) => {
+                let a = positive("limits.stroke_min_mm", a, "mm")?;
+                let b = positive("limits.stroke_max_mm", b, "mm")?;
+                if b < a {
+                    return Err(invalid(
+                        "limits.stroke_max_mm",
+                        format!("{b} mm must not be below stroke_min_mm = {a} mm"),
+                    ));
+                }
+                (a, b)
+            }
+            _ => {
+                return Err(invalid(
+                    "limits",
+                    "give either stroke_mm, or both stroke_min_mm and stroke_max_mm",
+                ));
+            }
+        };
+        let angle = |key: &str, v: f64| {
+            if v.is_finite() && v > 0.0 && v < 90.0 {
+                Ok(v.to_radians())
+            } else {
+                Err(invalid(
+                    key,
+                    format!("{v}° must lie strictly between 0 and 90"),
+                ))
+            }
+        };
+        let max_fall = angle("limits.max_fall_angle_deg", l.max_fall_angle_deg)?;
+        let max_rise = angle("limits.max_rise_angle_deg", l.max_rise_angle_deg)?;
+        let min_blend = m(finite_at_least(
+            "limits.min_blend_mm",
+            l.min_blend_mm,
+            0.0,
+            "mm",
+        )?);
+        let w = finite_at_least("limits.min_dwell_fraction", l.min_dwell_fraction, 0.0, "")?;
+        if w >= 1.0 {
+            return Err(invalid(
+                "limits.min_dwell_fraction",
+                format!("{w} must be below 1"),
+            ));
+        }
+        let preload0 = d.loads.map_or(0.0, |x| x.preload);
+        let pmin = finite_at_least(
+            "limits.preload_min_n",
+            l.preload_min_n.unwrap_or(preload0),
+            0.0,
+            "N",
+        )?;
+        let pmax = finite_at_least(
+            "limits.preload_max_n",
+            l.preload_max_n.unwrap_or(pmin.max(preload0)),
+            0.0,
+            "N",
+        )?;
+        if pmax < pmin {
+            return Err(invalid(
+                "limits.preload_max_n",
+                format!("{pmax} N must not be below preload_min_n = {pmin} N"),
+            ));
+        }
+        let rpm = l.speed_rpm.unwrap_or(d.speed_rpm);
+        if !(rpm.is_finite() && rpm > 0.0 && rpm <= 100_000.0) {
+            return Err(invalid(
+                "limits.speed_rpm",
+                format!("{rpm} rpm must lie in (0, 100000]"),
+            ));
+        }
+        let omega = rpm * std::f64::consts::TAU / 60.0;
+        let torque = match l.max_motor_torque_mnm {
+            Some(t) => Some(positive("limits.max_motor_torque_mnm", t, "mN·m")? / 1000.0),
+            None => d.motor.map(|mo| mo.available(omega)),
+        };
+        let ripple = match l.max_ripple_cv {
+            Some(v) => Some(positive("limits.max_ripple_cv", v, "")?),
+            None => None,
+        };
+        let margin = match l.min_separation_margin_n {
+            Some(v) if v.is_finite() => Some(v),
+            Some(v) => {
+                return Err(invalid(
+                    "limits.min_separation_margin_n",
+                    format!("{v} N must be finite"),
+                ));
+            }
+            None => None,
+        };
+        let needs_spring = torque.is_some()
+            || margin.is_some()
+            || objective == optimizer::Objective::MinPeakTorque;
+        if needs_spring && d.loads.is_none() {
+            return Err(invalid(
+                "limits",
+                "the torque and separation limits need a [spring] section",
+            ));
+        }
+        let loads = d.loads.unwrap_or(camdesign::SliderLoads {
+            mass: 0.0,
+            spring_rate: 0.0,
+            preload: 0.0,
+            wall_friction: d.friction_limit,
+            guide_friction: 0.0,
+            contact_friction: 0.0,
+        });
+        Ok(Some(optimizer::Problem {
+            capsule: optimizer::Capsule {
+                sliders: d.sliders,
+                pitch_radius: d.pitch_radius,
+                inner_radius: d.inner_radius,
+                loads,
+                bearing_loss: d.bearing_loss,
+                wall_loss: d.loss,
+                omega,
+                wall: camdesign::stickslip::WallParams {
+                    stiffness: d.tissue.stiffness,
+                    damping: d.tissue.damping,
+                    static_limit: d.static_limit,
+                    friction_limit: d.friction_limit,
+                    tau_retract: d.tissue.tau_retract,
+                    tau_advance: d.tissue.tau_advance,
+                },
+            },
+            limits: optimizer::Limits {
+                stroke_min: m(smin),
+                stroke_max: m(smax),
+                max_fall_angle: max_fall,
+                max_rise_angle: max_rise,
+                min_blend,
+                min_dwell_fraction: w,
+                preload_min: pmin,
+                preload_max: pmax,
+                max_motor_torque: torque,
+                max_ripple_cv: ripple,
+                min_separation_margin: margin,
+            },
+            objective,
+            family,
+            jumps: jumps.into_iter().map(|k| k as u32).collect(),
+        }))
     }
 }
 

@@ -1,0 +1,186 @@
+//! The optimisation problem as data: fixed data of the capsule, the limits, the objective and
+//! the law family.
+
+use camdesign::SliderLoads;
+use camdesign::stickslip::WallParams;
+
+use crate::error::OptimizeError;
+
+/// What to optimise.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Objective {
+    /// Maximise the duty asymmetry `Δd`.
+    Asymmetry,
+    /// Maximise the ideal mean thrust (the same optimum as `Asymmetry`, reported in N).
+    IdealThrust,
+    /// Maximise the viscoelastic (`kv-coulomb`) mean thrust at the operating speed.
+    ViscoelasticThrust,
+    /// Minimise the ideal thrust's ripple cv.
+    MinRipple,
+    /// Minimise the peak motor (drive) torque.
+    MinPeakTorque,
+}
+
+impl Objective {
+    /// The spec name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Objective::Asymmetry => "asymmetry",
+            Objective::IdealThrust => "ideal-thrust",
+            Objective::ViscoelasticThrust => "viscoelastic-thrust",
+            Objective::MinRipple => "min-ripple",
+            Objective::MinPeakTorque => "min-peak-torque",
+        }
+    }
+}
+
+/// The law family searched.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Family {
+    /// Per jump: a straight rise, a straight fall, a dwell, fillets at the three corners.
+    Oscar,
+    /// Per jump: a straight rise, the fall as `segments` lines of equal height whose slopes
+    /// follow `(F0 + k h)^(−p)` (steep where the spring is weak), a dwell, fillets everywhere.
+    FallChain {
+        /// Number of fall segments, ≥ 2.
+        segments: usize,
+    },
+}
+
+/// Limits of the design (SI).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Limits {
+    /// Smallest stroke, m.
+    pub stroke_min: f64,
+    /// Largest stroke, m (equal to `stroke_min` for an exact stroke).
+    pub stroke_max: f64,
+    /// Steepest fall (advance) slope angle at the inner contact radius, rad.
+    pub max_fall_angle: f64,
+    /// Steepest rise (retraction) slope angle at the inner contact radius, rad.
+    pub max_rise_angle: f64,
+    /// Smallest fillet radius, m.
+    pub min_blend: f64,
+    /// Smallest dwell fraction per revolution.
+    pub min_dwell_fraction: f64,
+    /// Preload range, N.
+    pub preload_min: f64,
+    /// Preload range, N.
+    pub preload_max: f64,
+    /// Largest peak drive torque at the cam, N·m (`None` = no limit).
+    pub max_motor_torque: Option<f64>,
+    /// Largest ideal ripple cv (`None` = no limit).
+    pub max_ripple_cv: Option<f64>,
+    /// Smallest follower contact margin at the operating speed, N (`None` = no check).
+    pub min_separation_margin: Option<f64>,
+}
+
+/// Everything fixed about the capsule (SI).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Capsule {
+    /// Number of sliders.
+    pub sliders: usize,
+    /// Pitch radius, m.
+    pub pitch_radius: f64,
+    /// Inner contact radius, m.
+    pub inner_radius: f64,
+    /// Loads of one slider; its `preload` is replaced by the optimiser's choice.
+    pub loads: SliderLoads,
+    /// Bearing loss at the cam, N·m.
+    pub bearing_loss: f64,
+    /// Loss per slider of the ideal model, N.
+    pub wall_loss: f64,
+    /// Operating cam speed, rad/s.
+    pub omega: f64,
+    /// Wall parameters for the viscoelastic objective.
+    pub wall: WallParams,
+}
+
+/// A whole problem.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Problem {
+    /// Fixed data.
+    pub capsule: Capsule,
+    /// Limits.
+    pub limits: Limits,
+    /// Objective.
+    pub objective: Objective,
+    /// Family.
+    pub family: Family,
+    /// Jump counts to try.
+    pub jumps: Vec<u32>,
+}
+
+impl Problem {
+    /// Checks the data.
+    pub fn validate(&self) -> Result<(), OptimizeError> {
+        let l = &self.limits;
+        let bad = |name, value: f64, rule: &str| {
+            Err(OptimizeError::InvalidInput {
+                name,
+                value,
+                rule: rule.into(),
+            })
+        };
+        if !(l.stroke_min > 0.0 && l.stroke_max >= l.stroke_min && l.stroke_max.is_finite()) {
+            return bad(
+                "stroke_mm",
+                l.stroke_min * 1e3,
+                "needs 0 < stroke_min ≤ stroke_max",
+            );
+        }
+        for (name, a) in [
+            ("max_fall_angle_deg", l.max_fall_angle),
+            ("max_rise_angle_deg", l.max_rise_angle),
+        ] {
+            if !(a > 0.0 && a < std::f64::consts::FRAC_PI_2) {
+                return bad(
+                    name,
+                    a.to_degrees(),
+                    "must lie strictly between 0 and 90 degrees",
+                );
+            }
+        }
+        if !(l.min_blend.is_finite() && l.min_blend >= 0.0) {
+            return bad("min_blend_mm", l.min_blend * 1e3, "must be ≥ 0");
+        }
+        if !(l.min_dwell_fraction >= 0.0 && l.min_dwell_fraction < 1.0) {
+            return bad(
+                "min_dwell_fraction",
+                l.min_dwell_fraction,
+                "must lie in [0, 1)",
+            );
+        }
+        if !(l.preload_min >= 0.0 && l.preload_max >= l.preload_min && l.preload_max.is_finite()) {
+            return bad(
+                "preload_min_n",
+                l.preload_min,
+                "needs 0 ≤ preload_min ≤ preload_max",
+            );
+        }
+        if self.jumps.is_empty() || self.jumps.iter().any(|&k| k == 0 || k > 360) {
+            return bad("jumps", 0.0, "give jump counts from 1 to 360");
+        }
+        if let Family::FallChain { segments } = self.family {
+            if !(2..=12).contains(&segments) {
+                return bad("fall_segments", segments as f64, "must lie in 2..=12");
+            }
+        }
+        let c = &self.capsule;
+        if c.sliders == 0 || !(c.pitch_radius > 0.0) || !(c.inner_radius > 0.0) || !(c.omega > 0.0)
+        {
+            return bad(
+                "capsule",
+                c.sliders as f64,
+                "needs sliders ≥ 1, radii > 0 and a speed > 0",
+            );
+        }
+        c.loads
+            .validate()
+            .map_err(|e| OptimizeError::InvalidInput {
+                name: "loads",
+                value: 0.0,
+                rule: e.to_string(),
+            })?;
+        Ok(())
+    }
+}

@@ -1,0 +1,2 @@
+//! Markdown report of a design.
+#![allow(dead_code)]

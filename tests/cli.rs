@@ -338,3 +338,104 @@ fn simulate_json_contract_and_honest_non_convergence() {
     let out = camforge(&["simulate", "examples/oscar-k1.toml", "--model", "maxwell"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn optimize_json_contract_verified_and_emitted_spec_reproduces() {
+    let dir = std::env::temp_dir().join(format!("camforge-opt-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let emitted = dir.join("best.toml");
+    let v = json(&[
+        "optimize",
+        "examples/oscar-optimize.toml",
+        "--json",
+        "--emit-spec",
+        emitted.to_str().unwrap(),
+    ]);
+    assert_eq!(v["status"].as_str(), Some("optimal"));
+    assert_eq!(v["objective"].as_str(), Some("asymmetry"));
+    assert_eq!(v["jumps"].as_u64(), Some(1));
+    assert_eq!(v["verified"].as_bool(), Some(true));
+    assert_eq!(v["law"]["family"].as_str(), Some("polyline"));
+    let points = v["law"]["points"].as_array().unwrap();
+    assert_eq!(
+        points.len(),
+        v["law"]["blends_mm"].as_array().unwrap().len()
+    );
+    assert!(v["preload_n"].is_f64());
+    assert!(
+        v["checks"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|c| c["ok"].as_bool() == Some(true))
+    );
+    let binding: Vec<&str> = v["binding"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| b["limit"].as_str().unwrap())
+        .collect();
+    assert!(
+        binding.contains(&"max_fall_angle_deg") && binding.contains(&"min_blend_mm"),
+        "{binding:?}"
+    );
+    assert_eq!(v["per_jumps"].as_array().unwrap().len(), 3);
+    // the per-k values fall with k, as the paper's cams do
+    let vals: Vec<f64> = v["per_jumps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["value"].as_f64().unwrap())
+        .collect();
+    assert!(vals[0] > vals[1] && vals[1] > vals[2], "{vals:?}");
+    // analyze reproduces the optimum from the emitted spec
+    let a = json(&["analyze", emitted.to_str().unwrap(), "--json"]);
+    let value = v["value"].as_f64().unwrap();
+    assert!((a["duty"]["asymmetry"].as_f64().unwrap() - value).abs() < 1e-9);
+    assert!((a["geometry"]["max_fall_angle_deg"].as_f64().unwrap() - 80.0).abs() < 1e-6);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn optimize_conflicting_limits_exit_3_with_names() {
+    let out = camforge(&["optimize", "tests/specs/infeasible.toml"]);
+    assert_eq!(out.status.code(), Some(3));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        err.contains("stroke 10 mm cannot be reached with max_fall_angle_deg = 30, max_rise_angle_deg = 10 and k = 3"),
+        "{err}"
+    );
+    assert!(
+        err.contains("conflicting limits: stroke_mm, max_fall_angle_deg, max_rise_angle_deg"),
+        "{err}"
+    );
+    // a spec without [optimize] is bad input for optimize
+    let out = camforge(&["optimize", "examples/oscar-k1.toml"]);
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn optimize_torque_limited_example_meets_its_limit() {
+    let v = json(&["optimize", "examples/oscar-torque-limited.toml", "--json"]);
+    assert_eq!(v["status"].as_str(), Some("optimal"));
+    let t = v["checks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["limit"] == "max_motor_torque_mnm")
+        .unwrap()
+        .clone();
+    assert!(t["value"].as_f64().unwrap() <= 300.0 + 1e-6 && t["ok"].as_bool().unwrap());
+    // the fall chain's slopes grow towards the bottom of the fall (the spring is weaker there)
+    let pts: Vec<(f64, f64)> = v["law"]["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| (p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
+        .collect();
+    let slopes: Vec<f64> = pts[1..]
+        .windows(2)
+        .map(|w| (w[0].1 - w[1].1) / (w[1].0 - w[0].0))
+        .collect();
+    assert!(slopes.windows(2).all(|s| s[1] > s[0]), "{slopes:?}");
+}

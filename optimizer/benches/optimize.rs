@@ -1,0 +1,101 @@
+//! Benchmarks of the convex core (one LP, the sequential LP) and of a whole optimisation.
+
+use std::f64::consts::TAU;
+use std::hint::black_box;
+
+use camdesign::SliderLoads;
+use camdesign::stickslip::WallParams;
+use criterion::{Criterion, criterion_group, criterion_main};
+use optimizer::lp::{Angles, JumpLp, solve_sequential};
+use optimizer::{Capsule, Family, Limits, Objective, Problem, optimize};
+
+fn jump_lp() -> JumpLp {
+    JumpLp {
+        period: TAU * 10.0,
+        stroke: (10.0, 10.0),
+        fall_slope_max: 0.9 * 80f64.to_radians().tan(),
+        rise_slope_max: 0.9 * 45f64.to_radians().tan(),
+        fall_ratio: vec![1.0],
+        fall_share: vec![1.0],
+        min_blend: 0.3,
+        min_dwell: 0.0,
+        separation_bounds: vec![None],
+    }
+}
+
+fn problem(family: Family, torque: Option<f64>) -> Problem {
+    Problem {
+        capsule: Capsule {
+            sliders: 12,
+            pitch_radius: 0.010,
+            inner_radius: 0.009,
+            loads: SliderLoads {
+                mass: 0.0015,
+                spring_rate: 5000.0,
+                preload: 2.0,
+                wall_friction: 0.14,
+                guide_friction: 0.02,
+                contact_friction: 0.0,
+            },
+            bearing_loss: 0.0,
+            wall_loss: 0.0,
+            omega: 10.0 * TAU / 60.0,
+            wall: WallParams::PAPER,
+        },
+        limits: Limits {
+            stroke_min: 0.010,
+            stroke_max: 0.010,
+            max_fall_angle: 80f64.to_radians(),
+            max_rise_angle: 45f64.to_radians(),
+            min_blend: 0.0003,
+            min_dwell_fraction: 0.0,
+            preload_min: 0.5,
+            preload_max: 10.0,
+            max_motor_torque: torque,
+            max_ripple_cv: None,
+            min_separation_margin: Some(0.1),
+        },
+        objective: Objective::Asymmetry,
+        family,
+        jumps: vec![1, 2, 3],
+    }
+}
+
+fn bench(c: &mut Criterion) {
+    let lp = jump_lp();
+    let angles = Angles {
+        rise: 0.16,
+        falls: vec![1.38],
+    };
+    c.bench_function("clarabel_jump_lp_single_solve", |b| {
+        b.iter(|| black_box(&lp).solve(&angles))
+    });
+    c.bench_function("sequential_lp_to_convergence", |b| {
+        b.iter(|| {
+            let mut lp = jump_lp();
+            solve_sequential(
+                &mut lp,
+                Angles {
+                    rise: 0.2,
+                    falls: vec![1.2],
+                },
+                |_, _| vec![None],
+            )
+            .1
+        })
+    });
+    let mut g = c.benchmark_group("optimize");
+    g.sample_size(10);
+    let straight = problem(Family::Oscar, None);
+    g.bench_function("oscar_k1-3_asymmetry", |b| {
+        b.iter(|| optimize(black_box(&straight)).unwrap().best)
+    });
+    let chain = problem(Family::FallChain { segments: 3 }, Some(0.3));
+    g.bench_function("fall_chain_k1-3_torque_limited", |b| {
+        b.iter(|| optimize(black_box(&chain)).unwrap().best)
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

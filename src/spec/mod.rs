@@ -93,6 +93,67 @@ pub struct SpecFile {
     pub optimize: Option<OptimizeSection>,
     /// The limits of the optimisation.
     pub limits: Option<LimitsSection>,
+    /// The physical cam ring (used by `export` and `design`).
+    pub cam_body: Option<CamBodySection>,
+    /// Export settings.
+    #[serde(default)]
+    pub export: ExportSection,
+}
+
+/// `[cam_body]`: the physical cam ring.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CamBodySection {
+    /// Bore radius, mm.
+    pub inner_radius_mm: f64,
+    /// Outer radius, mm.
+    pub outer_radius_mm: f64,
+    /// Solid height below the lowest point of the face, mm.
+    pub base_height_mm: f64,
+}
+
+/// `[export]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ExportSection {
+    /// STL chordal tolerance, mm (default 0.002).
+    pub chordal_tolerance_mm: f64,
+    /// EDM wire (or cutter) radius, mm (default 0.125).
+    pub wire_radius_mm: f64,
+    /// Spark gap, mm (default 0.02).
+    pub spark_gap_mm: f64,
+    /// Machining-table step, degrees (default 0.5).
+    pub table_step_deg: f64,
+}
+
+impl Default for ExportSection {
+    fn default() -> Self {
+        ExportSection {
+            chordal_tolerance_mm: 0.002,
+            wire_radius_mm: 0.125,
+            spark_gap_mm: 0.02,
+            table_step_deg: 0.5,
+        }
+    }
+}
+
+/// The cam ring and export settings, SI.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExportSettings {
+    /// Bore radius, m.
+    pub inner_radius: f64,
+    /// Outer radius, m.
+    pub outer_radius: f64,
+    /// Base height below the lowest point of the face, m.
+    pub base_height: f64,
+    /// STL chordal tolerance, m.
+    pub chordal_tolerance: f64,
+    /// Wire or cutter radius, m.
+    pub wire_radius: f64,
+    /// Spark gap, m.
+    pub spark_gap: f64,
+    /// Table step, rad.
+    pub table_step: f64,
 }
 
 /// One jump count or a list of them.
@@ -382,6 +443,8 @@ pub struct Design {
     pub speed_rpm: f64,
     /// The optimisation problem, when `[optimize]` is given.
     pub problem: Option<optimizer::Problem>,
+    /// Cam ring and export settings, when `[cam_body]` is given.
+    pub export: Option<ExportSettings>,
     /// Cam surface touched by the tip (equal to the law for a knife edge).
     pub surface: CamLaw,
 }
@@ -553,15 +616,67 @@ impl SpecFile {
             bearing_loss,
             speed_rpm: speed,
             problem: None,
+            export: None,
         })
         .and_then(|mut d| {
             d.problem = self.problem(&d)?;
+            d.export = self.export_settings(&d)?;
             Ok(d)
         })
     }
 }
 
 impl SpecFile {
+    fn export_settings(&self, d: &Design) -> Result<Option<ExportSettings>, Invalid> {
+        let e = &self.export;
+        let tol = positive("export.chordal_tolerance_mm", e.chordal_tolerance_mm, "mm")?;
+        if tol > 1.0 {
+            return Err(invalid(
+                "export.chordal_tolerance_mm",
+                format!("{tol} mm is too coarse: at most 1 mm"),
+            ));
+        }
+        let wire = finite_at_least("export.wire_radius_mm", e.wire_radius_mm, 0.0, "mm")?;
+        let gap = finite_at_least("export.spark_gap_mm", e.spark_gap_mm, 0.0, "mm")?;
+        let step = positive("export.table_step_deg", e.table_step_deg, "°")?;
+        if step > 10.0 {
+            return Err(invalid(
+                "export.table_step_deg",
+                format!("{step}° is too coarse: at most 10°"),
+            ));
+        }
+        let Some(b) = &self.cam_body else {
+            return Ok(None);
+        };
+        let ri = positive("cam_body.inner_radius_mm", b.inner_radius_mm, "mm")?;
+        let ro = positive("cam_body.outer_radius_mm", b.outer_radius_mm, "mm")?;
+        if ro <= ri {
+            return Err(invalid(
+                "cam_body.outer_radius_mm",
+                format!("{ro} mm must exceed the bore radius {ri} mm"),
+            ));
+        }
+        let (cin, cout) = (d.inner_radius * 1000.0, d.outer_radius * 1000.0);
+        if ri > cin + 1e-9 || ro < cout - 1e-9 {
+            return Err(invalid(
+                "cam_body",
+                format!(
+                    "the ring {ri}–{ro} mm must cover the sliders' contact footprint {cin}–{cout} mm"
+                ),
+            ));
+        }
+        let base = positive("cam_body.base_height_mm", b.base_height_mm, "mm")?;
+        Ok(Some(ExportSettings {
+            inner_radius: m(ri),
+            outer_radius: m(ro),
+            base_height: m(base),
+            chordal_tolerance: m(tol),
+            wire_radius: m(wire),
+            spark_gap: m(gap),
+            table_step: step.to_radians(),
+        }))
+    }
+
     /// The optimisation problem of `[optimize]` and `[limits]`, if asked.
     fn problem(&self, d: &Design) -> Result<Option<optimizer::Problem>, Invalid> {
         let Some(o) = &self.optimize else {

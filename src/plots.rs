@@ -564,13 +564,7 @@ pub fn thrust_svg(ideal: &IdealThrust, traces: &[Trace<'_>]) -> anyhow::Result<S
         let (top, bottom) = area.split_vertically(top_h);
         let mut chart = theta_chart(&top, None, top_y)?;
         theta_mesh(&mut chart, "capsule thrust (N)")?;
-        labelled_line(
-            &mut chart,
-            ideal_pts,
-            BLACK.into(),
-            2,
-            "ideal (exact steps)",
-        )?;
+        labelled_line(&mut chart, ideal_pts, BLACK, 2, "ideal (exact steps)")?;
         labelled_line(
             &mut chart,
             vec![(0.0, ideal.mean), (360.0, ideal.mean)],

@@ -3,9 +3,7 @@
 use std::path::PathBuf;
 
 use camdesign::IdealThrust;
-use camdesign::stickslip::{
-    StickSlipSettings, TargetSign, WallModel, WallParams, simulate_capsule,
-};
+use camdesign::stickslip::{StickSlipSettings, TargetSign, WallModel, simulate_capsule};
 use serde::Serialize;
 
 use crate::output;
@@ -95,18 +93,6 @@ fn finite(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
 }
 
-/// Wall parameters of a design.
-pub fn wall_params(d: &Design) -> WallParams {
-    WallParams {
-        stiffness: d.tissue.stiffness,
-        damping: d.tissue.damping,
-        static_limit: d.static_limit,
-        friction_limit: d.friction_limit,
-        tau_retract: d.tissue.tau_retract,
-        tau_advance: d.tissue.tau_advance,
-    }
-}
-
 /// Runs a simulation of a design; the trace CSV when asked.
 pub fn simulate(
     d: &Design,
@@ -121,7 +107,7 @@ pub fn simulate(
     let mut settings = StickSlipSettings::new(model, d.sliders, omega);
     settings.steps_per_rev = steps;
     settings.target_sign = target;
-    let wall = wall_params(d);
+    let wall = d.wall_params();
     let run = simulate_capsule(&d.law, &wall, &settings).map_err(|e| SpecError {
         file: spec_path.to_path_buf(),
         at: None,
@@ -222,11 +208,7 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<()> {
     let model = parse_model(&a.model)?;
     let target = parse_target(&a.target_sign)?;
     let d = spec::load(&a.spec)?;
-    let rpm = match a.rpm {
-        Some(r) if r.is_finite() && r > 0.0 && r <= 100_000.0 => r,
-        Some(r) => return Err(BadArgument(format!("--rpm {r}: must lie in (0, 100000]")).into()),
-        None => d.speed_rpm,
-    };
+    let rpm = d.speed(a.rpm)?;
     let (report, trace) = simulate(
         &d,
         &a.spec,

@@ -141,16 +141,7 @@ pub fn analyse(
             "the torque analysis needs a [spring] section (rate_n_per_mm, preload_n)".into(),
         )
     })?;
-    let rpm = match rpm {
-        Some(r) if r.is_finite() && r > 0.0 && r <= 100_000.0 => r,
-        Some(r) => {
-            return Err(crate::sweep_cmd::BadArgument(format!(
-                "--rpm {r}: must lie in (0, 100000]"
-            ))
-            .into());
-        }
-        None => d.speed_rpm,
-    };
+    let rpm = d.speed(rpm)?;
     let omega = rpm * std::f64::consts::TAU / 60.0;
     let model = DriveModel::new(&d.law, d.sliders, loads, d.bearing_loss, d.inner_radius)
         .map_err(|e| bad(path, "follower.contact_friction", e.to_string()))?;

@@ -79,7 +79,8 @@ pub struct MotionPhase {
     pub motion: Motion,
 }
 
-fn motion_of_slope(m: f64) -> Motion {
+/// Motion of a slope `dh/ds` (`|dh/ds| ≤ FLAT_SLOPE` is a dwell).
+pub(crate) fn motion_of_slope(m: f64) -> Motion {
     if m.abs() <= FLAT_SLOPE {
         Motion::Dwell
     } else if m > 0.0 {

@@ -34,11 +34,11 @@
 
 use std::f64::consts::TAU;
 
+use crate::Bend;
 use crate::error::LawError;
 use crate::law::CamLaw;
 use crate::segment::{LiftCurve, Segment};
-use crate::thrust::Motion;
-use crate::{Bend, FLAT_SLOPE};
+use crate::thrust::{Motion, motion_of_slope};
 
 /// What loads one slider and the cam (SI).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -81,16 +81,6 @@ impl SliderLoads {
 
     fn motion_force(&self, m: Motion) -> f64 {
         (self.wall_friction + self.guide_friction) * m.sign()
-    }
-}
-
-fn motion_of(dh_ds: f64) -> Motion {
-    if dh_ds.abs() <= FLAT_SLOPE {
-        Motion::Dwell
-    } else if dh_ds > 0.0 {
-        Motion::Retract
-    } else {
-        Motion::Advance
     }
 }
 
@@ -266,7 +256,7 @@ impl<'a> DriveModel<'a> {
     pub fn slider_state(&self, theta: f64, omega: f64) -> ContactState {
         let (i, s) = self.law.locate(theta);
         let g = &self.law.segments()[i];
-        self.state_at(g, s, motion_of(g.dh(s)), omega)
+        self.state_at(g, s, motion_of_slope(g.dh(s)), omega)
     }
 
     /// Pieces of constant motion: every segment, arcs split at the apex and where
@@ -276,7 +266,7 @@ impl<'a> DriveModel<'a> {
         let mut out = Vec::new();
         for g in self.law.segments() {
             match g {
-                Segment::Line(l) => out.push((*g, l.s0, l.s1, motion_of(l.slope()))),
+                Segment::Line(l) => out.push((*g, l.s0, l.s1, motion_of_slope(l.slope()))),
                 Segment::Arc(a) => {
                     // dh/ds = −σ u / q = −μ  →  u = σ μ R / sqrt(1 + μ²)
                     let sigma = a.bend.sign();

@@ -626,6 +626,31 @@ impl SpecFile {
     }
 }
 
+impl Design {
+    /// The viscoelastic wall of the spec: `[wall]` friction limits and tissue parameters.
+    pub fn wall_params(&self) -> camdesign::stickslip::WallParams {
+        camdesign::stickslip::WallParams {
+            stiffness: self.tissue.stiffness,
+            damping: self.tissue.damping,
+            static_limit: self.static_limit,
+            friction_limit: self.friction_limit,
+            tau_retract: self.tissue.tau_retract,
+            tau_advance: self.tissue.tau_advance,
+        }
+    }
+
+    /// The cam speed: `--rpm` when given (checked), else `[drive] speed_rpm`.
+    pub fn speed(&self, rpm: Option<f64>) -> Result<f64, crate::sweep_cmd::BadArgument> {
+        match rpm {
+            None => Ok(self.speed_rpm),
+            Some(r) if r.is_finite() && r > 0.0 && r <= 100_000.0 => Ok(r),
+            Some(r) => Err(crate::sweep_cmd::BadArgument(format!(
+                "--rpm {r}: must lie in (0, 100000]"
+            ))),
+        }
+    }
+}
+
 impl SpecFile {
     fn export_settings(&self, d: &Design) -> Result<Option<ExportSettings>, Invalid> {
         let e = &self.export;
@@ -848,14 +873,7 @@ impl SpecFile {
                 bearing_loss: d.bearing_loss,
                 wall_loss: d.loss,
                 omega,
-                wall: camdesign::stickslip::WallParams {
-                    stiffness: d.tissue.stiffness,
-                    damping: d.tissue.damping,
-                    static_limit: d.static_limit,
-                    friction_limit: d.friction_limit,
-                    tau_retract: d.tissue.tau_retract,
-                    tau_advance: d.tissue.tau_advance,
-                },
+                wall: d.wall_params(),
             },
             limits: optimizer::Limits {
                 stroke_min: m(smin),

@@ -33,6 +33,7 @@ mod segment;
 pub mod stickslip;
 pub mod sweep;
 mod thrust;
+pub mod tissue;
 mod torque;
 
 pub use crate::arc::{Arc, Bend};

@@ -9,6 +9,7 @@ mod report;
 mod simulate_cmd;
 mod spec;
 mod sweep_cmd;
+mod tissue_cmd;
 mod torque_cmd;
 
 use std::path::PathBuf;
@@ -42,6 +43,8 @@ pub enum Command {
     Simulate(simulate_cmd::SimulateArgs),
     /// The best manufacturable law under the spec's limits, verified.
     Optimize(optimize_cmd::OptimizeArgs),
+    /// Identify the wall (k, c, taus, friction limits) from a single-slider force recording.
+    FitTissue(tissue_cmd::FitTissueArgs),
     /// Design-space maps of the ideal model (CSV).
     #[command(subcommand)]
     Sweep(sweep_cmd::SweepKind),
@@ -67,6 +70,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Torque(args) => torque_cmd::run(&args),
         Command::Simulate(args) => simulate_cmd::run(&args),
         Command::Optimize(args) => optimize_cmd::run(&args),
+        Command::FitTissue(args) => tissue_cmd::run(&args),
     }
 }
 

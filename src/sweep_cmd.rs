@@ -34,6 +34,9 @@ pub struct SweepArgs {
     /// Write the CSV here (atomically) instead of standard output.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Also write the heat map as SVG (the first k and n of the sweep).
+    #[arg(long)]
+    pub svg: Option<PathBuf>,
 }
 
 /// Ripple sweep options.
@@ -152,6 +155,14 @@ pub fn run(kind: &SweepKind) -> anyhow::Result<()> {
     };
     if let Some(b) = bar {
         b.finish_and_clear();
+    }
+    if let Some(path) = &common.svg {
+        let svg = if ripple && !full {
+            crate::plots::ripple_map_svg(&points, None)?
+        } else {
+            crate::plots::duty_map_svg(&points, None)?
+        };
+        output::write_atomic(path, svg.as_bytes())?;
     }
     output::emit(common.out.as_deref(), &csv(&points))
 }

@@ -2,6 +2,7 @@
 //! phase-shifted sliders. The binary is glue: argument parsing, spec loading and reports.
 
 mod analyze;
+mod design_cmd;
 mod optimize_cmd;
 mod output;
 mod plots;
@@ -29,6 +30,10 @@ pub struct Cli {
 /// Subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// The main job: optimise (when the spec has [optimize]), analyse, export, plot, report.
+    Design(design_cmd::DesignArgs),
+    /// Export the spec's law as given: DXF, STL, machining table, plots and report.
+    Export(design_cmd::DesignArgs),
     /// Analyse the law of a spec: duty fractions, slope angles, radii, ideal thrust.
     Analyze {
         /// The TOML spec file.
@@ -65,6 +70,8 @@ fn exit_code(err: &anyhow::Error) -> u8 {
 
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
+        Command::Design(args) => design_cmd::run(&args, true),
+        Command::Export(args) => design_cmd::run(&args, false),
         Command::Analyze { spec, json } => analyze::run(&spec, json),
         Command::Sweep(kind) => sweep_cmd::run(&kind),
         Command::Torque(args) => torque_cmd::run(&args),

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use camdesign::IdealThrust;
-use camdesign::stickslip::{StickSlipSettings, TargetSign, WallModel, simulate_capsule};
+use camdesign::stickslip::{StickSlip, StickSlipSettings, TargetSign, WallModel, simulate_capsule};
 use serde::Serialize;
 
 use crate::output;
@@ -93,7 +93,7 @@ fn finite(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
 }
 
-/// Runs a simulation of a design; the trace CSV when asked.
+/// Runs a simulation of a design: the report and the run (with its last-revolution trace).
 pub fn simulate(
     d: &Design,
     spec_path: &std::path::Path,
@@ -101,8 +101,7 @@ pub fn simulate(
     rpm: f64,
     steps: usize,
     target: TargetSign,
-    want_trace: bool,
-) -> anyhow::Result<(SimulateReport, Option<String>)> {
+) -> anyhow::Result<(SimulateReport, StickSlip)> {
     let omega = rpm * std::f64::consts::TAU / 60.0;
     let mut settings = StickSlipSettings::new(model, d.sliders, omega);
     settings.steps_per_rev = steps;
@@ -136,34 +135,36 @@ pub fn simulate(
         ideal_mean_n: ideal,
         last_change_n: finite(s.last_change_n),
     };
-    let trace = want_trace.then(|| {
-        let t = &run.trace;
-        let n = t.sliders();
-        let mut out = String::from("theta_deg,time_s");
+    Ok((report, run))
+}
+
+/// The last revolution as CSV: θ, t, each slider's wall and slider force and slip, the sums.
+pub fn trace_csv(run: &StickSlip) -> String {
+    let t = &run.trace;
+    let n = t.sliders();
+    let mut out = String::from("theta_deg,time_s");
+    for i in 0..n {
+        out += &format!(",wall_force_{i}_n,slider_force_{i}_n,slip_{i}");
+    }
+    out += ",wall_sum_n,slider_sum_n,elastic_sum_n\n";
+    for j in 0..t.len() {
+        out += &format!("{:.6},{:.9}", t.theta()[j].to_degrees(), t.time()[j]);
         for i in 0..n {
-            out += &format!(",wall_force_{i}_n,slider_force_{i}_n,slip_{i}");
-        }
-        out += ",wall_sum_n,slider_sum_n,elastic_sum_n\n";
-        for j in 0..t.len() {
-            out += &format!("{:.6},{:.9}", t.theta()[j].to_degrees(), t.time()[j]);
-            for i in 0..n {
-                out += &format!(
-                    ",{:.9},{:.9},{}",
-                    t.wall_force(i)[j],
-                    t.slider_force(i)[j],
-                    t.slip(i)[j]
-                );
-            }
             out += &format!(
-                ",{:.9},{:.9},{:.9}\n",
-                t.wall_sum()[j],
-                t.slider_sum()[j],
-                t.elastic_sum()[j]
+                ",{:.9},{:.9},{}",
+                t.wall_force(i)[j],
+                t.slider_force(i)[j],
+                t.slip(i)[j]
             );
         }
-        out
-    });
-    Ok((report, trace))
+        out += &format!(
+            ",{:.9},{:.9},{:.9}\n",
+            t.wall_sum()[j],
+            t.slider_sum()[j],
+            t.elastic_sum()[j]
+        );
+    }
+    out
 }
 
 fn render(r: &SimulateReport) -> String {
@@ -209,17 +210,9 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<()> {
     let target = parse_target(&a.target_sign)?;
     let d = spec::load(&a.spec)?;
     let rpm = d.speed(a.rpm)?;
-    let (report, trace) = simulate(
-        &d,
-        &a.spec,
-        model,
-        rpm,
-        a.steps_per_rev as usize,
-        target,
-        a.trace.is_some(),
-    )?;
-    if let (Some(p), Some(t)) = (&a.trace, &trace) {
-        output::write_atomic(p, t.as_bytes())?;
+    let (report, run) = simulate(&d, &a.spec, model, rpm, a.steps_per_rev as usize, target)?;
+    if let Some(p) = &a.trace {
+        output::write_atomic(p, trace_csv(&run).as_bytes())?;
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&report)?);

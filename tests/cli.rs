@@ -252,12 +252,12 @@ fn torque_trace_is_written_atomically() {
 
 #[test]
 fn torque_without_spring_is_bad_input() {
-    let out = camforge(&["torque", "examples/oscar-k1.toml"]);
+    let out = camforge(&["torque", "examples/oscar-k2.toml"]);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8(out.stderr).unwrap();
     assert_eq!(
         err,
-        "error: examples/oscar-k1.toml: key `spring`: the torque analysis needs a [spring] section (rate_n_per_mm, preload_n)\n"
+        "error: examples/oscar-k2.toml: key `spring`: the torque analysis needs a [spring] section (rate_n_per_mm, preload_n)\n"
     );
     let out = camforge(&["torque", "examples/oscar-torque.toml", "--rpm", "-3"]);
     assert_eq!(out.status.code(), Some(2));
@@ -410,7 +410,7 @@ fn optimize_conflicting_limits_exit_3_with_names() {
         "{err}"
     );
     // a spec without [optimize] is bad input for optimize
-    let out = camforge(&["optimize", "examples/oscar-k1.toml"]);
+    let out = camforge(&["optimize", "examples/oscar-k2.toml"]);
     assert_eq!(out.status.code(), Some(2));
 }
 
@@ -468,4 +468,37 @@ fn fit_tissue_recovers_the_shipped_recording() {
             .unwrap()
             .starts_with("error: README.md: line 1: the header must be")
     );
+}
+
+#[test]
+fn design_writes_every_file_and_never_a_partial_directory() {
+    let dir = std::env::temp_dir().join(format!("camforge-design-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("k1");
+    let run = camforge(&["design", "examples/oscar-k1.toml", "--out", out.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    for f in [
+        "design.toml", "optimize.json", "analysis.json", "torque.json", "report.md", "cam.dxf", "cam.stl", "machining.csv",
+        "kinematics.svg", "slope.svg", "thrust.svg", "torque.svg", "duty-map.svg", "ripple-map.svg",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains("✓ all") && report.contains("(cam.dxf)") && report.contains("(kinematics.svg)"), "{report}");
+    // the written design reproduces the optimum
+    let opt: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("optimize.json")).unwrap()).unwrap();
+    let again = json(&["analyze", out.join("design.toml").to_str().unwrap(), "--json"]);
+    assert!((again["duty"]["asymmetry"].as_f64().unwrap() - opt["value"].as_f64().unwrap()).abs() < 1e-9);
+    // an existing directory is not clobbered without --force
+    let again = camforge(&["design", "examples/oscar-k1.toml", "--out", out.to_str().unwrap()]);
+    assert_eq!(again.status.code(), Some(2));
+    assert!(camforge(&["design", "examples/oscar-k1.toml", "--out", out.to_str().unwrap(), "--force"]).status.success());
+    // a failing design (conflicting limits) exits 3 and leaves nothing behind
+    let bad = dir.join("bad");
+    let run = camforge(&["design", "tests/specs/infeasible.toml", "--out", bad.to_str().unwrap()]);
+    assert_eq!(run.status.code(), Some(3));
+    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(left, vec![std::ffi::OsString::from("k1")], "{left:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -240,6 +240,169 @@ impl CamLaw {
         }
         Ok(())
     }
+
+    /// The path of the centre of a round tool of radius `d` (m) that cuts this law as a cam
+    /// surface: the exact offset of every segment by `d` UP, away from the material (the cam
+    /// lies below the curve), normal to the curve in the developed plane of the pitch radius.
+    /// For an EDM wire `d` is the wire radius plus the spark gap.
+    ///
+    /// Lines stay lines (moved by `d` along their upward normal); a crest (convex) arc of
+    /// radius `R` becomes `R + d`, a valley (concave) arc `R − d`, same centre. At a sharp crest
+    /// corner the tool centre rolls around the corner on an arc of radius `d` centred at it
+    /// (inserted); at a sharp valley corner the two offset lines are trimmed at their
+    /// intersection, so the tool leaves its own radius as a fillet there. A valley arc with
+    /// `R = d` shrinks to a point: the path has a sharp valley there. A valley arc with `R < d`
+    /// cannot be cut: [`LawError::Undercut`] with its angle. The chain is re-wrapped onto
+    /// `[0, 2π r_p)` as [`CamLaw::surface`] does.
+    ///
+    /// The offset is local (segment by segment, with its neighbours): it does not look for the
+    /// tool reaching across to a distant part of the law (a slot narrower than the tool);
+    /// callers that cut a surface check clearance on the result.
+    pub fn offset_up(&self, d: f64) -> Result<CamLaw, LawError> {
+        if !(d.is_finite() && d >= 0.0) {
+            return Err(LawError::InvalidInput {
+                name: "tool radius",
+                value: d,
+                rule: "must be a finite radius ≥ 0".into(),
+            });
+        }
+        if d == 0.0 {
+            return Ok(self.clone());
+        }
+        let deg = |s: f64| self.theta_of(s).to_degrees();
+        let n = self.segments().len();
+        let period = self.period();
+        let mut off: Vec<Option<Segment>> = Vec::with_capacity(n);
+        for g in self.segments() {
+            off.push(match g {
+                // `offset_down` is linear in its distance: a negative one moves up.
+                Segment::Line(l) => Some(Segment::Line(l.offset_down(-d))),
+                Segment::Arc(a) => {
+                    if a.bend == Bend::Concave && a.radius < d - GEOMETRY_TOLERANCE {
+                        return Err(LawError::Undercut {
+                            theta_deg: deg(0.5 * (a.s0 + a.s1)),
+                            reason: format!(
+                                "the tool of radius {} mm does not fit the valley of radius {:.6} mm; use a tool of radius at most {:.6} mm or blend the valley with a radius of at least {} mm",
+                                d * 1e3,
+                                a.radius * 1e3,
+                                a.radius * 1e3,
+                                d * 1e3
+                            ),
+                        });
+                    }
+                    a.offset_down(-d, GEOMETRY_TOLERANCE).map(Segment::Arc)
+                }
+            });
+        }
+        // Sharp corners: roll around a crest, trim at a valley.
+        let mut rolls: Vec<Option<Segment>> = vec![None; n];
+        for c in self.corners() {
+            let j = c.joint;
+            let i = (j + n - 1) % n;
+            let wrap = if j == 0 { period } else { 0.0 };
+            let (Some(Segment::Line(a)), Some(Segment::Line(b))) = (off[i], off[j]) else {
+                continue;
+            };
+            let (cs, ch) = (c.s, self.segments()[j].h_start());
+            if c.is_convex() {
+                let (s0, s1) = (a.s1 - wrap, b.s0);
+                if s1 - s0 > 1e-12 {
+                    rolls[j] = Some(Segment::Arc(crate::Arc::new(
+                        cs,
+                        ch,
+                        d,
+                        s0,
+                        s1,
+                        Bend::Convex,
+                    )));
+                } else {
+                    // a kink of ~1e-9 rad: the offset lines meet within 1e-12 m
+                    off[j] = Some(Segment::Line(Line::new(s0, a.h1, b.s1, b.h1)));
+                }
+            } else {
+                // The point at distance d from both lines on their upper side:
+                // C + d (n_a + n_b) / (1 + n_a · n_b), well conditioned for any kink.
+                let (na, nb) = (up_normal(&a), up_normal(&b));
+                let k = d / (1.0 + na.0 * nb.0 + na.1 * nb.1);
+                let (ps, ph) = (cs + k * (na.0 + nb.0), ch + k * (na.1 + nb.1));
+                off[i] = Some(Segment::Line(Line::new(a.s0, a.h0, ps + wrap, ph)));
+                off[j] = Some(Segment::Line(Line::new(ps, ph, b.s1, b.h1)));
+            }
+        }
+        let mut segs: Vec<Segment> = Vec::with_capacity(n + rolls.len());
+        for (roll, g) in rolls.into_iter().zip(off) {
+            segs.extend(roll);
+            segs.extend(g);
+        }
+        for g in &segs {
+            if !(g.length() > 1e-13) {
+                return Err(LawError::Undercut {
+                    theta_deg: deg(g.start()),
+                    reason: format!(
+                        "the tool of radius {} mm does not fit in the valley here: the offsets of its flanks cross beyond their ends",
+                        d * 1e3
+                    ),
+                });
+            }
+        }
+        wrap_onto_period(&mut segs, period);
+        snap_ends(&mut segs, period);
+        CamLaw::new(self.pitch_radius(), segs).map_err(|e| LawError::Undercut {
+            theta_deg: 0.0,
+            reason: format!(
+                "the path of a tool of radius {} mm is not a valid law: {e}",
+                d * 1e3
+            ),
+        })
+    }
+}
+
+/// Unit normal of a line pointing away from the cam (`h` increasing).
+fn up_normal(l: &Line) -> (f64, f64) {
+    let (ns, nh) = l.down_normal();
+    (-ns, -nh)
+}
+
+/// Rotates a contiguous chain that covers one period starting anywhere in `(−period, period)`
+/// onto `[0, period)`: the part before 0 moves to the end, the part past the period to the
+/// front, splitting the segment that straddles the seam.
+fn wrap_onto_period(segs: &mut Vec<Segment>, period: f64) {
+    let first = match segs.first() {
+        Some(g) => g.start(),
+        None => return,
+    };
+    if first.abs() <= 1e-12 {
+        return; // `snap_ends` sets it to 0
+    }
+    if first > 0.0 {
+        let k = segs
+            .iter()
+            .position(|g| g.end() > period)
+            .unwrap_or(segs.len() - 1);
+        let g = segs[k];
+        let mut head = Vec::new();
+        let mut tail_from = k + 1;
+        if g.start() < period {
+            let (x, y) = g.split_at(period);
+            segs[k] = x;
+            head.push(y.shifted(-period));
+        } else {
+            tail_from = k;
+        }
+        head.extend(segs.drain(tail_from..).map(|g| g.shifted(-period)));
+        head.append(segs);
+        *segs = head;
+    } else if first < 0.0 {
+        let k = segs.iter().position(|g| g.end() > 0.0).unwrap_or(0);
+        let mut tail: Vec<Segment> = segs.drain(..k).map(|g| g.shifted(period)).collect();
+        let g = segs[0];
+        if g.start() < 0.0 {
+            let (x, y) = g.split_at(0.0);
+            segs[0] = y;
+            tail.push(x.shifted(period));
+        }
+        segs.extend(tail);
+    }
 }
 
 /// Intersection of the infinite lines through two segments.
@@ -422,5 +585,173 @@ mod tests {
         assert!(law.check_tool(0.0001).is_ok());
         assert!(law.check_tool(0.0003).is_err());
         assert!(blended(0.0).check_tool(0.0001).is_err());
+    }
+
+    /// Exact distance from `(s, h)` to the law's curve, over its periodic copies.
+    fn distance_to(law: &CamLaw, s: f64, h: f64) -> f64 {
+        let mut best = f64::INFINITY;
+        for wrap in [-law.period(), 0.0, law.period()] {
+            for g in law.segments() {
+                let d = match g.shifted(wrap) {
+                    Segment::Line(l) => {
+                        let (ds, dh) = (l.s1 - l.s0, l.h1 - l.h0);
+                        let t = (((s - l.s0) * ds + (h - l.h0) * dh) / (ds * ds + dh * dh))
+                            .clamp(0.0, 1.0);
+                        (s - l.s0 - t * ds).hypot(h - l.h0 - t * dh)
+                    }
+                    Segment::Arc(a) => {
+                        let ang = |s: f64, h: f64| (h - a.ch).atan2(s - a.cs);
+                        let (p0, p1) = ((a.s0, a.h(a.s0)), (a.s1, a.h(a.s1)));
+                        let (lo, hi) = match a.bend {
+                            Bend::Convex => (ang(p1.0, p1.1), ang(p0.0, p0.1)),
+                            Bend::Concave => (ang(p0.0, p0.1), ang(p1.0, p1.1)),
+                        };
+                        let psi = ang(s, h);
+                        if psi >= lo && psi <= hi {
+                            ((s - a.cs).hypot(h - a.ch) - a.radius).abs()
+                        } else {
+                            (s - p0.0).hypot(h - p0.1).min((s - p1.0).hypot(h - p1.1))
+                        }
+                    }
+                };
+                best = best.min(d);
+            }
+        }
+        best
+    }
+
+    /// Samples every segment of `path` and checks it is at distance `d` from `surf` and the
+    /// surface below each path point lies at least `d` lower.
+    fn assert_tool_path(surf: &CamLaw, path: &CamLaw, d: f64) {
+        for g in path.segments() {
+            for k in 0..=16 {
+                let s = g.start() + g.length() * k as f64 / 16.0;
+                let h = g.h(s);
+                let dist = distance_to(surf, s, h);
+                assert!(
+                    (dist - d).abs() < 1e-9,
+                    "distance {dist} ≠ {d} at s = {s}, h = {h}"
+                );
+                let below = surf.h(surf.theta_of(s));
+                assert!(
+                    below <= h - d + 1e-12,
+                    "surface {below} not below {h} − {d}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn offset_up_of_sharp_triangle_rolls_crest_and_trims_valley() {
+        let law = polyline(R, &[(0.0, 0.0), (4.0, 0.01)], &[0.0, 0.0]).unwrap();
+        let d = 0.0003;
+        let path = law.offset_up(d).unwrap();
+        // rise line, roll arc of radius d at the crest, fall line (the valley at θ = 0 is trimmed)
+        let arcs: Vec<_> = path
+            .segments()
+            .iter()
+            .filter_map(|g| match g {
+                Segment::Arc(a) => Some(*a),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(arcs.len(), 1);
+        let a = arcs[0];
+        assert_eq!(a.bend, Bend::Convex);
+        assert_eq!(a.radius, d);
+        assert_relative_eq!(a.cs, 4.0 * R, epsilon = 1e-15);
+        assert_relative_eq!(a.ch, 0.01, epsilon = 1e-15);
+        // the trimmed valley sits where both offset lines meet, d from both flanks
+        let v = path.corners();
+        assert_eq!(v.len(), 1);
+        assert!(!v[0].is_convex());
+        let (vs, vh) = (v[0].s, path.segments()[v[0].joint].h_start());
+        let rise = Line::new(0.0, 0.0, 4.0 * R, 0.01);
+        let fall = Line::new(4.0 * R - law.period(), 0.01, 0.0, 0.0);
+        let dist = |l: &Line| {
+            let (ds, dh) = (l.s1 - l.s0, l.h1 - l.h0);
+            ((vs - l.s0) * dh - (vh - l.h0) * ds).abs() / ds.hypot(dh)
+        };
+        assert_relative_eq!(dist(&rise), d, epsilon = 1e-15);
+        assert_relative_eq!(dist(&fall), d, epsilon = 1e-15);
+        assert_tool_path(&law, &path, d);
+        // a dwell moves straight up by d
+        let flat = blended(0.0).offset_up(d).unwrap();
+        assert_relative_eq!(flat.h(TAU * (1.0 - 0.01)), d, epsilon = 1e-15);
+        assert_eq!(law.offset_up(0.0).unwrap(), law);
+    }
+
+    #[test]
+    fn offset_up_of_blends_changes_radii_by_tool() {
+        let law = blended(0.0005);
+        let d = 0.0002;
+        let path = law.offset_up(d).unwrap();
+        let r = path.radii();
+        assert_relative_eq!(r.min_convex.unwrap(), 0.0007, epsilon = 1e-15);
+        assert_relative_eq!(r.min_concave.unwrap(), 0.0003, epsilon = 1e-15);
+        assert_eq!(r.sharp_convex + r.sharp_concave, 0);
+        assert_tool_path(&law, &path, d);
+        // offsetting back down by the same radius returns the law
+        let back = path.surface(d).unwrap();
+        for k in 0..997 {
+            let th = TAU * k as f64 / 997.0;
+            assert!((back.h(th) - law.h(th)).abs() < 1e-12, "θ = {th}");
+        }
+    }
+
+    #[test]
+    fn offset_up_valley_smaller_than_tool_is_an_error() {
+        let e = blended(0.0002).offset_up(0.0003).unwrap_err();
+        let msg = e.to_string();
+        assert!(
+            msg.contains("the tool of radius 0.3 mm does not fit the valley of radius 0.200000 mm"),
+            "{msg}"
+        );
+        assert!(matches!(e, LawError::Undercut { theta_deg, .. } if theta_deg > 0.0));
+        // a valley exactly the tool's radius gives a sharp valley of the path
+        let path = blended(0.0003).offset_up(0.0003).unwrap();
+        assert_eq!(path.radii().sharp_concave, 2);
+        assert_tool_path(&blended(0.0003), &path, 0.0003);
+        assert!(blended(0.0003).offset_up(f64::NAN).is_err());
+        assert!(blended(0.0003).offset_up(-1e-3).is_err());
+    }
+
+    #[test]
+    fn offset_up_wraps_across_theta_zero() {
+        // a crest at θ = 0 and the fillet of corner 0 split across the seam
+        let crest = polyline(R, &[(0.0, 0.01), (3.0, 0.0)], &[0.0, 0.0]).unwrap();
+        let path = crest.offset_up(0.0004).unwrap();
+        assert_eq!(path.segments()[0].start(), 0.0);
+        assert_eq!(path.segments().last().unwrap().end(), path.period());
+        assert_relative_eq!(path.h(0.0), 0.0104, epsilon = 1e-15);
+        assert_tool_path(&crest, &path, 0.0004);
+        let split = polyline(R, &[(0.0, 0.0), (3.0, 0.01)], &[0.002, 0.001]).unwrap();
+        let path = split.offset_up(0.0005).unwrap();
+        assert_tool_path(&split, &path, 0.0005);
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+        #[test]
+        fn offset_up_path_is_at_tool_distance_above_surface(
+            jumps in 1u32..4,
+            stroke in 0.002f64..0.012,
+            adv in 0.05f64..0.6,
+            dwell in 0.02f64..0.2,
+            blend_choice in 0usize..3,
+            blend_scale in 1.0f64..4.0,
+            d in 0.00002f64..0.0003,
+        ) {
+            let per = 1.0 / jumps as f64;
+            let (adv, dwell) = (adv * per, dwell * per);
+            let blend = [0.0, d, d * blend_scale][blend_choice];
+            let law = oscar(R, &OscarParams {
+                jumps, stroke, advance_fraction: adv, dwell_fraction: dwell, blend,
+            });
+            proptest::prop_assume!(law.is_ok());
+            let law = law.unwrap();
+            let path = law.offset_up(d).unwrap();
+            assert_tool_path(&law, &path, d);
+        }
     }
 }

@@ -1,4 +1,51 @@
-//! export: DXF, STL and machining tables of cam laws (DESIGN.md §6).
+//! export: DXF drawings, STL solids and machining tables of cam laws (DESIGN.md §6).
 //!
-//! Not built yet: the crate exists so the workspace has its final shape. The export issue
-//! fills it with exact LINE/ARC DXF, a closed STL solid and the EDM/mill table.
+//! Everything inside is SI (metres, radians); the files are in millimetres and degrees, and
+//! say so (`$INSUNITS = 4` in the DXF, `theta_deg,axial_mm` in the CSV, mm in the STL).
+//!
+//! - [`dxf`]: the developed pitch curve and cam surface as exact LINE and ARC entities (and,
+//!   at the contact radii, exact ELLIPSE arcs), an end view of the ring, and the key
+//!   parameters as text; reproducible byte for byte.
+//! - [`stl`]: the cam ring as a closed, outward-facing 2-manifold mesh, tessellated
+//!   adaptively to a chordal tolerance.
+//! - [`toolpath`]: the tool-centre path of a wire EDM or a 4-axis mill with a rotary axis, θ
+//!   against axial position, as CSV; and the error that path leaves away from the pitch radius.
+//!
+//! ```
+//! use camdesign::{oscar, OscarParams};
+//! use export::{CamBody, dxf, stl, toolpath};
+//!
+//! // The paper's single-jump cam with 0.15 mm blends, r_p = 10 mm, a 0.1 mm follower tip.
+//! let law = oscar(0.010, &OscarParams {
+//!     jumps: 1, stroke: 0.010, advance_fraction: 0.085, dwell_fraction: 0.005714,
+//!     blend: 0.00015,
+//! }).unwrap();
+//! let surface = law.surface(0.0001).unwrap();
+//! let body = CamBody { inner_radius: 0.006, outer_radius: 0.012, base_height: 0.004 };
+//!
+//! let mesh = stl::tessellate(&surface, &body, 20e-6).unwrap();
+//! mesh.validate().unwrap();
+//! let exact = body.exact_volume(&surface);
+//! assert!((mesh.volume() - exact).abs() < stl::volume_tolerance(&surface, &body, 20e-6));
+//!
+//! let params = dxf::DxfParams::new(0.009, 0.011, body, 0.0001);
+//! let bytes = dxf::dxf_bytes(&law, &surface, &params).unwrap();
+//! assert_eq!(bytes, dxf::dxf_bytes(&law, &surface, &params).unwrap()); // reproducible
+//!
+//! // a 0.1 mm wire with a 0.02 mm spark gap; a row every 0.5° plus every segment end
+//! let table = toolpath::machining_table(&surface, 0.00012, 0.5f64.to_radians()).unwrap();
+//! assert!(table.to_csv().starts_with("theta_deg,axial_mm\n"));
+//! ```
+
+mod body;
+pub mod dxf;
+mod error;
+mod plane;
+pub mod stl;
+pub mod toolpath;
+
+pub use crate::body::{CamBody, MIN_WALL};
+pub use crate::error::ExportError;
+
+/// Default chordal tolerance of the STL tessellation, m (2 µm).
+pub const DEFAULT_TOLERANCE: f64 = 2e-6;

@@ -1,0 +1,88 @@
+//! Errors of the exports: bad input, geometry that cannot be made, and failed writes.
+
+use camdesign::LawError;
+use thiserror::Error;
+
+/// Why an export was refused or failed.
+///
+/// Fields are SI (metres, radians) unless their name carries a unit; messages are written in
+/// millimetres and degrees, the units a designer reads.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum ExportError {
+    /// The cam law, its offset surface or its tool path was refused by `camdesign`.
+    #[error("cam geometry: {0}")]
+    Law(#[from] LawError),
+    /// A scalar input is outside its valid range.
+    #[error("{name} = {value}: {rule}")]
+    InvalidInput {
+        /// Name of the offending input.
+        name: &'static str,
+        /// The value given (SI).
+        value: f64,
+        /// The rule it breaks, in words.
+        rule: String,
+    },
+    /// The pitch law and the surface given together do not share one pitch radius.
+    #[error(
+        "the pitch law has r_p = {law_mm} mm but the surface was built on r_p = {surface_mm} mm: pass the surface of this law (law.surface(tip_radius))"
+    )]
+    PitchMismatch {
+        /// Pitch radius of the law, mm.
+        law_mm: f64,
+        /// Pitch radius of the surface, mm.
+        surface_mm: f64,
+    },
+    /// The cam body's base is so low that the top face reaches the bottom face `z = 0`.
+    #[error(
+        "base height {base_mm} mm is too low: the top face z = base + surface(θ) comes down to {lowest_mm:.6} mm at θ = {theta_deg:.4}°, and the body must be at least {min_wall_mm} mm thick everywhere; use a base height above {needed_mm:.6} mm"
+    )]
+    BaseTooLow {
+        /// The base height given, mm.
+        base_mm: f64,
+        /// Lowest height of the top face, mm.
+        lowest_mm: f64,
+        /// Where the top face is lowest, degrees.
+        theta_deg: f64,
+        /// Thinnest body accepted, mm.
+        min_wall_mm: f64,
+        /// Smallest base height that works, mm.
+        needed_mm: f64,
+    },
+    /// The tessellation would exceed the triangle limit.
+    #[error(
+        "tessellating to a tolerance of {tolerance_mm} mm needs about {triangles} triangles, more than the limit of {limit}; use a coarser tolerance"
+    )]
+    MeshTooLarge {
+        /// Chordal tolerance asked for, mm.
+        tolerance_mm: f64,
+        /// Estimated triangle count.
+        triangles: usize,
+        /// The limit, [`crate::stl::MAX_TRIANGLES`].
+        limit: usize,
+    },
+    /// A mesh is not a closed, consistently oriented 2-manifold with non-degenerate faces.
+    #[error("the mesh is not a valid closed solid: {reason}")]
+    BadMesh {
+        /// What is wrong, naming the face or edge.
+        reason: String,
+    },
+    /// The tool would cut into the surface away from where it is meant to touch it.
+    #[error(
+        "gouge at θ = {theta_deg:.4}°: the centre of the tool of radius {tool_mm} mm comes within {clearance_mm:.6} mm of the surface (it must stay at least its radius away); the law has a slot or valley narrower than the tool: use a smaller tool or widen the valley"
+    )]
+    Gouge {
+        /// Where it happens, degrees.
+        theta_deg: f64,
+        /// Tool radius, mm.
+        tool_mm: f64,
+        /// Distance from the tool centre to the surface there, mm.
+        clearance_mm: f64,
+    },
+    /// The DXF writer failed.
+    #[error("writing the DXF: {0}")]
+    Dxf(#[from] ::dxf::DxfError),
+    /// Writing the output failed.
+    #[error("writing the output: {0}")]
+    Io(#[from] std::io::Error),
+}

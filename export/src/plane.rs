@@ -1,0 +1,216 @@
+//! Geometry in a developed plane: exact distances to segments, and the developed plane of
+//! another radius (the pitch plane scaled along `s`).
+//!
+//! A face cam has the same `h(θ)` at every radius `r`, so its developed plane at `r`,
+//! `x = r θ`, is the pitch plane `s = r_p θ` scaled along `s` by `k = r / r_p`: lines stay
+//! lines and a circular arc of radius `R` becomes an elliptical arc of semi-axes `k R` (along
+//! x) and `R` (along h).
+
+use std::f64::consts::TAU;
+
+use camdesign::{Arc, Bend, CamLaw, LiftCurve, Segment};
+
+/// Circle angle of the point of `a` at abscissa `s`, rad: in `(0, π)` on a crest, in
+/// `(−π, 0)` in a valley.
+pub(crate) fn arc_angle(a: &Arc, s: f64) -> f64 {
+    (a.h(s) - a.ch).atan2(s - a.cs)
+}
+
+/// The arc's angular span `(lo, hi)`, rad, with `lo < hi`, counter-clockwise from `lo` to `hi`.
+pub(crate) fn arc_span(a: &Arc) -> (f64, f64) {
+    let (p0, p1) = (arc_angle(a, a.s0), arc_angle(a, a.s1));
+    match a.bend {
+        // crest: s grows as the angle falls
+        Bend::Convex => (p1, p0),
+        Bend::Concave => (p0, p1),
+    }
+}
+
+/// Exact distance from `(x, y)` to a segment of the pitch plane.
+pub(crate) fn distance_to_segment(g: &Segment, x: f64, y: f64) -> f64 {
+    match g {
+        Segment::Line(l) => {
+            let (ds, dh) = (l.s1 - l.s0, l.h1 - l.h0);
+            let t = (((x - l.s0) * ds + (y - l.h0) * dh) / (ds * ds + dh * dh)).clamp(0.0, 1.0);
+            (x - l.s0 - t * ds).hypot(y - l.h0 - t * dh)
+        }
+        Segment::Arc(a) => {
+            let (lo, hi) = arc_span(a);
+            let psi = (y - a.ch).atan2(x - a.cs);
+            if psi >= lo && psi <= hi {
+                ((x - a.cs).hypot(y - a.ch) - a.radius).abs()
+            } else {
+                let (h0, h1) = (a.h(a.s0), a.h(a.s1));
+                (x - a.s0).hypot(y - h0).min((x - a.s1).hypot(y - h1))
+            }
+        }
+    }
+}
+
+/// Distance from `(x, y)` to the curve of a law in the developed plane of radius `k r_p`
+/// (`k = 1`: the pitch plane, exact; otherwise lines are exact and the elliptical arcs are
+/// minimised numerically to ~1e-12 of their size), over the periodic copies of the law.
+pub(crate) fn distance_to_law(law: &CamLaw, k: f64, x: f64, y: f64) -> f64 {
+    let period = k * law.period();
+    let mut best = f64::INFINITY;
+    for wrap in [0.0, -period, period] {
+        for g in law.segments() {
+            // nothing of the segment is nearer than its span along x
+            let (x0, x1) = (k * g.start() + wrap, k * g.end() + wrap);
+            let gap = if x < x0 {
+                x0 - x
+            } else if x > x1 {
+                x - x1
+            } else {
+                0.0
+            };
+            if gap >= best {
+                continue;
+            }
+            let d = if k == 1.0 {
+                distance_to_segment(&g.shifted(wrap), x, y)
+            } else {
+                match g {
+                    Segment::Line(l) => {
+                        let scaled =
+                            camdesign::Line::new(k * l.s0 + wrap, l.h0, k * l.s1 + wrap, l.h1);
+                        distance_to_segment(&Segment::Line(scaled), x, y)
+                    }
+                    Segment::Arc(a) => distance_to_ellipse_arc(a, k, x - wrap, y),
+                }
+            };
+            best = best.min(d);
+        }
+    }
+    best
+}
+
+/// Distance from `(x, y)` to the arc `a` scaled along `s` by `k`, by sampling its circle angle
+/// and refining the best bracket with a golden-section search.
+fn distance_to_ellipse_arc(a: &Arc, k: f64, x: f64, y: f64) -> f64 {
+    let (lo, hi) = arc_span(a);
+    let d2 = |phi: f64| {
+        let px = k * (a.cs + a.radius * phi.cos());
+        let py = a.ch + a.radius * phi.sin();
+        (px - x).powi(2) + (py - y).powi(2)
+    };
+    const N: usize = 24;
+    let at = |j: usize| lo + (hi - lo) * j as f64 / N as f64;
+    let (mut jbest, mut vbest) = (0, d2(lo));
+    for j in 1..=N {
+        let v = d2(at(j));
+        if v < vbest {
+            (jbest, vbest) = (j, v);
+        }
+    }
+    let (mut a0, mut b0) = (at(jbest.saturating_sub(1)), at((jbest + 1).min(N)));
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut c, mut d) = (b0 - g * (b0 - a0), a0 + g * (b0 - a0));
+    let (mut fc, mut fd) = (d2(c), d2(d));
+    while b0 - a0 > 1e-13 * (1.0 + (hi - lo).abs()) {
+        if fc < fd {
+            b0 = d;
+            (d, fd) = (c, fc);
+            c = b0 - g * (b0 - a0);
+            fc = d2(c);
+        } else {
+            a0 = c;
+            (c, fc) = (d, fd);
+            d = a0 + g * (b0 - a0);
+            fd = d2(d);
+        }
+    }
+    vbest.min(fc).min(fd).sqrt()
+}
+
+/// The segments of `surface` that overlap the band `[a, b]` (rad), with the overlap in `s`.
+pub(crate) fn overlapping(
+    surface: &CamLaw,
+    a: f64,
+    b: f64,
+) -> impl Iterator<Item = (&Segment, f64, f64)> {
+    let rp = surface.pitch_radius();
+    let (sa, sb) = (a * rp, b * rp);
+    let (first, _) = surface.locate(a);
+    surface.segments()[first..]
+        .iter()
+        .take_while(move |g| g.start() < sb)
+        .map(move |g| (g, sa.max(g.start()), sb.min(g.end())))
+}
+
+/// Largest vertical gap between `h(θ)` and its chord over `[a, b]`, m: on every segment at
+/// the ends of its overlap, and on an arc also where it runs parallel to the chord.
+pub(crate) fn chord_gap(surface: &CamLaw, a: f64, b: f64) -> f64 {
+    let rp = surface.pitch_radius();
+    let (sa, sb) = (a * rp, b * rp);
+    let (ha, hb) = (surface.h(a), surface.h(b.min(TAU - 1e-15)));
+    let m = (hb - ha) / (sb - sa);
+    let gap = |g: &Segment, s: f64| (g.h(s) - (ha + m * (s - sa))).abs();
+    overlapping(surface, a, b)
+        .map(|(g, s0, s1)| {
+            let mut e = gap(g, s0).max(gap(g, s1));
+            if let Segment::Arc(arc) = g {
+                // h' = m where s − s_c = −sign · m R / √(1 + m²)
+                let s = arc.cs - arc.bend.sign() * m * arc.radius / m.hypot(1.0);
+                if s > s0 && s < s1 {
+                    e = e.max(gap(g, s));
+                }
+            }
+            e
+        })
+        .fold(0.0, f64::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn distance_to_arc_and_line_closed_form() {
+        let a = Arc::new(0.0, 0.0, 1.0, -0.5, 0.5, Bend::Convex);
+        let g = Segment::Arc(a);
+        assert_relative_eq!(distance_to_segment(&g, 0.0, 2.0), 1.0, epsilon = 1e-15);
+        assert_relative_eq!(distance_to_segment(&g, 0.0, 0.25), 0.75, epsilon = 1e-15);
+        // beyond the span: distance to the nearer end
+        let end: (f64, f64) = (0.5, 0.75f64.sqrt());
+        assert_relative_eq!(
+            distance_to_segment(&g, 3.0, 0.0),
+            (3.0 - end.0).hypot(end.1),
+            epsilon = 1e-15
+        );
+        let v = Arc::new(0.0, 0.0, 1.0, -0.5, 0.5, Bend::Concave);
+        assert_relative_eq!(
+            distance_to_segment(&Segment::Arc(v), 0.0, -3.0),
+            2.0,
+            epsilon = 1e-15
+        );
+        let (lo, hi) = arc_span(&v);
+        assert!(lo < hi && hi < 0.0);
+        let l = Segment::Line(camdesign::Line::new(0.0, 0.0, 1.0, 1.0));
+        assert_relative_eq!(
+            distance_to_segment(&l, 1.0, 0.0),
+            0.5f64.sqrt(),
+            epsilon = 1e-15
+        );
+        assert_relative_eq!(distance_to_segment(&l, 2.0, 1.0), 1.0, epsilon = 1e-15);
+    }
+
+    #[test]
+    fn distance_to_scaled_arc_matches_circle_at_unit_scale() {
+        let a = Arc::new(0.3, 0.1, 0.2, 0.2, 0.45, Bend::Convex);
+        for &(x, y) in &[(0.3, 0.5), (0.25, 0.2), (0.5, 0.4), (0.0, 0.0)] {
+            assert_relative_eq!(
+                distance_to_ellipse_arc(&a, 1.0, x, y),
+                distance_to_segment(&Segment::Arc(a), x, y),
+                epsilon = 1e-12
+            );
+        }
+        // scaled by 2 along s, the apex (0.6, 0.3) is 0.2 below (0.6, 0.5)
+        assert_relative_eq!(
+            distance_to_ellipse_arc(&a, 2.0, 0.6, 0.5),
+            0.2,
+            epsilon = 1e-12
+        );
+    }
+}

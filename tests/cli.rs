@@ -476,29 +476,86 @@ fn design_writes_every_file_and_never_a_partial_directory() {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("k1");
-    let run = camforge(&["design", "examples/oscar-k1.toml", "--out", out.to_str().unwrap()]);
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let run = camforge(&[
+        "design",
+        "examples/oscar-k1.toml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
     for f in [
-        "design.toml", "optimize.json", "analysis.json", "torque.json", "report.md", "cam.dxf", "cam.stl", "machining.csv",
-        "kinematics.svg", "slope.svg", "thrust.svg", "torque.svg", "duty-map.svg", "ripple-map.svg",
+        "design.toml",
+        "optimize.json",
+        "analysis.json",
+        "torque.json",
+        "report.md",
+        "cam.dxf",
+        "cam.stl",
+        "machining.csv",
+        "kinematics.svg",
+        "slope.svg",
+        "thrust.svg",
+        "torque.svg",
+        "duty-map.svg",
+        "ripple-map.svg",
     ] {
         assert!(out.join(f).is_file(), "{f} missing");
     }
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
-    assert!(report.contains("✓ all") && report.contains("(cam.dxf)") && report.contains("(kinematics.svg)"), "{report}");
+    assert!(
+        report.contains("✓ all")
+            && report.contains("(cam.dxf)")
+            && report.contains("(kinematics.svg)"),
+        "{report}"
+    );
     // the written design reproduces the optimum
-    let opt: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("optimize.json")).unwrap()).unwrap();
-    let again = json(&["analyze", out.join("design.toml").to_str().unwrap(), "--json"]);
-    assert!((again["duty"]["asymmetry"].as_f64().unwrap() - opt["value"].as_f64().unwrap()).abs() < 1e-9);
+    let opt: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("optimize.json")).unwrap()).unwrap();
+    let again = json(&[
+        "analyze",
+        out.join("design.toml").to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(
+        (again["duty"]["asymmetry"].as_f64().unwrap() - opt["value"].as_f64().unwrap()).abs()
+            < 1e-9
+    );
     // an existing directory is not clobbered without --force
-    let again = camforge(&["design", "examples/oscar-k1.toml", "--out", out.to_str().unwrap()]);
+    let again = camforge(&[
+        "design",
+        "examples/oscar-k1.toml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(again.status.code(), Some(2));
-    assert!(camforge(&["design", "examples/oscar-k1.toml", "--out", out.to_str().unwrap(), "--force"]).status.success());
+    assert!(
+        camforge(&[
+            "design",
+            "examples/oscar-k1.toml",
+            "--out",
+            out.to_str().unwrap(),
+            "--force"
+        ])
+        .status
+        .success()
+    );
     // a failing design (conflicting limits) exits 3 and leaves nothing behind
     let bad = dir.join("bad");
-    let run = camforge(&["design", "tests/specs/infeasible.toml", "--out", bad.to_str().unwrap()]);
+    let run = camforge(&[
+        "design",
+        "tests/specs/infeasible.toml",
+        "--out",
+        bad.to_str().unwrap(),
+    ]);
     assert_eq!(run.status.code(), Some(3));
-    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
     assert_eq!(left, vec![std::ffi::OsString::from("k1")], "{left:?}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -152,9 +152,12 @@ pub enum LpOutcome {
     Failed(String),
 }
 
+/// One row: its coefficients `(variable, value)`, right-hand side, kind and index.
+type Row = (Vec<(usize, f64)>, f64, RowKind, usize);
+
 struct Rows {
-    eq: Vec<(Vec<(usize, f64)>, f64, RowKind, usize)>,
-    le: Vec<(Vec<(usize, f64)>, f64, RowKind, usize)>,
+    eq: Vec<Row>,
+    le: Vec<Row>,
 }
 
 /// Per-corner coefficients at the linearisation point.

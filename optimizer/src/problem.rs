@@ -160,10 +160,10 @@ impl Problem {
         if self.jumps.is_empty() || self.jumps.iter().any(|&k| k == 0 || k > 360) {
             return bad("jumps", 0.0, "give jump counts from 1 to 360");
         }
-        if let Family::FallChain { segments } = self.family {
-            if !(2..=12).contains(&segments) {
-                return bad("fall_segments", segments as f64, "must lie in 2..=12");
-            }
+        if let Family::FallChain { segments } = self.family
+            && !(2..=12).contains(&segments)
+        {
+            return bad("fall_segments", segments as f64, "must lie in 2..=12");
         }
         let c = &self.capsule;
         if c.sliders == 0 || !(c.pitch_radius > 0.0) || !(c.inner_radius > 0.0) || !(c.omega > 0.0)

@@ -109,6 +109,14 @@ struct Candidate {
     fillets: Vec<f64>,
 }
 
+/// A jump solution built into a law.
+struct Built {
+    solution: JumpSolution,
+    corners: Vec<(f64, f64)>,
+    fillets: Vec<f64>,
+    law: CamLaw,
+}
+
 struct Search<'a> {
     problem: &'a Problem,
     jumps: u32,
@@ -333,33 +341,29 @@ impl<'a> Search<'a> {
         let l = &self.problem.limits;
         let mut v = 0.0;
         let mut names = Vec::new();
-        if let (Some(max), Some(t)) = (l.max_motor_torque, m.peak_torque) {
-            if t > max {
-                v += (t - max) / max.max(1e-6);
-                names.push("max_motor_torque_mnm".to_string());
-            }
+        if let (Some(max), Some(t)) = (l.max_motor_torque, m.peak_torque)
+            && t > max
+        {
+            v += (t - max) / max.max(1e-6);
+            names.push("max_motor_torque_mnm".to_string());
         }
-        if let Some(max) = l.max_ripple_cv {
-            if m.ripple_cv > max {
-                v += (m.ripple_cv - max) / max.max(1e-6);
-                names.push("max_ripple_cv".to_string());
-            }
+        if let Some(max) = l.max_ripple_cv
+            && m.ripple_cv > max
+        {
+            v += (m.ripple_cv - max) / max.max(1e-6);
+            names.push("max_ripple_cv".to_string());
         }
-        if let (Some(min), Some(g)) = (l.min_separation_margin, m.min_margin) {
-            if g < min {
-                v += (min - g).min(1e6);
-                names.push("min_separation_margin_n".to_string());
-            }
+        if let (Some(min), Some(g)) = (l.min_separation_margin, m.min_margin)
+            && g < min
+        {
+            v += (min - g).min(1e6);
+            names.push("min_separation_margin_n".to_string());
         }
         (v, names)
     }
 
     /// Solves the LP for an outer point and builds its law.
-    fn design(
-        &self,
-        shape: f64,
-        preload: f64,
-    ) -> Result<(JumpSolution, Vec<(f64, f64)>, Vec<f64>, CamLaw), LpOutcome> {
+    fn design(&self, shape: f64, preload: f64) -> Result<Built, Box<LpOutcome>> {
         let mut lp = self.lp_for(shape, preload);
         let start = Angles {
             rise: (lp.stroke.0 / (0.8 * lp.period)).atan(),
@@ -377,11 +381,16 @@ impl<'a> Search<'a> {
             LpOutcome::Solved(s) => {
                 let (corners, fillets) = self.law_of(&s);
                 match polyline(self.problem.capsule.pitch_radius, &corners, &fillets) {
-                    Ok(law) => Ok((s, corners, fillets, law)),
-                    Err(e) => Err(LpOutcome::Failed(e.to_string())),
+                    Ok(law) => Ok(Built {
+                        solution: s,
+                        corners,
+                        fillets,
+                        law,
+                    }),
+                    Err(e) => Err(Box::new(LpOutcome::Failed(e.to_string()))),
                 }
             }
-            other => Err(other),
+            other => Err(Box::new(other)),
         }
     }
 
@@ -390,7 +399,13 @@ impl<'a> Search<'a> {
         let (shape, pu) = (u[0], u[1]);
         let outside = (shape - shape.clamp(0.0, 1.0)).abs() + (pu - pu.clamp(0.0, 1.0)).abs();
         let preload = self.preload_of(pu);
-        let Ok((sol, corners, fillets, law)) = self.design(shape, preload) else {
+        let Ok(Built {
+            solution: sol,
+            corners,
+            fillets,
+            law,
+        }) = self.design(shape, preload)
+        else {
             return 1e3 + outside;
         };
         let m = self.metrics(&law, preload, SEARCH_SAMPLES, false);
@@ -680,7 +695,9 @@ fn optimize_jumps(problem: &Problem, jumps: u32) -> JumpResult {
         termination,
     };
     // the most permissive point first: if its LP is infeasible, the limits conflict
-    if let Err(LpOutcome::Infeasible(rows)) = search.design(1.0, problem.limits.preload_max) {
+    if let Err(out) = search.design(1.0, problem.limits.preload_max)
+        && let LpOutcome::Infeasible(rows) = *out
+    {
         return empty(
             "infeasible",
             Some(explain_infeasible(problem, jumps, &rows)),
@@ -748,23 +765,23 @@ fn optimize_jumps(problem: &Problem, jumps: u32) -> JumpResult {
         .map(|law| search.metrics(law, best.preload, VERIFY_SAMPLES, true));
     if let Some(m) = &m {
         let l = &problem.limits;
-        if let (Some(max), Some(t)) = (l.max_motor_torque, m.peak_torque) {
-            if t > 0.97 * max {
-                binding.push(Binding {
-                    limit: "max_motor_torque_mnm".into(),
-                    gain_per_unit: f64::NAN,
-                    source: "finite-difference",
-                });
-            }
+        if let (Some(max), Some(t)) = (l.max_motor_torque, m.peak_torque)
+            && t > 0.97 * max
+        {
+            binding.push(Binding {
+                limit: "max_motor_torque_mnm".into(),
+                gain_per_unit: f64::NAN,
+                source: "finite-difference",
+            });
         }
-        if let Some(max) = l.max_ripple_cv {
-            if m.ripple_cv > 0.97 * max {
-                binding.push(Binding {
-                    limit: "max_ripple_cv".into(),
-                    gain_per_unit: f64::NAN,
-                    source: "finite-difference",
-                });
-            }
+        if let Some(max) = l.max_ripple_cv
+            && m.ripple_cv > 0.97 * max
+        {
+            binding.push(Binding {
+                limit: "max_ripple_cv".into(),
+                gain_per_unit: f64::NAN,
+                source: "finite-difference",
+            });
         }
     }
     let value = m.map(|m| search.score(&m, 0.0));
@@ -847,10 +864,10 @@ pub fn optimize(problem: &Problem) -> Result<OptimizeResult, OptimizeError> {
     };
     let mut best: Option<usize> = None;
     for (i, r) in per_jumps.iter().enumerate() {
-        if let Some(v) = r.value {
-            if best.is_none_or(|b| better(v, per_jumps[b].value.expect("best has a value"))) {
-                best = Some(i);
-            }
+        if let Some(v) = r.value
+            && best.is_none_or(|b| better(v, per_jumps[b].value.expect("best has a value")))
+        {
+            best = Some(i);
         }
     }
     Ok(OptimizeResult { per_jumps, best })
@@ -970,10 +987,10 @@ mod tests {
                     let pr = params(hi);
                     let corners = pr.corners();
                     let (law, checks) = verify(&p, &corners, &vec![blend; corners.len()], 0.5);
-                    if let Some(law) = law {
-                        if checks.iter().all(|c| c.ok) {
-                            brute = brute.max(law.duty().asymmetry());
-                        }
+                    if let Some(law) = law
+                        && checks.iter().all(|c| c.ok)
+                    {
+                        brute = brute.max(law.duty().asymmetry());
                     }
                 }
             }

@@ -9,35 +9,48 @@
 //! # The mesh
 //!
 //! The revolution is cut at angles `θ_i` (every segment end of `S` is one, so corners are
-//! exact); each angle carries a *line* of vertices: radially across the top and the bottom
+//! exact, except segments shorter than about a micrometre whose chord stays within the
+//! tolerance); each angle carries a *line* of vertices: radially across the top and the bottom
 //! faces, axially up the bore and the outer wall. Consecutive lines are stitched by a zipper
-//! that pairs their vertices by relative position, so neighbouring lines may have different
-//! vertex counts without T-junctions. Every vertex lies on the exact solid; vertices are
-//! shared by index (welded by construction, never by comparing floats).
+//! that pairs their vertices by relative position (choosing the fatter triangle where either
+//! order would do), so neighbouring lines may have different vertex counts without
+//! T-junctions. Every vertex lies on the exact solid; vertices are shared by index (welded by
+//! construction, never by comparing floats).
 //!
 //! # Accuracy (`tol`, the chordal tolerance)
 //!
 //! The gap between the mesh and the exact solid is bounded as follows (first order in the
-//! cell size; the tests measure it on the mesh):
+//! cell size; the tests measure it on the mesh by sampling every face):
 //!
 //! - along θ, the chord of `z(θ)` over one step: on a line of the law 0 (z is linear in θ),
 //!   on an arc the exact vertical gap of its chord, kept `≤ tol/2` by bisecting the arc;
 //! - across a cell: on the top face `F(x, y) = S(atan2(y, x))` has, in the radial/tangential
 //!   frame, the Hessian `[[0, −S'/r²], [−S'/r², S''/r²]]` (`S' = dS/dθ`); its twist term
-//!   leaves `|S'| Δr Δθ / (4 r)` in a cell of `Δr × r Δθ`. Cells are at most `ASPECT` times
-//!   longer radially than wide (`Δr ≤ ASPECT · r Δθ`, with radial vertices spaced
-//!   geometrically), so the twist error is `|S'| ASPECT Δθ² / 4`, kept `≤ tol/2`;
+//!   leaves `|S'| Δr Δθ / (4 r)` in a cell of `Δr × r Δθ`. The radial vertices are spaced in
+//!   equal steps of `asinh(r / F)` (`F` the steepest `|S'|` beside the line), so a cell is
+//!   `Δr ≈ ASPECT · Δθ √(r² + F²)` long: about `ASPECT` times its width on the tilted face,
+//!   geometric spacing where the face is flat, uniform where it is steep. The twist error is
+//!   then at most `F ASPECT Δθ² √(R_in² + F²) / (4 R_in)`, kept `≤ tol/2` by the step (and
+//!   checked band by band against the spacing each line actually got);
 //! - around: the walls and the edges of the faces are polygons inscribed in their circles,
 //!   with sagitta `R_out (1 − cos(Δθ/2)) ≤ tol`.
 //!
 //! The top-face gaps are vertical (axial), which bounds the normal distance from above. The
 //! volume then differs from the exact `½ (R_out² − R_in²) ∫ (base + S) dθ` by at most
 //! `tol` times the area of the faces that carry these errors (see [`volume_tolerance`]);
-//! in practice it is far closer, since the inscribed walls and the chords of crests and
-//! valleys partly cancel.
+//! in practice it is several times closer (the inscribed outer wall loses what the inscribed
+//! bore gains back in part, and the chords of crests and valleys partly cancel).
 //!
-//! Neighbouring steps differ by at most a factor 2 and cells are kept near their `ASPECT`,
-//! so the mesh has no slivers: the smallest angle is reported by [`Mesh::min_angle`].
+//! # Shape of the triangles
+//!
+//! Neighbouring steps differ by at most a factor 2 and cells are kept near `ASPECT` (1.5) on
+//! the faces; up the walls the vertices are spaced in equal steps of `asinh(m t)` (`t` the
+//! relative height, `m = F / r` the slope of the top edge), so that cells stay fat both at
+//! the bottom and under a steep top edge. With vertices only on radial lines, a triangle that
+//! touches the top edge of a wall where the surface is as steep as `β` (at that radius)
+//! cannot have all its angles above about `90° − β`: the smallest angle
+//! ([`Mesh::min_angle`]) is about half of that under the steepest flank, and 10°–20°
+//! elsewhere (8.3° for the paper's cam on a 6 mm bore, where `β = 72°`).
 
 use std::f64::consts::{PI, TAU};
 use std::io::Write;

@@ -124,10 +124,12 @@ fn export_files(
 
 /// Everything `design` writes, in memory.
 pub fn build(path: &Path, optimise: bool) -> anyhow::Result<(Files, String)> {
+    let spinner = crate::progress::Spinner::start("loading the spec");
     let mut d = spec::load(path)?;
     let mut verification: Option<Verification> = None;
     let mut files: Files = Vec::new();
     if let (true, Some(problem)) = (optimise, d.problem.clone()) {
+        spinner.say("optimising");
         let result = optimize_cmd::solve(path, &problem)?;
         let rep = optimize_cmd::report(&problem, &result);
         let Some(i) = result.best else {
@@ -170,6 +172,7 @@ pub fn build(path: &Path, optimise: bool) -> anyhow::Result<(Files, String)> {
     } else {
         files.push(("design.toml".into(), std::fs::read(path)?));
     }
+    spinner.say("analysing");
     let analysis = analyze::report(&d, path);
     files.push((
         "analysis.json".into(),
@@ -214,7 +217,7 @@ pub fn build(path: &Path, optimise: bool) -> anyhow::Result<(Files, String)> {
             None
         }
     };
-    // plots
+    spinner.say("plotting");
     let mut plot = |kind: PlotKind, svg: String, files: &mut Files| {
         files.push((kind.file_name().into(), svg.into_bytes()));
         data.plots.push(Plot {
@@ -298,6 +301,7 @@ pub fn build(path: &Path, optimise: bool) -> anyhow::Result<(Files, String)> {
         plots::ripple_map_svg(&ripple, Some(duty.asymmetry()))?,
         &mut files,
     );
+    spinner.say("exporting DXF, STL and the machining table");
     export_files(&d, path, &mut files, &mut data)?;
     let report = crate::report::render(&data);
     files.push(("report.md".into(), report.into_bytes()));

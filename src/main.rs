@@ -6,6 +6,7 @@ mod design_cmd;
 mod optimize_cmd;
 mod output;
 mod plots;
+mod progress;
 mod report;
 mod simulate_cmd;
 mod spec;

@@ -20,6 +20,97 @@ pub struct OptimizeArgs {
     /// Write the optimum as a complete spec (`family = "polyline"`) that `analyze` reproduces.
     #[arg(long)]
     pub emit_spec: Option<PathBuf>,
+    /// Sweep one limit from the unconstrained optimum's value down and write the front
+    /// (objective against the limit) as CSV: `ripple` (`max_ripple_cv`) or `torque`
+    /// (`max_motor_torque_mnm`).
+    #[arg(long)]
+    pub pareto: Option<String>,
+    /// Points of the Pareto front.
+    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(2..=200))]
+    pub points: u32,
+    /// Write the Pareto CSV here (atomically) instead of standard output.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Which limit a Pareto front sweeps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ParetoLimit {
+    /// `max_ripple_cv`.
+    Ripple,
+    /// `max_motor_torque_mnm`.
+    Torque,
+}
+
+/// The value of the swept quantity for a verified optimum (cv, or peak torque in N·m).
+fn pareto_metric(p: &optimizer::Problem, j: &JumpResult, which: ParetoLimit) -> Option<f64> {
+    let law = j.law.as_ref()?;
+    let c = &p.capsule;
+    match which {
+        ParetoLimit::Ripple => {
+            camdesign::IdealThrust::new(law, c.sliders, c.loads.wall_friction, c.wall_loss)
+                .ripple_cv()
+        }
+        ParetoLimit::Torque => {
+            let loads = camdesign::SliderLoads {
+                preload: j.preload,
+                ..c.loads
+            };
+            camdesign::DriveModel::new(law, c.sliders, loads, c.bearing_loss, c.inner_radius)
+                .ok()
+                .map(|m| m.motor_torque(c.omega, 3600).max)
+        }
+    }
+}
+
+/// The Pareto front as CSV: the limit from the value of the optimum without it (where it does
+/// not bind) down to 30 % of that value (torque) or 10 % (ripple), in `points` steps.
+pub fn pareto_csv(
+    p: &optimizer::Problem,
+    which: ParetoLimit,
+    points: usize,
+) -> anyhow::Result<String> {
+    let mut free = p.clone();
+    match which {
+        ParetoLimit::Ripple => free.limits.max_ripple_cv = None,
+        ParetoLimit::Torque => free.limits.max_motor_torque = None,
+    }
+    let r0 = optimizer::optimize(&free)?;
+    let Some(b0) = r0.best else {
+        return Err(Infeasible(
+            "the problem is infeasible even without the swept limit: no Pareto front".into(),
+        )
+        .into());
+    };
+    let m0 = pareto_metric(&free, &r0.per_jumps[b0], which)
+        .ok_or_else(|| Infeasible("the free optimum has no value of the swept quantity".into()))?;
+    let (key, scale, low) = match which {
+        ParetoLimit::Ripple => ("max_ripple_cv", 1.0, 0.1),
+        ParetoLimit::Torque => ("max_motor_torque_mnm", 1e3, 0.3),
+    };
+    let mut csv = format!("{key},status,value,jumps,asymmetry\n");
+    for i in 0..points {
+        let limit = m0 * (1.0 - (1.0 - low) * i as f64 / (points - 1) as f64);
+        let mut q = p.clone();
+        match which {
+            ParetoLimit::Ripple => q.limits.max_ripple_cv = Some(limit),
+            ParetoLimit::Torque => q.limits.max_motor_torque = Some(limit),
+        }
+        let r = optimizer::optimize(&q)?;
+        match r.best.map(|b| &r.per_jumps[b]) {
+            Some(j) => {
+                csv += &format!(
+                    "{:.9},optimal,{:.9},{},{:.9}\n",
+                    limit * scale,
+                    j.value.unwrap_or(f64::NAN),
+                    j.jumps,
+                    j.asymmetry.unwrap_or(f64::NAN)
+                )
+            }
+            None => csv += &format!("{:.9},infeasible,,,\n", limit * scale),
+        }
+    }
+    Ok(csv)
 }
 
 /// The optimum's law in spec units.
@@ -304,7 +395,34 @@ pub fn solve(path: &Path, p: &optimizer::Problem) -> anyhow::Result<OptimizeResu
 /// Runs the subcommand.
 pub fn run(a: &OptimizeArgs) -> anyhow::Result<()> {
     let (d, p) = load(&a.spec)?;
+    if let Some(which) = &a.pareto {
+        let which = match which.as_str() {
+            "ripple" => ParetoLimit::Ripple,
+            "torque" => ParetoLimit::Torque,
+            other => {
+                return Err(crate::sweep_cmd::BadArgument(format!(
+                    "--pareto {other:?}: expected `ripple` or `torque`"
+                ))
+                .into());
+            }
+        };
+        if which == ParetoLimit::Torque && d.loads.is_none() {
+            return Err(SpecError {
+                file: a.spec.clone(),
+                at: None,
+                key: Some("spring".into()),
+                message: "a torque front needs a [spring] section".into(),
+            }
+            .into());
+        }
+        let spinner = crate::progress::Spinner::start("sweeping the Pareto front");
+        let csv = pareto_csv(&p, which, a.points as usize)?;
+        drop(spinner);
+        return output::emit(a.out.as_deref(), &csv);
+    }
+    let spinner = crate::progress::Spinner::start("optimising");
     let result = solve(&a.spec, &p)?;
+    drop(spinner);
     let rep = report(&p, &result);
     if a.json {
         println!("{}", serde_json::to_string_pretty(&rep)?);

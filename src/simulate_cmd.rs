@@ -210,7 +210,9 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<()> {
     let target = parse_target(&a.target_sign)?;
     let d = spec::load(&a.spec)?;
     let rpm = d.speed(a.rpm)?;
+    let spinner = crate::progress::Spinner::start("simulating");
     let (report, run) = simulate(&d, &a.spec, model, rpm, a.steps_per_rev as usize, target)?;
+    drop(spinner);
     if let Some(p) = &a.trace {
         output::write_atomic(p, trace_csv(&run).as_bytes())?;
     }

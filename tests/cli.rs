@@ -559,3 +559,36 @@ fn design_writes_every_file_and_never_a_partial_directory() {
     assert_eq!(left, vec![std::ffi::OsString::from("k1")], "{left:?}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn optimize_pareto_front_is_monotone() {
+    let out = camforge(&[
+        "optimize",
+        "examples/oscar-torque-limited.toml",
+        "--pareto",
+        "torque",
+        "--points",
+        "3",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 3);
+    // a tighter torque limit can only cost asymmetry
+    let values: Vec<f64> = rows
+        .iter()
+        .filter(|r| r[1] == "optimal")
+        .map(|r| r[2].parse().unwrap())
+        .collect();
+    assert!(values.windows(2).all(|w| w[1] <= w[0] + 1e-9), "{values:?}");
+    let limits: Vec<f64> = rows.iter().map(|r| r[0].parse().unwrap()).collect();
+    assert!(limits.windows(2).all(|w| w[1] < w[0]));
+}

@@ -999,6 +999,89 @@ mod tests {
         assert!(v >= brute - 1e-6, "optimiser {v} < brute force {brute}");
     }
 
+    /// The best oscar law of a grid (advance, dwell, blend, preload) meeting every limit; the
+    /// sharp height is bisected so the filleted law has exactly the stroke asked.
+    fn brute_force(p: &Problem, preloads: &[f64]) -> (f64, Vec<f64>) {
+        let mut best = f64::NEG_INFINITY;
+        let mut peaks = Vec::new();
+        for ia in 0..24 {
+            let a = 0.03 + 0.004 * ia as f64;
+            for w in [0.004, 0.006, 0.01] {
+                for blend in [0.0002, 0.0004] {
+                    let params = |h: f64| OscarParams {
+                        jumps: 1,
+                        stroke: h,
+                        advance_fraction: a,
+                        dwell_fraction: w,
+                        blend,
+                    };
+                    let stroke_at = |h: f64| {
+                        oscar(0.010, &params(h))
+                            .map(|l| l.stroke())
+                            .unwrap_or(f64::NAN)
+                    };
+                    let (mut lo, mut hi) = (0.010, 0.0105);
+                    if !(stroke_at(hi) >= 0.010) {
+                        continue;
+                    }
+                    for _ in 0..60 {
+                        let mid = 0.5 * (lo + hi);
+                        if stroke_at(mid) < 0.010 {
+                            lo = mid
+                        } else {
+                            hi = mid
+                        }
+                    }
+                    let corners = params(hi).corners();
+                    for &f0 in preloads {
+                        let (law, checks) = verify(p, &corners, &vec![blend; corners.len()], f0);
+                        let Some(law) = law else { continue };
+                        let loads = SliderLoads {
+                            preload: f0,
+                            ..p.capsule.loads
+                        };
+                        if let Ok(m) = DriveModel::new(&law, 12, loads, 0.0, 0.009) {
+                            peaks.push(m.motor_torque(p.capsule.omega, 3600).max);
+                        }
+                        if checks.iter().all(|c| c.ok) {
+                            best = best.max(law.duty().asymmetry());
+                        }
+                    }
+                }
+            }
+        }
+        (best, peaks)
+    }
+
+    #[test]
+    fn optimize_beats_brute_force_when_torque_binds() {
+        let mut l = limits();
+        l.min_blend = 0.0002;
+        l.min_dwell_fraction = 0.004;
+        l.min_separation_margin = Some(0.1);
+        let preloads = [0.5, 2.0, 5.0];
+        // a torque limit that half of the grid's designs break
+        let (_, mut peaks) = brute_force(&problem(l.clone(), vec![1]), &preloads);
+        peaks.sort_by(f64::total_cmp);
+        l.max_motor_torque = Some(peaks[peaks.len() / 2]);
+        let p = problem(l, vec![1]);
+        let (brute, _) = brute_force(&p, &preloads);
+        assert!(brute > 0.0, "the grid found nothing feasible");
+        let j = &optimize(&p).unwrap().per_jumps[0];
+        assert!(j.verified, "{:?}", j.checks);
+        let t = j
+            .checks
+            .iter()
+            .find(|c| c.limit == "max_motor_torque_mnm")
+            .unwrap();
+        assert!(t.ok);
+        assert!(
+            j.value.unwrap() >= brute - 1e-6,
+            "optimiser {:?} < brute force {brute}",
+            j.value
+        );
+    }
+
     #[test]
     fn optimize_reports_named_conflict_when_infeasible() {
         let mut l = limits();

@@ -165,38 +165,7 @@ impl CamLaw {
             }
         }
         // Re-wrap the chain onto [0, 2π r_p).
-        let first = segs[0].start();
-        if first > 0.0 {
-            let k = segs
-                .iter()
-                .position(|g| g.end() > period)
-                .unwrap_or(segs.len() - 1);
-            let mut head = Vec::new();
-            let g = segs[k];
-            if g.start() < period {
-                let (x, y) = g.split_at(period);
-                segs[k] = x;
-                head.push(y.shifted(-period));
-            } else {
-                head.push(g.shifted(-period));
-            }
-            head.extend(segs.drain(k + 1..).map(|g| g.shifted(-period)));
-            if g.start() >= period {
-                segs.remove(k);
-            }
-            head.extend(segs);
-            segs = head;
-        } else if first < 0.0 {
-            let k = segs.iter().position(|g| g.end() > 0.0).unwrap_or(0);
-            let mut tail: Vec<Segment> = segs.drain(..k).map(|g| g.shifted(period)).collect();
-            let g = segs[0];
-            if g.start() < 0.0 {
-                let (x, y) = g.split_at(0.0);
-                segs[0] = y;
-                tail.push(x.shifted(period));
-            }
-            segs.extend(tail);
-        }
+        wrap_onto_period(&mut segs, period);
         snap_ends(&mut segs, period);
         CamLaw::new(self.pitch_radius(), segs).map_err(|e| LawError::Undercut {
             theta_deg: 0.0,

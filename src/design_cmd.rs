@@ -70,13 +70,21 @@ fn export_files(
         outer_radius: ex.outer_radius,
         base_height: ex.base_height,
     };
+    let tool = ex.wire_radius + ex.spark_gap;
+    let table = toolpath::machining_table(&d.surface, tool, ex.table_step)
+        .map_err(|e| bad("export.wire_radius_mm", e.to_string()))?;
+    files.push(("machining.csv".into(), table.to_csv().into_bytes()));
     let mut params = dxf::DxfParams::new(d.inner_radius, d.outer_radius, body, d.tip_radius);
     params.title = d.name.clone();
     let dxf_bytes =
         dxf::dxf_bytes(&d.law, &d.surface, &params).map_err(|e| bad("cam_body", e.to_string()))?;
     files.push(("cam.dxf".into(), dxf_bytes));
+    let mesh_key = |e: &export::ExportError| match e {
+        export::ExportError::MeshTooLarge { .. } => "export.chordal_tolerance_mm",
+        _ => "cam_body",
+    };
     let mesh = stl::tessellate(&d.surface, &body, ex.chordal_tolerance)
-        .map_err(|e| bad("cam_body", e.to_string()))?;
+        .map_err(|e| bad(mesh_key(&e), e.to_string()))?;
     mesh.validate()
         .map_err(|e| bad("cam_body", e.to_string()))?;
     let exact = body.exact_volume(&d.surface);
@@ -89,10 +97,6 @@ fn export_files(
         (mesh.volume() - exact).abs() * 1e9
     ));
     files.push(("cam.stl".into(), mesh.to_binary()));
-    let tool = ex.wire_radius + ex.spark_gap;
-    let table = toolpath::machining_table(&d.surface, tool, ex.table_step)
-        .map_err(|e| bad("export.wire_radius_mm", e.to_string()))?;
-    files.push(("machining.csv".into(), table.to_csv().into_bytes()));
     if tool > 0.0 {
         let [inner, outer] =
             toolpath::contact_deviation(&d.surface, tool, d.inner_radius, d.outer_radius)
@@ -275,7 +279,7 @@ pub fn build(path: &Path, optimise: bool) -> anyhow::Result<(Files, String)> {
         .map_err(|e| SpecError {
             file: path.to_path_buf(),
             at: None,
-            key: Some("follower".into()),
+            key: Some(torque_cmd::drive_error_key(&e).into()),
             message: e.to_string(),
         })?;
         let mt = model.motor_torque(omega, 3600);

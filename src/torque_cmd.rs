@@ -117,6 +117,22 @@ fn rpm_of(omega: f64) -> f64 {
     omega * 60.0 / std::f64::consts::TAU
 }
 
+/// The spec key a drive-model error comes from.
+pub fn drive_error_key(e: &camdesign::LawError) -> &'static str {
+    match e {
+        camdesign::LawError::InvalidInput { name, .. } => match *name {
+            "mass" => "follower.mass_g",
+            "spring rate" => "spring.rate_n_per_mm",
+            "preload" => "spring.preload_n",
+            "wall friction" => "wall.friction_limit_n",
+            "guide friction" => "follower.guide_friction_n",
+            "bearing loss" => "motor.bearing_loss_mnm",
+            _ => "follower.contact_friction",
+        },
+        _ => "law",
+    }
+}
+
 fn bad(path: &Path, key: &str, message: String) -> SpecError {
     SpecError {
         file: path.to_path_buf(),
@@ -144,7 +160,7 @@ pub fn analyse(
     let rpm = d.speed(rpm)?;
     let omega = rpm * std::f64::consts::TAU / 60.0;
     let model = DriveModel::new(&d.law, d.sliders, loads, d.bearing_loss, d.inner_radius)
-        .map_err(|e| bad(path, "follower.contact_friction", e.to_string()))?;
+        .map_err(|e| bad(path, drive_error_key(&e), e.to_string()))?;
     let t = model.motor_torque(omega, samples);
     let sep = model.separation(omega);
     let motor = d.motor.map(|m| {

@@ -330,12 +330,15 @@ impl LinePlan {
 fn wall_heights(z: f64, r: f64, slope: f64, dtheta: f64) -> Vec<f64> {
     let m = slope / r;
     let cell = ASPECT * r * dtheta / z; // relative height of a cell where m t = 0
+    // never allocate more rows than the whole mesh may hold: the caller's triangle count
+    // then refuses the mesh (`MeshTooLarge`) instead of the allocation failing
+    let cap = MAX_TRIANGLES / 4;
     if m < 1e-6 {
-        let p = ((1.0 / cell).ceil() as usize).max(1);
+        let p = ((1.0 / cell).ceil().min(cap as f64) as usize).max(1);
         return (0..=p).map(|j| j as f64 / p as f64).collect();
     }
     let span = m.asinh();
-    let p = ((span / (m * cell)).ceil() as usize).max(1);
+    let p = ((span / (m * cell)).ceil().min(cap as f64) as usize).max(1);
     let mut t: Vec<f64> = (0..=p)
         .map(|j| (span * j as f64 / p as f64).sinh() / m)
         .collect();

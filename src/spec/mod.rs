@@ -449,12 +449,32 @@ pub struct Design {
     pub surface: CamLaw,
 }
 
+/// Sanity limit of every number in the spec, in its key's unit.
+pub const MAX_VALUE: f64 = 1e6;
+/// Largest length in the spec, mm (a cam of a metre is already beyond this tool's purpose).
+pub const MAX_LENGTH_MM: f64 = 1000.0;
+/// Smallest radius of the capsule and the cam body, mm.
+pub const MIN_RADIUS_MM: f64 = 0.01;
+
 fn finite_at_least(key: &str, v: f64, min: f64, unit: &str) -> Result<f64, Invalid> {
     if !v.is_finite() || v < min {
         return Err(invalid(
             key,
             format!("{v} {unit} must be a finite number ≥ {min}"),
         ));
+    }
+    let cap = if unit == "mm" { MAX_LENGTH_MM } else { MAX_VALUE };
+    if v > cap {
+        return Err(invalid(key, format!("{v} {unit} is beyond the sanity limit of {cap} {unit}")));
+    }
+    Ok(v)
+}
+
+/// A radius in mm: from `MIN_RADIUS_MM` to `MAX_LENGTH_MM`.
+fn radius_mm(key: &str, v: f64) -> Result<f64, Invalid> {
+    let v = positive(key, v, "mm")?;
+    if v < MIN_RADIUS_MM {
+        return Err(invalid(key, format!("{v} mm is below the smallest radius camforge takes, {MIN_RADIUS_MM} mm")));
     }
     Ok(v)
 }
@@ -466,7 +486,7 @@ fn positive(key: &str, v: f64, unit: &str) -> Result<f64, Invalid> {
             format!("{v} {unit} must be a finite number above 0"),
         ));
     }
-    Ok(v)
+    finite_at_least(key, v, 0.0, unit)
 }
 
 /// mm → m. Division by 1000 (not multiplication by 1e-3) keeps decimal inputs such as 9.0
@@ -485,13 +505,13 @@ impl SpecFile {
                 format!("{} must be an integer from 1 to {MAX_SLIDERS}", c.sliders),
             ));
         }
-        let rp = positive("capsule.pitch_radius_mm", c.pitch_radius_mm, "mm")?;
+        let rp = radius_mm("capsule.pitch_radius_mm", c.pitch_radius_mm)?;
         let r_in = match c.contact_inner_radius_mm {
-            Some(v) => positive("capsule.contact_inner_radius_mm", v, "mm")?,
+            Some(v) => radius_mm("capsule.contact_inner_radius_mm", v)?,
             None => rp,
         };
         let r_out = match c.contact_outer_radius_mm {
-            Some(v) => positive("capsule.contact_outer_radius_mm", v, "mm")?,
+            Some(v) => radius_mm("capsule.contact_outer_radius_mm", v)?,
             None => rp,
         };
         if r_in > rp {
@@ -673,8 +693,8 @@ impl SpecFile {
         let Some(b) = &self.cam_body else {
             return Ok(None);
         };
-        let ri = positive("cam_body.inner_radius_mm", b.inner_radius_mm, "mm")?;
-        let ro = positive("cam_body.outer_radius_mm", b.outer_radius_mm, "mm")?;
+        let ri = radius_mm("cam_body.inner_radius_mm", b.inner_radius_mm)?;
+        let ro = radius_mm("cam_body.outer_radius_mm", b.outer_radius_mm)?;
         if ro <= ri {
             return Err(invalid(
                 "cam_body.outer_radius_mm",
@@ -1023,6 +1043,9 @@ impl LawSection {
             }
             (None, None) => vec![0.0; pts.len()],
         };
+        if let Some(i) = pts.iter().position(|p| p[1] > MAX_LENGTH_MM) {
+            return Err(invalid(format!("law.points[{i}]"), format!("h = {} mm is beyond the sanity limit of {MAX_LENGTH_MM} mm", pts[i][1])));
+        }
         let corners: Vec<(f64, f64)> = pts.iter().map(|[t, h]| (t.to_radians(), m(*h))).collect();
         let fillets: Vec<f64> = blends.iter().map(|&b| m(b)).collect();
         let blend_key = if self.blends_mm.is_some() {

@@ -366,6 +366,7 @@ pub fn render(r: &Report, d: &Design) -> String {
 /// Runs the subcommand.
 pub fn run(path: &Path, json: bool) -> anyhow::Result<()> {
     let design = spec::load(path)?;
+    design.require_starting_surface(path)?;
     let r = report(&design, path);
     if json {
         println!("{}", serde_json::to_string_pretty(&r)?);

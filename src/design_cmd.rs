@@ -174,6 +174,7 @@ pub fn build(path: &Path, optimise: bool) -> anyhow::Result<(Files, String)> {
             serde_json::to_string_pretty(&rep)?.into_bytes(),
         ));
     } else {
+        d.require_starting_surface(path)?;
         files.push(("design.toml".into(), std::fs::read(path)?));
     }
     spinner.say("analysing");

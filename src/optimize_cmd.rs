@@ -129,7 +129,7 @@ pub struct LawOut {
 pub struct BindingOut {
     /// Spec key.
     pub limit: String,
-    /// Objective gain per unit of the key (null when it could not be measured).
+    /// `d objective / d limit value` per unit of the key (null when it could not be measured).
     pub gain_per_unit: Option<f64>,
     /// `dual` or `finite-difference`.
     pub source: &'static str,
@@ -334,7 +334,7 @@ fn render(r: &OptimizeReport, d: &Design) -> String {
             o += &format!("  {:>12.6} {:>10.6} {:>9.6}\n", p[0], p[1], b);
         }
         if !r.binding.is_empty() {
-            o += "binding limits (gain of the objective per unit of relaxation):\n";
+            o += "binding limits (d objective / d limit, per unit of the key: + where raising the limit helps, − where it costs):\n";
             for b in &r.binding {
                 o += &format!(
                     "  {:<26} {} ({})\n",

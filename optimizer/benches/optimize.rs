@@ -18,6 +18,7 @@ fn jump_lp() -> JumpLp {
         fall_ratio: vec![1.0],
         fall_share: vec![1.0],
         min_blend: 0.3,
+        min_crest: 0.0,
         min_dwell: 0.0,
         separation_bounds: vec![None],
     }
@@ -29,6 +30,7 @@ fn problem(family: Family, torque: Option<f64>) -> Problem {
             sliders: 12,
             pitch_radius: 0.010,
             inner_radius: 0.009,
+            tip_radius: 0.0,
             loads: SliderLoads {
                 mass: 0.0015,
                 spring_rate: 5000.0,

@@ -9,7 +9,7 @@
 //! - **Convex core** ([`lp`]): with the slope angles fixed, lengths, heights and fillet radii
 //!   enter the duty fractions, stroke, slope limits, fillet fits, dwell and separation bounds
 //!   linearly; Clarabel solves that LP, and the angles are updated from its solution until they
-//!   settle (sequential LP). Its duals give the gain per unit of relaxation of each linear
+//!   settle (sequential LP). Its duals give `d objective / d limit` of each linear
 //!   limit; a primal-infeasibility certificate names the conflicting limits.
 //! - **Nonlinear layer** ([`search`]): a Nelder–Mead search (argmin) over what the LP cannot
 //!   see — the fall's shape (its slope relative to the limit for `oscar`, the exponent `p` of

@@ -14,7 +14,7 @@
 //! - `max_fall_angle_deg`: `H_j ≤ r_j m_max L_j` with `m_max = r_in tan β_fall / r_p` (the angle
 //!   limit at the inner radius; `r_j ≤ 1` is the shape the outer layer imposes);
 //!   `max_rise_angle_deg`: `H ≤ (r_in tan β_rise / r_p) Lr`;
-//! - `min_blend_mm`: `ρ ≥ ρ_min`; fits: the two tangent lengths `ρ tan(|turn|/2)` on each line
+//! - `min_blend_mm`: `ρ ≥ ρ_min` (crests also `ρ ≥` the follower tip radius); fits: the two tangent lengths `ρ tan(|turn|/2)` on each line
 //!   at most its length, linearised as `L cos α + H sin α` (a lower bound of `sqrt(L² + H²)`,
 //!   so conservative, and exact at the converged angles);
 //! - `min_dwell_fraction`: the dwell left by the valley fillets `Lw − τ_A ρ_A − τ_D ρ_D ≥ w P`;
@@ -24,7 +24,7 @@
 //! Objective: maximise `Δd = (retract − advance) / P` with retract `Lr + τ_A ρ_A + κ_B ρ_B`
 //! and advance `Σ L_j − κ_B ρ_B + τ_D ρ_D` (`κ_B` places the crest apex), exact for fixed
 //! angles. The angles are then updated from the solution and the LP re-solved until they settle.
-//! Duals become "gain per unit of relaxation"; a primal infeasibility certificate names the
+//! Duals become `d objective / d limit` in the limit's unit; a primal infeasibility certificate names the
 //! conflicting rows.
 
 use clarabel::algebra::CscMatrix;
@@ -54,6 +54,8 @@ pub enum RowKind {
     RiseAngle,
     /// `min_blend_mm`.
     MinBlend,
+    /// `follower.tip_radius_mm`: a crest at least as round as the tip.
+    TipRadius,
     /// Fillets fit on their lines (geometry).
     Fit,
     /// `min_dwell_fraction`.
@@ -77,6 +79,7 @@ impl RowKind {
             RowKind::FallShape => "the fall shape",
             RowKind::RiseAngle => "max_rise_angle_deg",
             RowKind::MinBlend => "min_blend_mm",
+            RowKind::TipRadius => "follower.tip_radius_mm",
             RowKind::Fit => "fillets fitting on their lines",
             RowKind::MinDwell => "min_dwell_fraction",
             RowKind::Separation => "min_separation_margin_n",
@@ -102,6 +105,8 @@ pub struct JumpLp {
     pub fall_share: Vec<f64>,
     /// Smallest fillet, mm.
     pub min_blend: f64,
+    /// Smallest crest (convex) fillet, mm: the follower tip radius.
+    pub min_crest: f64,
     /// Smallest dwell, mm per jump.
     pub min_dwell: f64,
     /// Lower bounds of the convex corners' radii from separation, mm (`ρ_B`, then the chain
@@ -272,7 +277,11 @@ impl JumpLp {
         ));
         // fillets
         for i in 0..m + 2 {
-            r.le.push((vec![(rho(i), -1.0)], -self.min_blend, RowKind::MinBlend, i));
+            if c.convex[i] && self.min_crest > self.min_blend {
+                r.le.push((vec![(rho(i), -1.0)], -self.min_crest, RowKind::TipRadius, i));
+            } else {
+                r.le.push((vec![(rho(i), -1.0)], -self.min_blend, RowKind::MinBlend, i));
+            }
         }
         for (k, b) in self.separation_bounds.iter().enumerate() {
             if let Some(b) = b {
@@ -477,6 +486,7 @@ mod tests {
             fall_ratio: vec![1.0],
             fall_share: vec![1.0],
             min_blend,
+            min_crest: 0.0,
             min_dwell: 0.0,
             separation_bounds: vec![None],
         }

@@ -83,6 +83,8 @@ pub struct Capsule {
     pub pitch_radius: f64,
     /// Inner contact radius, m.
     pub inner_radius: f64,
+    /// Follower tip radius, m: every crest of the law must be at least this round.
+    pub tip_radius: f64,
     /// Loads of one slider; its `preload` is replaced by the optimiser's choice.
     pub loads: SliderLoads,
     /// Bearing loss at the cam, N·m.

@@ -42,7 +42,8 @@ pub struct Check {
 pub struct Binding {
     /// Spec key of the limit.
     pub limit: String,
-    /// Gain of the objective per unit of the limit's key (positive: raising the limit helps).
+    /// `d objective / d limit value` per unit of the limit's key (positive: raising the limit
+    /// helps; negative: raising it costs).
     pub gain_per_unit: f64,
     /// How it was found: `dual` (of the LP) or `finite-difference` (re-optimisation).
     pub source: &'static str,
@@ -151,6 +152,7 @@ impl<'a> Search<'a> {
             fall_ratio: ratio,
             fall_share: share,
             min_blend: mm(l.min_blend),
+            min_crest: mm(c.tip_radius),
             min_dwell: l.min_dwell_fraction * period,
         };
         Search {
@@ -584,6 +586,17 @@ pub fn verify(
         1e-6,
         smallest >= mm(l.min_blend) - 1e-6,
     );
+    if c.tip_radius > 0.0 {
+        let crest = radii.min_convex.map_or(f64::INFINITY, mm);
+        let followed = law.surface(c.tip_radius).is_ok();
+        push(
+            "follower.tip_radius_mm",
+            crest,
+            mm(c.tip_radius),
+            1e-6,
+            followed && crest >= mm(c.tip_radius) - 1e-6,
+        );
+    }
     let dwell = law.duty().dwell;
     push(
         "min_dwell_fraction",
@@ -647,7 +660,7 @@ fn dual_gains(problem: &Problem, s: &JumpSolution, objective_scale: f64) -> Vec<
             RowKind::Stroke => z,
             RowKind::StrokeMin => -z,
             RowKind::StrokeMax => z,
-            RowKind::MinBlend => -z,
+            RowKind::MinBlend | RowKind::TipRadius => -z,
             RowKind::MinDwell => -z * jump_period(s),
             RowKind::FallAngle => {
                 let sec2 = 1.0 / l.max_fall_angle.cos().powi(2);
@@ -885,6 +898,7 @@ mod tests {
             sliders: 12,
             pitch_radius: 0.010,
             inner_radius: 0.009,
+            tip_radius: 0.0,
             loads: SliderLoads {
                 mass,
                 spring_rate: spring,
@@ -1080,6 +1094,26 @@ mod tests {
             "optimiser {:?} < brute force {brute}",
             j.value
         );
+    }
+
+    #[test]
+    fn optimize_rounds_every_crest_to_the_tip() {
+        let mut l = limits();
+        l.min_blend = 0.0002;
+        l.min_dwell_fraction = 0.004;
+        let mut p = problem(l, vec![1, 2]);
+        p.capsule.tip_radius = 0.0005;
+        for j in optimize(&p).unwrap().per_jumps {
+            assert!(j.verified, "{:?}", j.checks);
+            let law = j.law.unwrap();
+            assert!(law.radii().min_convex.unwrap() >= 0.0005 - 1e-12);
+            assert!(law.surface(0.0005).is_ok());
+            assert!(
+                j.checks
+                    .iter()
+                    .any(|c| c.limit == "follower.tip_radius_mm" && c.ok)
+            );
+        }
     }
 
     #[test]

@@ -441,6 +441,8 @@ pub struct Design {
     pub bearing_loss: f64,
     /// Operating cam speed as given, rpm.
     pub speed_rpm: f64,
+    /// Why the starting law cannot be followed by the tip, when `[optimize]` will replace it.
+    pub starting_undercut: Option<String>,
     /// The optimisation problem, when `[optimize]` is given.
     pub problem: Option<optimizer::Problem>,
     /// Cam ring and export settings, when `[cam_body]` is given.
@@ -463,9 +465,16 @@ fn finite_at_least(key: &str, v: f64, min: f64, unit: &str) -> Result<f64, Inval
             format!("{v} {unit} must be a finite number ≥ {min}"),
         ));
     }
-    let cap = if unit == "mm" { MAX_LENGTH_MM } else { MAX_VALUE };
+    let cap = if unit == "mm" {
+        MAX_LENGTH_MM
+    } else {
+        MAX_VALUE
+    };
     if v > cap {
-        return Err(invalid(key, format!("{v} {unit} is beyond the sanity limit of {cap} {unit}")));
+        return Err(invalid(
+            key,
+            format!("{v} {unit} is beyond the sanity limit of {cap} {unit}"),
+        ));
     }
     Ok(v)
 }
@@ -474,7 +483,10 @@ fn finite_at_least(key: &str, v: f64, min: f64, unit: &str) -> Result<f64, Inval
 fn radius_mm(key: &str, v: f64) -> Result<f64, Invalid> {
     let v = positive(key, v, "mm")?;
     if v < MIN_RADIUS_MM {
-        return Err(invalid(key, format!("{v} mm is below the smallest radius camforge takes, {MIN_RADIUS_MM} mm")));
+        return Err(invalid(
+            key,
+            format!("{v} mm is below the smallest radius camforge takes, {MIN_RADIUS_MM} mm"),
+        ));
     }
     Ok(v)
 }
@@ -613,9 +625,13 @@ impl SpecFile {
         }
         let pitch_radius = m(rp);
         let (law, law_kind) = self.law.build(pitch_radius)?;
-        let surface = law
-            .surface(tip)
-            .map_err(|e| invalid("follower.tip_radius_mm", e.to_string()))?;
+        // With [optimize], the starting law is only a start: an undercut there is reported by
+        // the commands that use it as given, not by those that replace it.
+        let (surface, starting_undercut) = match law.surface(tip) {
+            Ok(surface) => (surface, None),
+            Err(e) if self.optimize.is_some() => (law.clone(), Some(e.to_string())),
+            Err(e) => return Err(invalid("follower.tip_radius_mm", e.to_string())),
+        };
         Ok(Design {
             name: self.name.clone().unwrap_or_else(|| stem.to_string()),
             sliders: c.sliders as usize,
@@ -635,6 +651,7 @@ impl SpecFile {
             motor,
             bearing_loss,
             speed_rpm: speed,
+            starting_undercut,
             problem: None,
             export: None,
         })
@@ -656,6 +673,19 @@ impl Design {
             friction_limit: self.friction_limit,
             tau_retract: self.tissue.tau_retract,
             tau_advance: self.tissue.tau_advance,
+        }
+    }
+
+    /// Refuses to use the spec's law as given when the follower tip cannot follow it.
+    pub fn require_starting_surface(&self, path: &Path) -> Result<(), SpecError> {
+        match &self.starting_undercut {
+            None => Ok(()),
+            Some(why) => Err(SpecError {
+                file: path.to_path_buf(),
+                at: None,
+                key: Some("follower.tip_radius_mm".into()),
+                message: format!("the [law] as given: {why} (`optimize` and `design` replace it)"),
+            }),
         }
     }
 
@@ -889,6 +919,7 @@ impl SpecFile {
                 sliders: d.sliders,
                 pitch_radius: d.pitch_radius,
                 inner_radius: d.inner_radius,
+                tip_radius: d.tip_radius,
                 loads,
                 bearing_loss: d.bearing_loss,
                 wall_loss: d.loss,
@@ -1044,7 +1075,13 @@ impl LawSection {
             (None, None) => vec![0.0; pts.len()],
         };
         if let Some(i) = pts.iter().position(|p| p[1] > MAX_LENGTH_MM) {
-            return Err(invalid(format!("law.points[{i}]"), format!("h = {} mm is beyond the sanity limit of {MAX_LENGTH_MM} mm", pts[i][1])));
+            return Err(invalid(
+                format!("law.points[{i}]"),
+                format!(
+                    "h = {} mm is beyond the sanity limit of {MAX_LENGTH_MM} mm",
+                    pts[i][1]
+                ),
+            ));
         }
         let corners: Vec<(f64, f64)> = pts.iter().map(|[t, h]| (t.to_radians(), m(*h))).collect();
         let fillets: Vec<f64> = blends.iter().map(|&b| m(b)).collect();

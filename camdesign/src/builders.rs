@@ -500,6 +500,22 @@ mod tests {
     }
 
     #[test]
+    fn oscar_small_fillets_on_steep_falls_are_tangent() {
+        // slopes of ~160 with a 1 µm fillet: the arc ends' round-off is allowed for
+        for (k, a) in [(1u32, 0.002), (360, 0.001)] {
+            let p = OscarParams {
+                jumps: k,
+                stroke: 0.01,
+                advance_fraction: a,
+                dwell_fraction: 0.0,
+                blend: 1e-6,
+            };
+            let law = oscar(R, &p).unwrap_or_else(|e| panic!("k = {k}: {e}"));
+            assert!(law.corners().is_empty());
+        }
+    }
+
+    #[test]
     fn oscar_rejects_out_of_range() {
         let ok = OscarParams {
             jumps: 1,

@@ -62,14 +62,14 @@ pub enum LawError {
     },
     /// An arc meets its neighbour with a kink (C1 broken) although arcs must be tangent.
     #[error(
-        "joint {joint} at θ = {theta_deg:.4}°: slope dh/ds jumps by {jump:.3e} where an arc must be tangent (C1 tolerance 1e-9)"
+        "joint {joint} at θ = {theta_deg:.4}°: the slope angle jumps by {jump:.3e} rad where an arc must be tangent (C1 tolerance 1e-9 rad plus the round-off of the arc's ends)"
     )]
     NotTangent {
         /// Index of the joint.
         joint: usize,
         /// Angle of the joint, degrees.
         theta_deg: f64,
-        /// Slope jump (dimensionless dh/ds).
+        /// Jump of the slope angle, rad.
         jump: f64,
     },
     /// A segment reaches a vertical tangent, so the lift would not be a function of θ.

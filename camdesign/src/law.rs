@@ -159,12 +159,27 @@ impl CamLaw {
             }
             let (m_in, m_out) = (prev.dh(prev.end()), cur.dh(cur.start()));
             let kink = (m_out.atan() - m_in.atan()).abs();
+            // The slope at an arc's end is `u / sqrt(R² − u²)` from abscissae of size ~len:
+            // their rounding (a few ulps of `len`) moves the slope angle by about that over
+            // `sqrt(R² − u²)`, which near a steep tangent of a small arc exceeds 1e-9 rad.
+            let conditioning = |g: &Segment, s: f64| match g {
+                Segment::Arc(a) => {
+                    let u = s - a.cs;
+                    64.0 * f64::EPSILON * len / ((a.radius - u) * (a.radius + u)).max(0.0).sqrt()
+                }
+                Segment::Line(_) => 0.0,
+            };
+            let allowed =
+                TANGENT_TOLERANCE + conditioning(prev, prev.end()) + conditioning(cur, cur.start());
             if kink > TANGENT_TOLERANCE {
                 if matches!(cur, Segment::Arc(_)) || matches!(prev, Segment::Arc(_)) {
+                    if kink <= allowed {
+                        continue;
+                    }
                     return Err(LawError::NotTangent {
                         joint: j,
                         theta_deg: th(cur.start()),
-                        jump: m_out - m_in,
+                        jump: kink,
                     });
                 }
                 corners.push(Corner {

@@ -62,5 +62,6 @@ pub use crate::torque::{
 /// C0 tolerance of a law's joints and of its closure, m.
 pub const GEOMETRY_TOLERANCE: f64 = 1e-9;
 
-/// C1 tolerance where an arc meets a neighbour: the largest kink in slope angle, rad.
+/// C1 tolerance where an arc meets a neighbour: the largest kink in slope angle, rad (plus the
+/// round-off of the arc's end slope, which [`CamLaw::new`] allows for steep, small arcs).
 pub const TANGENT_TOLERANCE: f64 = 1e-9;

@@ -10,11 +10,11 @@ use export::{CamBody, dxf, stl, toolpath};
 
 use crate::analyze;
 use crate::optimize_cmd::{self, Infeasible};
+use crate::output::OutputError;
 use crate::plots::{self, Trace};
 use crate::report::{FileLink, Plot, PlotKind, ReportData, Verification};
 use crate::simulate_cmd;
 use crate::spec::{self, Design, LawKind, SpecError};
-use crate::sweep_cmd::BadArgument;
 use crate::torque_cmd;
 
 /// Options of `camforge design` and `camforge export`.
@@ -314,16 +314,60 @@ pub fn build(path: &Path, optimise: bool) -> anyhow::Result<(Files, String)> {
     Ok((files, summary))
 }
 
+/// The file that marks a directory as camforge's output: only such a directory is replaced
+/// by `--force`.
+pub const MARKER: &str = ".camforge-output";
+
+/// Checks `--out` before any work: its parent must exist; an existing path must be a
+/// directory camforge wrote (or an empty one) and `--force` given.
+pub fn check_out(out: &Path, force: bool) -> Result<(), OutputError> {
+    let parent = match out.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    if !parent.is_dir() {
+        return Err(OutputError(format!(
+            "--out {}: {} is not an existing directory",
+            out.display(),
+            parent.display()
+        )));
+    }
+    if out.exists() {
+        if !out.is_dir() {
+            return Err(OutputError(format!(
+                "--out {}: it exists and is not a directory",
+                out.display()
+            )));
+        }
+        if !force {
+            return Err(OutputError(format!(
+                "--out {}: the directory exists; pass --force to replace it",
+                out.display()
+            )));
+        }
+        let empty = std::fs::read_dir(out)
+            .map(|mut d| d.next().is_none())
+            .unwrap_or(false);
+        if !empty && !out.join(MARKER).is_file() {
+            return Err(OutputError(format!(
+                "--out {}: the directory was not written by camforge (no {MARKER}); --force only replaces camforge's own output",
+                out.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// Writes the files into a temporary directory beside `out` and renames it into place.
 pub fn write_dir(out: &Path, files: &Files, force: bool) -> anyhow::Result<()> {
+    check_out(out, force)?;
     let parent = match out.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
     let name = out
         .file_name()
-        .ok_or_else(|| BadArgument(format!("--out {}: not a directory name", out.display())))?;
-    std::fs::create_dir_all(&parent)?;
+        .ok_or_else(|| OutputError(format!("--out {}: not a directory name", out.display())))?;
     let tmp = parent.join(format!(
         ".{}.tmp-{}",
         name.to_string_lossy(),
@@ -334,6 +378,10 @@ pub fn write_dir(out: &Path, files: &Files, force: bool) -> anyhow::Result<()> {
             std::fs::remove_dir_all(&tmp)?;
         }
         std::fs::create_dir(&tmp)?;
+        std::fs::write(
+            tmp.join(MARKER),
+            b"written by camforge; `--force` may replace this directory\n",
+        )?;
         for (file, bytes) in files {
             std::fs::write(tmp.join(file), bytes)?;
         }
@@ -344,20 +392,14 @@ pub fn write_dir(out: &Path, files: &Files, force: bool) -> anyhow::Result<()> {
     })();
     if let Err(e) = result {
         let _ = std::fs::remove_dir_all(&tmp);
-        return Err(anyhow::Error::new(e).context(format!("cannot write {}", out.display())));
+        return Err(OutputError(format!("cannot write {}: {e}", out.display())).into());
     }
     Ok(())
 }
 
 /// Runs `design` (`optimise = true`) or `export` (`false`).
 pub fn run(a: &DesignArgs, optimise: bool) -> anyhow::Result<()> {
-    if a.out.exists() && !a.force {
-        return Err(BadArgument(format!(
-            "--out {}: the directory exists; pass --force to replace it",
-            a.out.display()
-        ))
-        .into());
-    }
+    check_out(&a.out, a.force)?;
     let (files, summary) = build(&a.spec, optimise)?;
     write_dir(&a.out, &files, a.force)?;
     println!(

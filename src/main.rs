@@ -60,6 +60,7 @@ pub enum Command {
 fn exit_code(err: &anyhow::Error) -> u8 {
     if err.downcast_ref::<spec::SpecError>().is_some()
         || err.downcast_ref::<sweep_cmd::BadArgument>().is_some()
+        || err.downcast_ref::<output::OutputError>().is_some()
     {
         2
     } else if err.downcast_ref::<optimize_cmd::Infeasible>().is_some() {

@@ -16,8 +16,6 @@
 //!
 //! Text is emitted as SVG `<text>` (no font libraries); its layout is estimated, so long
 //! labels may overlap slightly in some viewers.
-// The lead removes this once `camforge design` calls these functions.
-#![allow(dead_code)]
 
 use std::f64::consts::TAU;
 

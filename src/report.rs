@@ -9,8 +9,6 @@
 //! (closed-form) figures apart from sampled or simulated ones, a viscoelastic run that did
 //! not converge reports no numbers, and the caveats list sharp corners, stalls, separation
 //! and failed limits. The output is deterministic (no dates), so it can be a golden file.
-// The lead removes this once `camforge design` calls these functions.
-#![allow(dead_code)]
 
 use std::fmt::Write as _;
 
@@ -404,7 +402,8 @@ pub enum PlotKind {
 }
 
 impl PlotKind {
-    /// Every kind, in report order.
+    /// Every kind, in report order (the tests fill a report with all of them).
+    #[cfg(test)]
     pub const ALL: [PlotKind; 6] = [
         PlotKind::Kinematics,
         PlotKind::Slope,

@@ -22,7 +22,7 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub rpm: Option<f64>,
     /// Time steps per revolution.
-    #[arg(long, default_value_t = 3600, value_parser = clap::value_parser!(u32).range(12..=10_000_000))]
+    #[arg(long, default_value_t = 3600, value_parser = clap::value_parser!(u32).range(12..=1_000_000))]
     pub steps_per_rev: u32,
     /// Reading of Algorithm 1's `sign(v_wall(i))`: `slider-velocity` (default),
     /// `previous-wall-velocity` or `relative-velocity`.

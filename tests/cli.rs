@@ -66,10 +66,25 @@ fn analyze_json_has_contract_keys_and_paper_values() {
         "the paper: 12 ripple peaks for k = 1, n = 12"
     );
     assert!((ideal["mean_normalized"].as_f64().unwrap() - asym).abs() < 1e-12);
-    // the exact step function: 10 − 1, 10 − 2 or 11 − 1 sliders (see camdesign::thrust tests)
-    assert!((ideal["std_n"].as_f64().unwrap() - 0.0518).abs() < 1e-4);
-    assert!((ideal["ripple_cv"].as_f64().unwrap() - 0.0374).abs() < 1e-4);
-    assert!((ideal["peak_to_peak_n"].as_f64().unwrap() - 0.28).abs() < 1e-12);
+    // the exact step function, derived here: with a = 0.085, w = 0.005714 and n = 12, 11 − 1
+    // sliders push for frac(12 (1 − a − w)) of the time, 10 − 2 for frac(12 a), 10 − 1 (one in
+    // dwell) for frac(12 w)
+    let (a, w) = (0.085f64, 0.005714f64);
+    let levels = [
+        (10.0 * 0.14, (12.0 * (1.0 - a - w)).fract()),
+        (8.0 * 0.14, (12.0 * a).fract()),
+        (9.0 * 0.14, (12.0 * w).fract()),
+    ];
+    let mean: f64 = levels.iter().map(|(v, p)| v * p).sum();
+    let std = levels
+        .iter()
+        .map(|(v, p)| (v - mean).powi(2) * p)
+        .sum::<f64>()
+        .sqrt();
+    assert!((ideal["mean_n"].as_f64().unwrap() - mean).abs() < 1e-12);
+    assert!((ideal["std_n"].as_f64().unwrap() - std).abs() < 1e-9);
+    assert!((ideal["ripple_cv"].as_f64().unwrap() - std / mean).abs() < 1e-9);
+    assert!((ideal["peak_to_peak_n"].as_f64().unwrap() - 2.0 * 0.14).abs() < 1e-12);
     // sharp corners: radius 0, angle at the inner radius steeper than at the pitch radius
     assert_eq!(v["geometry"]["min_convex_radius_mm"].as_f64(), Some(0.0));
     let inner = v["geometry"]["max_fall_angle_deg"].as_f64().unwrap();
@@ -206,17 +221,23 @@ fn torque_json_has_contract_keys_and_honest_numbers() {
         "{t}"
     );
     assert!(t["max_nm"].as_f64().unwrap() > 0.3 && t["min_nm"].as_f64().unwrap() < -0.3);
-    assert!(t["peak_without_assist_nm"].as_f64().unwrap() >= t["max_nm"].as_f64().unwrap());
     let sep = &v["separation"];
     for key in ["min_margin_n", "at_deg", "max_safe_rpm"] {
         assert!(sep[key].is_f64(), "separation.{key}");
     }
     let m = &v["motor"];
-    assert!(m["stalls"].is_boolean());
     for key in ["peak_demand_nm", "available_nm"] {
         assert!(m[key].is_f64(), "motor.{key}");
     }
-    assert!(m.get("operating_rpm").is_some());
+    // the assumed motor's gearhead is capped at 100 mN·m: it cannot cover the ~0.49 N·m peak,
+    // so it stalls with the deficit peak − cap, and has no operating speed
+    assert_eq!(m["stalls"].as_bool(), Some(true));
+    assert!(m["operating_rpm"].is_null());
+    let deficit = m["deficit_nm"].as_f64().unwrap();
+    assert!(
+        (deficit - (m["peak_demand_nm"].as_f64().unwrap() - 0.1)).abs() < 1e-9,
+        "{m}"
+    );
     assert!(v["rocking"]["amplitude_nm"].is_f64());
 }
 

@@ -613,7 +613,24 @@ mod tests {
         let stored = 12.0
             * (0.5 * 5000.0 * (x0 + 0.01f64.min(lw.stroke())).powi(2) - 0.5 * 5000.0 * x0 * x0);
         assert_relative_eq!(t.assist_energy, stored, max_relative = 1e-9);
-        assert!(t.peak_without_assist >= t.max);
+        // without the assist the peak is the rising sliders' alone: recompute it directly
+        let direct = (0..3600)
+            .map(|j| {
+                let th = TAU * j as f64 / 3600.0;
+                (0..12)
+                    .map(|i| {
+                        m.slider_state(th - crate::slider_phase(i, 12), 1.0)
+                            .torque
+                            .max(0.0)
+                    })
+                    .sum::<f64>()
+            })
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert_relative_eq!(t.peak_without_assist, direct, max_relative = 1e-12);
+        assert!(
+            t.peak_without_assist > t.max + 0.01,
+            "the assist lowers the peak"
+        );
     }
 
     #[test]

@@ -739,7 +739,8 @@ fn optimize_jumps(problem: &Problem, jumps: u32) -> JumpResult {
             .borrow()
             .as_ref()
             .map(|(_, n)| n.join(", "))
-            .unwrap_or_default();
+            .filter(|n| !n.is_empty())
+            .unwrap_or_else(|| "no point even built a law (the stroke, angle, fillet and dwell limits leave no room)".into());
         return empty(
             "no-verified-design",
             Some(format!(

@@ -167,6 +167,9 @@ pub struct PerJumps {
     pub evaluations: usize,
     /// Why the outer search stopped.
     pub termination: String,
+    /// True when the outer search converged; false when it stopped at its iteration budget
+    /// (the design is still verified, but a better one may exist).
+    pub search_converged: bool,
 }
 
 /// The `optimize --json` report.
@@ -273,6 +276,7 @@ pub fn report(problem: &optimizer::Problem, r: &OptimizeResult) -> OptimizeRepor
                 message: j.message.clone(),
                 evaluations: j.evaluations,
                 termination: j.termination.clone(),
+                search_converged: j.termination.to_lowercase().contains("converged"),
             })
             .collect(),
     }

@@ -378,7 +378,10 @@ fn peaks_per_period(steps: &[ThrustStep]) -> usize {
 /// whole new phase. The force lags the motion (the wall needs time to reverse the traction),
 /// so the mean is lower than the ideal one by exactly `Σ_b (F_new − F_old) W_b / 2` per
 /// slider per revolution (over 2π), which [`SmoothedThrust::exact_mean`] gives; the trace and
-/// its spread are sampled.
+/// its spread are sampled. A phase that wraps through θ = 0 is taken as its two pieces (the
+/// window of the piece after 0 uses that piece's length): exact for laws whose θ = 0 is a
+/// motion boundary, as every oscar law's is; a polyline that starts mid-phase gets a slightly
+/// shorter window there.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SmoothedThrust {
     /// The smoothing parameter λ ∈ [0, 1].

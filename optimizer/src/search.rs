@@ -967,62 +967,29 @@ mod tests {
         let best = &r.per_jumps[0];
         assert!(best.verified, "{:?}", best.checks);
         let v = best.value.unwrap();
-        // brute force over the oscar family: advance, dwell, one blend; the sharp height is
-        // found by bisection so the filleted law has exactly the stroke asked
-        let mut brute = f64::NEG_INFINITY;
-        for ia in 0..30 {
-            let a = 0.02 + 0.003 * ia as f64;
-            for iw in 0..8 {
-                let w = 0.004 + 0.001 * iw as f64;
-                for blend in [0.0002, 0.0003, 0.0005] {
-                    let params = |h: f64| OscarParams {
-                        jumps: 1,
-                        stroke: h,
-                        advance_fraction: a,
-                        dwell_fraction: w,
-                        blend,
-                    };
-                    let (mut lo, mut hi) = (0.010, 0.0105);
-                    let stroke_at = |h: f64| {
-                        oscar(0.010, &params(h))
-                            .map(|l| l.stroke())
-                            .unwrap_or(f64::NAN)
-                    };
-                    if !(stroke_at(hi) >= 0.010) {
-                        continue;
-                    }
-                    for _ in 0..60 {
-                        let mid = 0.5 * (lo + hi);
-                        if stroke_at(mid) < 0.010 {
-                            lo = mid
-                        } else {
-                            hi = mid
-                        }
-                    }
-                    let pr = params(hi);
-                    let corners = pr.corners();
-                    let (law, checks) = verify(&p, &corners, &vec![blend; corners.len()], 0.5);
-                    if let Some(law) = law
-                        && checks.iter().all(|c| c.ok)
-                    {
-                        brute = brute.max(law.duty().asymmetry());
-                    }
-                }
-            }
-        }
+        // brute force over the oscar family: advance, dwell, one blend
+        let advances: Vec<f64> = (0..30).map(|i| 0.02 + 0.003 * i as f64).collect();
+        let dwells: Vec<f64> = (0..8).map(|i| 0.004 + 0.001 * i as f64).collect();
+        let (brute, _) = brute_force(&p, &advances, &dwells, &[0.0002, 0.0003, 0.0005], &[0.5]);
         assert!(brute > 0.0, "the grid found nothing feasible");
         assert!(v >= brute - 1e-6, "optimiser {v} < brute force {brute}");
     }
 
-    /// The best oscar law of a grid (advance, dwell, blend, preload) meeting every limit; the
-    /// sharp height is bisected so the filleted law has exactly the stroke asked.
-    fn brute_force(p: &Problem, preloads: &[f64]) -> (f64, Vec<f64>) {
+    /// The best oscar law of a grid (advance, dwell, blend, preload) meeting every limit, and
+    /// every grid design's peak torque; the sharp height is bisected so the filleted law has
+    /// exactly the stroke asked.
+    fn brute_force(
+        p: &Problem,
+        advances: &[f64],
+        dwells: &[f64],
+        blends: &[f64],
+        preloads: &[f64],
+    ) -> (f64, Vec<f64>) {
         let mut best = f64::NEG_INFINITY;
         let mut peaks = Vec::new();
-        for ia in 0..24 {
-            let a = 0.03 + 0.004 * ia as f64;
-            for w in [0.004, 0.006, 0.01] {
-                for blend in [0.0002, 0.0004] {
+        for &a in advances {
+            for &w in dwells {
+                for &blend in blends {
                     let params = |h: f64| OscarParams {
                         jumps: 1,
                         stroke: h,
@@ -1075,12 +1042,20 @@ mod tests {
         l.min_dwell_fraction = 0.004;
         l.min_separation_margin = Some(0.1);
         let preloads = [0.5, 2.0, 5.0];
+        let advances: Vec<f64> = (0..24).map(|i| 0.03 + 0.004 * i as f64).collect();
+        let (dwells, blends) = ([0.004, 0.006, 0.01], [0.0002, 0.0004]);
         // a torque limit that half of the grid's designs break
-        let (_, mut peaks) = brute_force(&problem(l.clone(), vec![1]), &preloads);
+        let (_, mut peaks) = brute_force(
+            &problem(l.clone(), vec![1]),
+            &advances,
+            &dwells,
+            &blends,
+            &preloads,
+        );
         peaks.sort_by(f64::total_cmp);
         l.max_motor_torque = Some(peaks[peaks.len() / 2]);
         let p = problem(l, vec![1]);
-        let (brute, _) = brute_force(&p, &preloads);
+        let (brute, _) = brute_force(&p, &advances, &dwells, &blends, &preloads);
         assert!(brute > 0.0, "the grid found nothing feasible");
         let j = &optimize(&p).unwrap().per_jumps[0];
         assert!(j.verified, "{:?}", j.checks);

@@ -163,6 +163,17 @@ fn invalid(name: &'static str, value: f64, rule: &str) -> LawError {
     }
 }
 
+/// Checks `(name, value, strictly positive, rule)` entries: finite and `> 0` or `≥ 0`.
+fn check_ranges(checks: &[(&'static str, f64, bool, &str)]) -> Result<(), LawError> {
+    for &(name, v, strictly, rule) in checks {
+        let ok = v.is_finite() && if strictly { v > 0.0 } else { v >= 0.0 };
+        if !ok {
+            return Err(invalid(name, v, rule));
+        }
+    }
+    Ok(())
+}
+
 /// Which wall model a capsule simulation runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -250,49 +261,46 @@ impl WallParams {
 
     /// Checks every parameter's range (the relaxation times are checked for both models).
     pub fn validate(&self) -> Result<(), LawError> {
-        if !(self.stiffness.is_finite() && self.stiffness > 0.0) {
-            return Err(invalid(
+        // (name, value, must be strictly positive, rule)
+        let checks = [
+            (
                 "wall stiffness",
                 self.stiffness,
+                true,
                 "must be a finite stiffness above 0 N/m",
-            ));
-        }
-        if !(self.damping.is_finite() && self.damping >= 0.0) {
-            return Err(invalid(
+            ),
+            (
                 "wall damping",
                 self.damping,
+                false,
                 "must be a finite damping ≥ 0 N·s/m",
-            ));
-        }
-        if !(self.static_limit.is_finite() && self.static_limit >= 0.0) {
-            return Err(invalid(
+            ),
+            (
                 "static friction limit",
                 self.static_limit,
+                false,
                 "must be a finite force ≥ 0 N",
-            ));
-        }
-        if !(self.friction_limit.is_finite() && self.friction_limit >= 0.0) {
-            return Err(invalid(
+            ),
+            (
                 "kinetic friction limit",
                 self.friction_limit,
+                false,
                 "must be a finite force ≥ 0 N",
-            ));
-        }
-        if !(self.tau_retract.is_finite() && self.tau_retract > 0.0) {
-            return Err(invalid(
+            ),
+            (
                 "retraction relaxation time",
                 self.tau_retract,
+                true,
                 "must be a finite time above 0 s",
-            ));
-        }
-        if !(self.tau_advance.is_finite() && self.tau_advance > 0.0) {
-            return Err(invalid(
+            ),
+            (
                 "advance relaxation time",
                 self.tau_advance,
+                true,
                 "must be a finite time above 0 s",
-            ));
-        }
-        Ok(())
+            ),
+        ];
+        check_ranges(&checks)
     }
 
     /// Static limit of the `kv-coulomb` model, `L_s = max(mu_s N, mu_k N)`, N.
@@ -823,27 +831,26 @@ impl StickSlipSettings {
                 "must be at least 2 (convergence compares consecutive revolutions)",
             ));
         }
-        if !(self.abs_tol.is_finite() && self.abs_tol >= 0.0) {
-            return Err(invalid(
+        check_ranges(&[
+            (
                 "absolute tolerance",
                 self.abs_tol,
+                false,
                 "must be a finite force ≥ 0 N",
-            ));
-        }
-        if !(self.rel_tol.is_finite() && self.rel_tol >= 0.0) {
-            return Err(invalid(
+            ),
+            (
                 "relative tolerance",
                 self.rel_tol,
+                false,
                 "must be finite and ≥ 0",
-            ));
-        }
-        if !(self.step_tol.is_finite() && self.step_tol >= 0.0) {
-            return Err(invalid(
+            ),
+            (
                 "step-check tolerance",
                 self.step_tol,
+                false,
                 "must be finite and ≥ 0",
-            ));
-        }
+            ),
+        ])?;
         if !(self.abs_tol > 0.0 || self.rel_tol > 0.0) {
             return Err(invalid(
                 "tolerance",

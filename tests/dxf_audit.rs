@@ -30,7 +30,7 @@ fn export(spec: &str) -> String {
 
 fn pairs(text: &str) -> Vec<(i32, String)> {
     let lines: Vec<&str> = text.lines().collect();
-    assert!(lines.len() % 2 == 0, "a DXF is pairs of lines");
+    assert!(lines.len().is_multiple_of(2), "a DXF is pairs of lines");
     lines
         .chunks(2)
         .enumerate()

@@ -276,7 +276,7 @@ pub fn report(problem: &optimizer::Problem, r: &OptimizeResult) -> OptimizeRepor
                 message: j.message.clone(),
                 evaluations: j.evaluations,
                 termination: j.termination.clone(),
-                search_converged: j.termination.to_lowercase().contains("converged"),
+                search_converged: !j.termination.contains("Maximum number of iterations"),
             })
             .collect(),
     }

@@ -16,7 +16,7 @@
 //!   the spring-balancing profile `(F0 + k h)^(−p)` for `fall-chain`) and the spring preload —
 //!   scoring each point by building the law, analysing it (peak motor torque, separation,
 //!   ripple, viscoelastic thrust) and keeping the best point that meets every limit. It is
-//!   deterministic (fixed start simplex, fixed iteration budget) and stops with a reason.
+//!   deterministic (two fixed start simplexes, a fixed iteration budget) and stops with a reason.
 //! - **Verification**: the winner is rebuilt from its corners and fillets as a polyline law
 //!   (exactly what `--emit-spec` writes), re-analysed from scratch, and every limit checked with
 //!   a stated tolerance; an unverified design is never reported.

@@ -718,20 +718,31 @@ fn optimize_jumps(problem: &Problem, jumps: u32) -> JumpResult {
             1,
         );
     }
-    let simplex = vec![vec![1.0, 0.0], vec![0.8, 0.0], vec![1.0, 0.25]];
-    let termination = match NelderMead::new(simplex).with_sd_tolerance(1e-10) {
-        Ok(nm) => match Executor::new(OuterCost(&search), nm)
-            .configure(|s| s.max_iters(MAX_ITERS))
-            .run()
-        {
-            Ok(res) => res
-                .state()
-                .get_termination_reason()
-                .map_or("stopped".to_string(), |r| r.to_string()),
-            Err(e) => format!("search error: {e}"),
-        },
-        Err(e) => format!("search setup error: {e}"),
-    };
+    // Two deterministic starts: the straight, steepest fall at the smallest preload (the
+    // optimum when nothing nonlinear binds) and the middle of the space (where torque-limited
+    // shapes live); the best point meeting every limit over both runs wins.
+    let starts = [
+        vec![vec![1.0, 0.0], vec![0.8, 0.0], vec![1.0, 0.25]],
+        vec![vec![0.5, 0.5], vec![0.3, 0.5], vec![0.5, 0.75]],
+    ];
+    let mut stops = Vec::new();
+    for simplex in starts {
+        let stop = match NelderMead::new(simplex).with_sd_tolerance(1e-10) {
+            Ok(nm) => match Executor::new(OuterCost(&search), nm)
+                .configure(|s| s.max_iters(MAX_ITERS))
+                .run()
+            {
+                Ok(res) => res
+                    .state()
+                    .get_termination_reason()
+                    .map_or("stopped".to_string(), |r| r.to_string()),
+                Err(e) => format!("search error: {e}"),
+            },
+            Err(e) => format!("search setup error: {e}"),
+        };
+        stops.push(stop);
+    }
+    let termination = stops.join("; ");
     let evaluations = *search.evaluations.borrow();
     let Some(best) = search.best.borrow().clone() else {
         let names = search

@@ -318,16 +318,17 @@ pub fn build(path: &Path, optimise: bool) -> anyhow::Result<(Files, String)> {
 /// by `--force`.
 pub const MARKER: &str = ".camforge-output";
 
-/// Checks `--out` before any work: its parent must exist; an existing path must be a
+/// Checks `--out` before any work: its parent, if it exists, must be a directory (missing
+/// parents are created when writing); an existing path must be a
 /// directory camforge wrote (or an empty one) and `--force` given.
 pub fn check_out(out: &Path, force: bool) -> Result<(), OutputError> {
     let parent = match out.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    if !parent.is_dir() {
+    if parent.exists() && !parent.is_dir() {
         return Err(OutputError(format!(
-            "--out {}: {} is not an existing directory",
+            "--out {}: {} is not a directory",
             out.display(),
             parent.display()
         )));
@@ -374,6 +375,8 @@ pub fn write_dir(out: &Path, files: &Files, force: bool) -> anyhow::Result<()> {
         std::process::id()
     ));
     let result = (|| -> std::io::Result<()> {
+        // missing parents are made, like `mkdir -p` (the README's `--out out/NAME` needs it)
+        std::fs::create_dir_all(&parent)?;
         if tmp.exists() {
             std::fs::remove_dir_all(&tmp)?;
         }

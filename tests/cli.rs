@@ -613,3 +613,33 @@ fn optimize_pareto_front_is_monotone() {
     let limits: Vec<f64> = rows.iter().map(|r| r[0].parse().unwrap()).collect();
     assert!(limits.windows(2).all(|w| w[1] < w[0]));
 }
+
+#[test]
+fn export_makes_missing_parents_like_the_readme_command() {
+    let dir = std::env::temp_dir().join(format!("camforge-nested-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = dir.join("out/oscar-k2");
+    let run = camforge(&[
+        "export",
+        "examples/oscar-k2.toml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(out.join("report.md").is_file() && out.join("cam.dxf").is_file());
+    // a parent that is a file is refused before any work
+    let file = dir.join("afile");
+    std::fs::write(&file, b"x").unwrap();
+    let run = camforge(&[
+        "export",
+        "examples/oscar-k2.toml",
+        "--out",
+        file.join("sub").to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(2));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -1104,6 +1104,51 @@ mod tests {
     }
 
     #[test]
+    fn optimize_other_objectives_are_consistent() {
+        let mut l = limits();
+        l.min_blend = 0.0002;
+        l.min_dwell_fraction = 0.004;
+        let base = problem(l, vec![1]);
+        let asym = optimize(&base).unwrap().per_jumps[0].clone();
+        let law_a = asym.law.clone().unwrap();
+        let cv_a = IdealThrust::new(&law_a, 12, 0.14, 0.0).ripple_cv().unwrap();
+        // min-ripple: never more ripple than the asymmetry optimum, and its value is the cv
+        let mut p = base.clone();
+        p.objective = Objective::MinRipple;
+        let j = optimize(&p).unwrap().per_jumps[0].clone();
+        assert!(j.verified);
+        let cv = IdealThrust::new(j.law.as_ref().unwrap(), 12, 0.14, 0.0)
+            .ripple_cv()
+            .unwrap();
+        assert!(
+            (j.value.unwrap() - cv).abs() < 1e-12 && cv <= cv_a + 1e-12,
+            "{cv} vs {cv_a}"
+        );
+        // ideal thrust: the same law as the asymmetry optimum, in newtons
+        p.objective = Objective::IdealThrust;
+        let j = optimize(&p).unwrap().per_jumps[0].clone();
+        assert!((j.value.unwrap() - 12.0 * 0.14 * asym.value.unwrap()).abs() < 1e-9);
+        // viscoelastic thrust: its value is the kv-coulomb mean of the verified law, re-simulated
+        p.objective = Objective::ViscoelasticThrust;
+        let j = optimize(&p).unwrap().per_jumps[0].clone();
+        assert!(j.verified);
+        let mut s = StickSlipSettings::new(WallModel::KvCoulomb, 12, p.capsule.omega);
+        s.steps_per_rev = 3600;
+        let run = simulate_capsule(j.law.as_ref().unwrap(), &p.capsule.wall, &s).unwrap();
+        assert!(run.summary.converged);
+        assert!(
+            (j.value.unwrap() - run.summary.mean_thrust_n).abs() < 1e-6,
+            "{:?} vs {}",
+            j.value,
+            run.summary.mean_thrust_n
+        );
+        assert!(
+            j.value.unwrap() < 12.0 * 0.14 * j.asymmetry.unwrap(),
+            "the wall lowers the ideal thrust"
+        );
+    }
+
+    #[test]
     fn optimize_reports_named_conflict_when_infeasible() {
         let mut l = limits();
         l.max_fall_angle = 30f64.to_radians();

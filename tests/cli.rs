@@ -15,14 +15,19 @@ fn camforge(args: &[&str]) -> Output {
         .expect("run camforge")
 }
 
-fn json(args: &[&str]) -> serde_json::Value {
+/// Runs camforge and requires success (printing its stderr otherwise).
+fn camforge_ok(args: &[&str]) -> Output {
     let out = camforge(args);
     assert!(
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    serde_json::from_slice(&out.stdout).expect("valid JSON")
+    out
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    serde_json::from_slice(&camforge_ok(args).stdout).expect("valid JSON")
 }
 
 #[test]
@@ -246,7 +251,7 @@ fn torque_trace_is_written_atomically() {
     let dir = std::env::temp_dir().join(format!("camforge-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let trace = dir.join("torque.csv");
-    let out = camforge(&[
+    camforge_ok(&[
         "torque",
         "examples/oscar-torque.toml",
         "--samples",
@@ -254,11 +259,6 @@ fn torque_trace_is_written_atomically() {
         "--trace",
         trace.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let text = std::fs::read_to_string(&trace).unwrap();
     let mut lines = text.lines();
     assert!(
@@ -497,17 +497,12 @@ fn design_writes_every_file_and_never_a_partial_directory() {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("k1");
-    let run = camforge(&[
+    camforge_ok(&[
         "design",
         "examples/oscar-k1.toml",
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
     for f in [
         "design.toml",
         "optimize.json",
@@ -583,7 +578,7 @@ fn design_writes_every_file_and_never_a_partial_directory() {
 
 #[test]
 fn optimize_pareto_front_is_monotone() {
-    let out = camforge(&[
+    let out = camforge_ok(&[
         "optimize",
         "examples/oscar-torque-limited.toml",
         "--pareto",
@@ -591,11 +586,6 @@ fn optimize_pareto_front_is_monotone() {
         "--points",
         "3",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let text = String::from_utf8(out.stdout).unwrap();
     let rows: Vec<Vec<&str>> = text
         .lines()
@@ -619,17 +609,12 @@ fn export_makes_missing_parents_like_the_readme_command() {
     let dir = std::env::temp_dir().join(format!("camforge-nested-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let out = dir.join("out/oscar-k2");
-    let run = camforge(&[
+    camforge_ok(&[
         "export",
         "examples/oscar-k2.toml",
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
     assert!(out.join("report.md").is_file() && out.join("cam.dxf").is_file());
     // a parent that is a file is refused before any work
     let file = dir.join("afile");

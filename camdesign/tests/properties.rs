@@ -595,7 +595,7 @@ proptest! {
         let (tau, _) = corner_geometry(c.r_p, &c.corners);
         let mut sharp = 0;
         for (i, &(t, h)) in c.corners.iter().enumerate() {
-            if c.fillets[i] == 0.0 {
+            if c.fillets[i] < camdesign::MIN_FILLET_RADIUS {
                 prop_assert!((law.h(t) - h).abs() <= 1e-12, "corner {i}: h = {} not {h}", law.h(t));
                 if tau[i] > 1e-6 {
                     sharp += 1;

@@ -134,16 +134,16 @@ impl CamLaw {
         }
         let n = off.len();
         let period = self.period();
-        // Trim the offset lines at every sharp valley to their intersection.
+        // Trim the offset lines at every sharp valley (every sharp corner left: crests were
+        // refused above) where they meet, at distance ρ below both flanks.
         for c in self.corners() {
             let j = c.joint;
             let i = (j + n - 1) % n;
-            let wrap = if j == 0 { period } else { 0.0 };
             if let (Some(Segment::Line(a)), Some(Segment::Line(b))) = (off[i], off[j]) {
-                let a0 = a.shifted(-wrap);
-                let (ps, ph) = intersect(&a0, &b);
-                off[i] = Some(Segment::Line(Line::new(a.s0, a.h0, ps + wrap, ph)));
-                off[j] = Some(Segment::Line(Line::new(ps, ph, b.s1, b.h1)));
+                let corner = (c.s, self.segments()[j].h_start());
+                let p = offset_corner(corner, a.down_normal(), b.down_normal(), rho);
+                let wrap = if j == 0 { period } else { 0.0 };
+                trim_at(&mut off, i, j, a, b, p, wrap);
             }
         }
         let mut segs: Vec<Segment> = off.into_iter().flatten().collect();
@@ -289,13 +289,8 @@ impl CamLaw {
                     off[j] = Some(Segment::Line(Line::new(s0, a.h1, b.s1, b.h1)));
                 }
             } else {
-                // The point at distance d from both lines on their upper side:
-                // C + d (n_a + n_b) / (1 + n_a · n_b), well conditioned for any kink.
-                let (na, nb) = (up_normal(&a), up_normal(&b));
-                let k = d / (1.0 + na.0 * nb.0 + na.1 * nb.1);
-                let (ps, ph) = (cs + k * (na.0 + nb.0), ch + k * (na.1 + nb.1));
-                off[i] = Some(Segment::Line(Line::new(a.s0, a.h0, ps + wrap, ph)));
-                off[j] = Some(Segment::Line(Line::new(ps, ph, b.s1, b.h1)));
+                let p = offset_corner((cs, ch), up_normal(&a), up_normal(&b), d);
+                trim_at(&mut off, i, j, a, b, p, wrap);
             }
         }
         let mut segs: Vec<Segment> = Vec::with_capacity(n + rolls.len());
@@ -374,12 +369,28 @@ fn wrap_onto_period(segs: &mut Vec<Segment>, period: f64) {
     }
 }
 
-/// Intersection of the infinite lines through two segments.
-fn intersect(a: &Line, b: &Line) -> (f64, f64) {
-    let (ma, mb) = (a.slope(), b.slope());
-    // h = a.h0 + ma (s − a.s0) = b.h0 + mb (s − b.s0)
-    let s = (b.h0 - a.h0 + ma * a.s0 - mb * b.s0) / (ma - mb);
-    (s, a.h0 + ma * (s - a.s0))
+/// The point at distance `d` from both flanks of a sharp corner at `c`, on the side of their
+/// unit normals `na`, `nb`: `c + d (na + nb) / (1 + na · nb)`, well conditioned for any kink
+/// (no division by the difference of the slopes). [`CamLaw::surface`] (tip, down) and
+/// [`CamLaw::offset_up`] (tool, up) trim their sharp corners with it.
+fn offset_corner(c: (f64, f64), na: (f64, f64), nb: (f64, f64), d: f64) -> (f64, f64) {
+    let k = d / (1.0 + na.0 * nb.0 + na.1 * nb.1);
+    (c.0 + k * (na.0 + nb.0), c.1 + k * (na.1 + nb.1))
+}
+
+/// Trims the offset flanks `a` (segment `i`) and `b` (segment `j`) of a sharp corner to meet
+/// at `p`; `wrap` is the period when the corner is the chain's seam (`a` lies a period on).
+fn trim_at(
+    off: &mut [Option<Segment>],
+    i: usize,
+    j: usize,
+    a: Line,
+    b: Line,
+    p: (f64, f64),
+    wrap: f64,
+) {
+    off[i] = Some(Segment::Line(Line::new(a.s0, a.h0, p.0 + wrap, p.1)));
+    off[j] = Some(Segment::Line(Line::new(p.0, p.1, b.s1, b.h1)));
 }
 
 /// Makes the chain start at exactly 0, end at exactly the period, and joints meet exactly.
@@ -546,6 +557,55 @@ mod tests {
         .unwrap();
         let sv = v.surface(0.0005).unwrap();
         assert_eq!(sv.corners().iter().filter(|c| !c.is_convex()).count(), 2);
+    }
+
+    /// Perpendicular distance from a point to the infinite line through a segment.
+    fn line_distance(l: &Line, p: (f64, f64)) -> f64 {
+        let (ns, nh) = l.down_normal();
+        ((p.0 - l.s0) * ns + (p.1 - l.h0) * nh).abs()
+    }
+
+    #[test]
+    fn surface_trims_nearly_collinear_valley_at_tip_distance() {
+        // valleys down to a kink of 1e-7 rad (the law counts a corner above 1e-9): the trimmed
+        // joint stays ρ from both flanks and on the bisector to 1e-15 m
+        let rho = 0.0005;
+        for kink in [1e-3, 1e-5, 1e-7] {
+            let v = polyline(
+                R,
+                &[
+                    (0.0, 0.0),
+                    (2.0, 0.001),
+                    (4.0, 0.002 + kink * 0.02),
+                    (5.0, 0.0),
+                ],
+                &[0.0, 0.0, 0.002, 0.0],
+            )
+            .unwrap();
+            let Segment::Line(a) = v.segments()[0] else {
+                panic!("line expected")
+            };
+            let Segment::Line(b) = v.segments()[1] else {
+                panic!("line expected")
+            };
+            let surf = v.surface(rho).unwrap();
+            let j = surf
+                .segments()
+                .iter()
+                .position(|g| (g.start() - a.s1).abs() < 1e-4)
+                .expect("the trimmed joint near the valley");
+            let p = (surf.segments()[j].start(), surf.segments()[j].h_start());
+            for l in [&a, &b] {
+                let e = line_distance(l, p) - rho;
+                assert!(e.abs() < 1e-15, "kink {kink}: distance off by {e:e} m");
+            }
+            // and it lies on the bisector at ρ / cos(δ/2) from the corner, δ the kink: along
+            // the flanks is where intersecting nearly parallel lines goes wrong
+            let (na, nb) = (a.down_normal(), b.down_normal());
+            let delta = (na.0 * nb.1 - na.1 * nb.0).atan2(na.0 * nb.0 + na.1 * nb.1);
+            let e = (p.0 - a.s1).hypot(p.1 - a.h1) - rho / (0.5 * delta).cos();
+            assert!(e.abs() < 1e-15, "kink {kink}: off the bisector by {e:e} m");
+        }
     }
 
     #[test]

@@ -20,7 +20,7 @@ const SEARCH_SAMPLES: usize = 3600;
 /// Samples per revolution when verifying.
 const VERIFY_SAMPLES: usize = 3600;
 /// Nelder–Mead iteration budget per jump count.
-const MAX_ITERS: u64 = 150;
+const MAX_ITERS: u64 = 300;
 
 /// One verified limit.
 #[derive(Debug, Clone, PartialEq, Serialize)]

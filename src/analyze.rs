@@ -8,7 +8,7 @@ use serde::Serialize;
 use crate::spec::{self, Design, LawKind};
 
 /// The analysis report; its JSON keys are a contract (keep them, add to them).
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct Report {
     /// Design name.
     pub name: String,
@@ -31,7 +31,7 @@ pub struct Report {
 }
 
 /// Wall friction per slider.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct WallReport {
     /// Kinetic friction limit `mu_k N`, N.
     pub friction_limit_n: f64,
@@ -42,7 +42,7 @@ pub struct WallReport {
 }
 
 /// Law summary.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct LawReport {
     /// `oscar` or `polyline`.
     pub family: &'static str,
@@ -58,10 +58,16 @@ pub struct LawReport {
     pub segments: usize,
     /// Number of sharp corners (unfilleted).
     pub sharp_corners: usize,
+    /// The stroke the spec asked for (the sharp polyline's), mm; fillets cut corners, so
+    /// `stroke_mm` may be smaller. Null when the family has no nominal stroke (polyline).
+    pub nominal_stroke_mm: Option<f64>,
+    /// How many of the sharp corners are crests (where a slider with mass leaves the cam at
+    /// any speed).
+    pub sharp_crest_corners: usize,
 }
 
 /// Duty fractions.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct DutyReport {
     /// `d_ret`.
     pub retract: f64,
@@ -74,7 +80,7 @@ pub struct DutyReport {
 }
 
 /// Steepest slope angles at one radius.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct SlopeAt {
     /// Contact radius, mm.
     pub radius_mm: f64,
@@ -85,7 +91,7 @@ pub struct SlopeAt {
 }
 
 /// Geometry of the law (pitch curve).
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct GeometryReport {
     /// Steepest rise angle at the inner contact radius, degrees.
     pub max_rise_angle_deg: f64,
@@ -100,7 +106,7 @@ pub struct GeometryReport {
 }
 
 /// The cam surface (law offset by the tip radius).
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct SurfaceReport {
     /// Follower tip radius, mm.
     pub tip_radius_mm: f64,
@@ -111,7 +117,7 @@ pub struct SurfaceReport {
 }
 
 /// Ideal thrust, exact from the switching angles.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct IdealReport {
     /// Cycle mean capsule thrust, N: `n (mu_k N Δd − F_loss)`.
     pub mean_n: f64,
@@ -142,7 +148,7 @@ pub struct IdealReport {
 }
 
 /// Ideal thrust with the paper's smoothed force reversal.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct SmoothedReport {
     /// λ.
     pub lambda: f64,
@@ -154,6 +160,8 @@ pub struct SmoothedReport {
     pub ripple_cv: Option<f64>,
     /// Peak-to-peak (sampled), N.
     pub peak_to_peak_n: f64,
+    /// Samples per revolution of the sampled figures.
+    pub samples: usize,
 }
 
 /// Samples per revolution for the smoothed thrust.
@@ -177,9 +185,9 @@ pub fn report(d: &Design, spec_path: &Path) -> Report {
     let duty = law.duty();
     let radii = law.radii();
     let sradii = d.surface.radii();
-    let (family, jumps) = match &d.law_kind {
-        LawKind::Oscar(p) => ("oscar", Some(p.jumps)),
-        LawKind::Polyline { .. } => ("polyline", None),
+    let (family, jumps, nominal_stroke_mm) = match &d.law_kind {
+        LawKind::Oscar(p) => ("oscar", Some(p.jumps), Some(mm(p.stroke))),
+        LawKind::Polyline { .. } => ("polyline", None, None),
     };
     let ideal = IdealThrust::new(law, d.sliders, d.friction_limit, d.loss);
     let scale = ideal.scale();
@@ -198,6 +206,7 @@ pub fn report(d: &Design, spec_path: &Path) -> Report {
             std_n: s.std,
             ripple_cv: (s.exact_mean != 0.0).then(|| s.std / s.exact_mean.abs()),
             peak_to_peak_n: s.peak_to_peak,
+            samples: SMOOTHED_SAMPLES,
         }
     });
     Report {
@@ -212,6 +221,8 @@ pub fn report(d: &Design, spec_path: &Path) -> Report {
             pitch_radius_mm: mm(d.pitch_radius),
             segments: law.segments().len(),
             sharp_corners: law.corners().len(),
+            nominal_stroke_mm,
+            sharp_crest_corners: radii.sharp_convex,
         },
         duty: DutyReport {
             retract: duty.retract,
@@ -284,13 +295,12 @@ pub fn render(r: &Report, d: &Design) -> String {
         r.law.segments,
         r.law.sharp_corners
     );
-    if let LawKind::Oscar(p) = &d.law_kind
-        && (r.law.stroke_mm - mm(p.stroke)).abs() > 1e-9
+    if let Some(nominal) = r.law.nominal_stroke_mm
+        && (r.law.stroke_mm - nominal).abs() > 1e-9
     {
         o += &format!(
             "note       the fillets cut the corners: the stroke is {:.4} mm, not the {:.4} mm of the sharp polyline\n",
-            r.law.stroke_mm,
-            mm(p.stroke)
+            r.law.stroke_mm, nominal
         );
     }
     o += &format!("sliders    {}\n\n", r.sliders);

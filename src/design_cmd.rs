@@ -183,8 +183,11 @@ pub fn build(path: &Path, optimise: bool) -> anyhow::Result<(Files, String)> {
         "analysis.json".into(),
         serde_json::to_string_pretty(&analysis)?.into_bytes(),
     ));
-    let mut data = ReportData::from_analysis(&analysis, &d);
-    data.verification = verification;
+    let mut data = ReportData {
+        analysis,
+        verification,
+        ..ReportData::default()
+    };
     // viscoelastic runs at the operating speed
     let rpm = d.speed_rpm;
     let omega = rpm * std::f64::consts::TAU / 60.0;
@@ -204,24 +207,21 @@ pub fn build(path: &Path, optimise: bool) -> anyhow::Result<(Files, String)> {
         3600,
         TargetSign::SliderVelocity,
     )?;
-    data.viscoelastic = vec![(&kv).into(), (&paper).into()];
     // torque
-    let torque = match d.loads {
+    match d.loads {
         Some(_) => {
             let (t, _) = torque_cmd::analyse(&d, path, None, 3600, false)?;
-            data.set_torque(&t);
             files.push((
                 "torque.json".into(),
                 serde_json::to_string_pretty(&t)?.into_bytes(),
             ));
-            Some(t)
+            data.torque = Some(t);
         }
         None => {
             data.notes
                 .push("No [spring] section: no torque, separation or motor analysis.".into());
-            None
         }
-    };
+    }
     spinner.say("plotting");
     let mut plot = |kind: PlotKind, svg: String, files: &mut Files| {
         files.push((kind.file_name().into(), svg.into_bytes()));
@@ -269,7 +269,7 @@ pub fn build(path: &Path, optimise: bool) -> anyhow::Result<(Files, String)> {
         plots::thrust_svg(&ideal, &traces)?,
         &mut files,
     );
-    if let (Some(_), Some(loads)) = (&torque, d.loads) {
+    if let Some(loads) = d.loads {
         let model = DriveModel::new(
             &d.law,
             d.sliders,
@@ -306,6 +306,7 @@ pub fn build(path: &Path, optimise: bool) -> anyhow::Result<(Files, String)> {
         plots::ripple_map_svg(&ripple, Some(duty.asymmetry()))?,
         &mut files,
     );
+    data.viscoelastic = vec![kv, paper];
     spinner.say("exporting DXF, STL and the machining table");
     export_files(&d, path, &mut files, &mut data)?;
     let report = crate::report::render(&data);

@@ -125,7 +125,7 @@ pub struct LawOut {
 }
 
 /// A binding limit.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct BindingOut {
     /// Spec key.
     pub limit: String,

@@ -1,52 +1,35 @@
 //! The Markdown report of a design (`report.md`): the design, its figures in tables with
 //! units, the verification of its limits, and links to the plots and the exported files.
 //!
-//! [`ReportData`] is plain numbers and strings (units in the field names, as in the JSON
-//! reports), so `camforge design` can fill it from the other commands' reports — the
-//! `from_*` helpers at the end do that for `analyze`, `simulate` and `torque` — and
-//! [`render`] turns it into Markdown. Optional parts (`None`, or an empty list) leave their
-//! section out. The wording is honest about what each figure is: every table marks exact
-//! (closed-form) figures apart from sampled or simulated ones, a viscoelastic run that did
-//! not converge reports no numbers, and the caveats list sharp corners, stalls, separation
-//! and failed limits. The output is deterministic (no dates), so it can be a golden file.
+//! [`ReportData`] holds the other commands' own reports — `analyze`'s, `simulate`'s and
+//! `torque`'s, as `camforge design` computes them — with the verification, plots, files and
+//! notes, and [`render`] turns it into Markdown. Optional parts (`None`, or an empty list)
+//! leave their section out. The wording is honest about what each figure is: every table
+//! marks exact (closed-form) figures apart from sampled or simulated ones, a viscoelastic run
+//! that did not converge reports no numbers, and the caveats list sharp corners, stalls,
+//! separation and failed limits. The output is deterministic (no dates), so it can be a
+//! golden file.
 
 use std::fmt::Write as _;
 
 use crate::analyze;
-use crate::optimize_cmd::OptimizeReport;
+use crate::optimize_cmd::{BindingOut, OptimizeReport};
 use crate::simulate_cmd::SimulateReport;
-use crate::spec::{Design, LawKind};
 use crate::torque_cmd::TorqueReport;
 
 /// Everything the report states about one design.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ReportData {
-    /// Design name (the report's title).
-    pub name: String,
-    /// The spec file, as the user gave it.
-    pub spec_path: String,
-    /// Number of sliders `n`.
-    pub sliders: usize,
-    /// The law and the capsule's dimensions.
-    pub law: LawFigures,
-    /// Wall friction per slider.
-    pub wall: WallFigures,
-    /// Exact duty fractions.
-    pub duty: DutyFigures,
-    /// Slope angles and radii of curvature.
-    pub geometry: GeometryFigures,
-    /// The exact ideal thrust.
-    pub ideal: IdealFigures,
-    /// The ideal thrust with the smoothed reversal `f(λ)`, when `λ > 0`.
-    pub smoothed: Option<SmoothedFigures>,
-    /// Viscoelastic runs (one per wall model run; empty = none).
-    pub viscoelastic: Vec<ViscoelasticFigures>,
-    /// Motor torque over a revolution.
-    pub torque: Option<TorqueFigures>,
-    /// Follower separation.
-    pub separation: Option<SeparationFigures>,
-    /// The motor's operating point.
-    pub motor: Option<MotorFigures>,
+    /// `camforge analyze`'s report: the design (name, spec, sliders, law, capsule), wall
+    /// friction, exact duty fractions, geometry and the ideal thrust (with the smoothed
+    /// reversal `f(λ)` when `λ > 0`).
+    pub analysis: analyze::Report,
+    /// Viscoelastic runs, `camforge simulate`'s reports (one per wall model run; empty =
+    /// none). A run's numbers are ignored unless it converged.
+    pub viscoelastic: Vec<SimulateReport>,
+    /// `camforge torque`'s report: motor torque over a revolution, follower separation and
+    /// the motor's operating point.
+    pub torque: Option<TorqueReport>,
     /// The verification of the design's limits (e.g. by the optimiser's re-analysis).
     pub verification: Option<Verification>,
     /// The plots, by kind, with their paths relative to the report.
@@ -55,218 +38,6 @@ pub struct ReportData {
     pub files: Vec<FileLink>,
     /// Further notes for the caveats section, one sentence or paragraph each.
     pub notes: Vec<String>,
-}
-
-/// The law and the capsule's dimensions.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct LawFigures {
-    /// Law family (`oscar`, `polyline`, or an optimiser family).
-    pub family: String,
-    /// Jumps per revolution `k`, where the family has them.
-    pub jumps: Option<u32>,
-    /// Stroke of the law `max h − min h`, mm (exact).
-    pub stroke_mm: f64,
-    /// The stroke the spec asked for (the sharp polyline's), mm; fillets cut corners, so the
-    /// law's stroke may be smaller. `None` when the family has no nominal stroke.
-    pub nominal_stroke_mm: Option<f64>,
-    /// Cycle mean lift, mm (exact).
-    pub mean_lift_mm: f64,
-    /// Pitch radius `r_p`, mm.
-    pub pitch_radius_mm: f64,
-    /// Inner contact radius `r_in`, mm.
-    pub inner_radius_mm: f64,
-    /// Outer contact radius `r_out`, mm.
-    pub outer_radius_mm: f64,
-    /// Number of line and arc segments.
-    pub segments: usize,
-    /// Number of sharp (unfilleted) corners.
-    pub sharp_corners: usize,
-    /// How many of them are crests (where a slider with mass leaves the cam at any speed).
-    pub sharp_crest_corners: usize,
-    /// Follower tip radius `ρ`, mm (0 = knife edge).
-    pub tip_radius_mm: f64,
-}
-
-/// Wall friction per slider, as the thrust models use it.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct WallFigures {
-    /// Kinetic limit `μk N`, N.
-    pub friction_limit_n: f64,
-    /// Static limit `μs N`, N.
-    pub static_limit_n: f64,
-    /// Loss per slider `F_loss`, N.
-    pub loss_n: f64,
-}
-
-/// Exact duty fractions of a revolution.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct DutyFigures {
-    /// `d_ret`.
-    pub retract: f64,
-    /// `d_adv`.
-    pub advance: f64,
-    /// `d_dwell`.
-    pub dwell: f64,
-    /// `Δd = d_ret − d_adv`.
-    pub asymmetry: f64,
-}
-
-/// Steepest slope angles at one contact radius.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct SlopeFigures {
-    /// Which radius (`inner`, `pitch`, `outer`).
-    pub label: String,
-    /// The radius, mm.
-    pub radius_mm: f64,
-    /// Steepest rise (retraction) angle, degrees.
-    pub max_rise_deg: f64,
-    /// Steepest fall (advance) angle, degrees, positive.
-    pub max_fall_deg: f64,
-}
-
-/// Slope angles and radii of curvature (exact).
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct GeometryFigures {
-    /// Steepest angles at the inner, pitch and outer contact radius.
-    pub slopes: Vec<SlopeFigures>,
-    /// Smallest valley radius of the law, mm (0 = sharp corner; `None` = no valley).
-    pub min_concave_radius_mm: Option<f64>,
-    /// Smallest crest radius of the law, mm (0 = sharp corner; `None` = no crest).
-    pub min_convex_radius_mm: Option<f64>,
-    /// Smallest valley radius of the cam surface, mm.
-    pub surface_min_concave_radius_mm: Option<f64>,
-    /// Smallest crest radius of the cam surface, mm.
-    pub surface_min_convex_radius_mm: Option<f64>,
-}
-
-/// The ideal, friction-limited capsule thrust (exact step function).
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct IdealFigures {
-    /// Cycle mean, N.
-    pub mean_n: f64,
-    /// Mean / (n μk N); `None` when μk N = 0.
-    pub mean_normalized: Option<f64>,
-    /// Standard deviation, N.
-    pub std_n: f64,
-    /// std / |mean|; `None` when the mean is 0.
-    pub ripple_cv: Option<f64>,
-    /// Peak-to-peak, N.
-    pub peak_to_peak_n: f64,
-    /// Lowest thrust, N.
-    pub min_n: f64,
-    /// Highest thrust, N.
-    pub max_n: f64,
-    /// Local maxima per revolution.
-    pub peaks_per_rev: usize,
-    /// Fewest and most sliders retracting at once.
-    pub retracting: (usize, usize),
-    /// Fewest and most sliders advancing at once.
-    pub advancing: (usize, usize),
-}
-
-/// The ideal thrust with the paper's smoothed force reversal `f(λ)`.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct SmoothedFigures {
-    /// λ.
-    pub lambda: f64,
-    /// Exact cycle mean, N.
-    pub mean_n: f64,
-    /// Sampled standard deviation, N.
-    pub std_n: f64,
-    /// Sampled std / |mean|.
-    pub ripple_cv: Option<f64>,
-    /// Sampled peak-to-peak, N.
-    pub peak_to_peak_n: f64,
-    /// Samples per revolution of the sampled figures.
-    pub samples: usize,
-}
-
-/// One viscoelastic (stick–slip) run. Its numbers are ignored unless `converged`.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct ViscoelasticFigures {
-    /// Wall model (`paper`, `kv-coulomb`).
-    pub model: String,
-    /// Cam speed, rpm.
-    pub rpm: f64,
-    /// A periodic steady state was reached.
-    pub converged: bool,
-    /// How the run ended (`converged`, `max-revolutions`, `runaway`, `step-sensitive`, …).
-    pub status: String,
-    /// Revolutions run.
-    pub revolutions: usize,
-    /// Steps per revolution.
-    pub steps_per_rev: usize,
-    /// Mean capsule thrust `Σ F_wall`, N.
-    pub mean_thrust_n: Option<f64>,
-    /// Mean `Σ F_slider`, N.
-    pub mean_slider_force_n: Option<f64>,
-    /// Mean `Σ k x_wall`, N.
-    pub mean_elastic_n: Option<f64>,
-    /// Ripple std / mean of the capsule thrust.
-    pub ripple_cv: Option<f64>,
-    /// Share of slider-time in slip.
-    pub slip_fraction: Option<f64>,
-}
-
-/// Motor torque over a revolution (N·m, as in `torque --json`).
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct TorqueFigures {
-    /// Cam speed, rpm.
-    pub rpm: f64,
-    /// Samples per revolution of the sampled figures.
-    pub samples: usize,
-    /// Exact mean (work per revolution / 2π), N·m.
-    pub mean_nm: f64,
-    /// Smallest sample, N·m.
-    pub min_nm: f64,
-    /// Largest sample (peak drive torque with the assist), N·m.
-    pub max_nm: f64,
-    /// Root mean square of the samples, N·m.
-    pub rms_nm: f64,
-    /// Peak drive torque without the springs' assist (sampled), N·m.
-    pub peak_without_assist_nm: f64,
-    /// Energy the falling sliders return per revolution (exact), J.
-    pub assist_energy_j: f64,
-    /// Motor work per revolution (exact), J.
-    pub work_per_rev_j: f64,
-    /// Amplitude of the inertial rocking moment (sampled), N·m.
-    pub rocking_amplitude_nm: Option<f64>,
-}
-
-/// Follower separation at the operating speed (exact, from the segments).
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct SeparationFigures {
-    /// The speed it was evaluated at, rpm.
-    pub rpm: f64,
-    /// Smallest contact force balance, N (negative: the slider leaves the cam).
-    pub min_margin_n: f64,
-    /// Where, degrees.
-    pub at_deg: f64,
-    /// Highest speed with contact everywhere, rpm; `None` = no limit.
-    pub max_safe_rpm: Option<f64>,
-    /// Why the limit is what it is.
-    pub reason: String,
-}
-
-/// The motor's operating point (N·m at the cam, as in `torque --json`).
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct MotorFigures {
-    /// Cam speed where the motor covers the peak demand, rpm; `None` = stalls.
-    pub operating_rpm: Option<f64>,
-    /// The motor cannot cover the peak demand even at standstill.
-    pub stalls: bool,
-    /// Peak demand there, N·m.
-    pub peak_demand_nm: f64,
-    /// Available output torque there, N·m.
-    pub available_nm: f64,
-    /// Demand minus available at standstill when it stalls, N·m.
-    pub deficit_nm: f64,
-    /// Cam speed where the motor covers the mean demand, rpm.
-    pub operating_rpm_mean: Option<f64>,
-    /// Even the mean demand stalls it.
-    pub stalls_mean: bool,
-    /// Available output torque at the spec's speed, N·m.
-    pub available_at_speed_nm: f64,
 }
 
 /// How a value must relate to its bound.
@@ -352,18 +123,6 @@ impl Check {
     }
 }
 
-/// A limit that binds at the optimum, and what relaxing it would gain.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct BindingFigures {
-    /// The limit (spec key).
-    pub limit: String,
-    /// Objective gain per unit of the limit's key (positive: raising the limit helps);
-    /// `None` when it could not be measured.
-    pub gain_per_unit: Option<f64>,
-    /// How it was found (`dual` of the LP, or `finite-difference`).
-    pub source: String,
-}
-
 /// The verification of a design's limits.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Verification {
@@ -374,7 +133,7 @@ pub struct Verification {
     /// The checks, in the order to show them (empty = no limits were set).
     pub checks: Vec<Check>,
     /// The limits that bind at the optimum (empty = none, or not optimised).
-    pub binding: Vec<BindingFigures>,
+    pub binding: Vec<BindingOut>,
 }
 
 impl Verification {
@@ -607,7 +366,7 @@ impl ReportData {
     /// The caveats the figures call for, followed by `notes`.
     pub fn caveats(&self) -> Vec<String> {
         let mut out = Vec::new();
-        let l = &self.law;
+        let l = &self.analysis.law;
         if l.sharp_corners > 0 {
             let mut s = format!(
                 "The law has {} (radius 0): the slider's velocity jumps there, so its \
@@ -649,27 +408,28 @@ impl ReportData {
                 plural(v.revolutions, "revolution", "revolutions")
             ));
         }
-        if let Some(s) = &self.separation {
+        if let Some(t) = &self.torque {
+            let s = &t.separation;
             if s.min_margin_n < 0.0 {
                 out.push(format!(
                     "At {} rpm the follower leaves the cam (contact force balance {} N at \
                      θ = {}°): the torque counts no contact force there.",
-                    sig(s.rpm),
+                    sig(t.rpm),
                     fx(s.min_margin_n, 3),
                     fx(s.at_deg, 2)
                 ));
             } else if let Some(max) = s.max_safe_rpm
-                && max < s.rpm
+                && max < t.rpm
             {
                 out.push(format!(
                     "The highest speed with contact everywhere, {} rpm, is below the \
                      operating speed {} rpm.",
                     sig(max),
-                    sig(s.rpm)
+                    sig(t.rpm)
                 ));
             }
         }
-        if let Some(m) = &self.motor {
+        if let Some(m) = self.torque.as_ref().and_then(|t| t.motor.as_ref()) {
             if m.stalls {
                 out.push(format!(
                     "The motor cannot cover the peak torque demand: it stalls, short by {} \
@@ -708,10 +468,11 @@ impl ReportData {
 /// The report as Markdown.
 pub fn render(d: &ReportData) -> String {
     let mut md = Md(String::new());
-    let title = if d.name.trim().is_empty() {
+    let name = d.analysis.name.trim();
+    let title = if name.is_empty() {
         "camforge design report".to_string()
     } else {
-        format!("{} — camforge design report", d.name.trim())
+        format!("{name} — camforge design report")
     };
     md.line(&format!("# {}", title.replace('\n', " ")));
     md.blank();
@@ -719,7 +480,7 @@ pub fn render(d: &ReportData) -> String {
         "Spec `{}`, camforge {}. Figures marked *exact* are closed-form results from the \
          law's segments; *sampled* ones are taken over a revolution at the stated number of \
          points; *simulated* ones come from a time-stepped run.",
-        d.spec_path.replace('`', "'"),
+        d.analysis.spec.replace('`', "'"),
         env!("CARGO_PKG_VERSION")
     ));
     md.blank();
@@ -748,17 +509,17 @@ pub fn render(d: &ReportData) -> String {
 }
 
 fn summary(md: &mut Md, d: &ReportData) {
+    let a = &d.analysis;
+    let inner = &a.geometry.slope_angles[0];
     let mut items = vec![
-        format!("Δd = {} (exact)", fx(d.duty.asymmetry, 4)),
-        format!("ideal mean thrust {} N (exact)", fx(d.ideal.mean_n, 4)),
-    ];
-    if let Some(inner) = d.geometry.slopes.first() {
-        items.push(format!(
+        format!("Δd = {} (exact)", fx(a.duty.asymmetry, 4)),
+        format!("ideal mean thrust {} N (exact)", fx(a.ideal.mean_n, 4)),
+        format!(
             "steepest fall {}° at r = {} mm",
-            fx(inner.max_fall_deg, 2),
+            fx(inner.max_fall_angle_deg, 2),
             fx(inner.radius_mm, 3)
-        ));
-    }
+        ),
+    ];
     for v in &d.viscoelastic {
         match (v.converged, v.mean_thrust_n) {
             (true, Some(t)) => items.push(format!(
@@ -772,8 +533,8 @@ fn summary(md: &mut Md, d: &ReportData) {
     if let Some(t) = &d.torque {
         items.push(format!(
             "mean motor torque {} mN·m (exact), peak {} mN·m (sampled)",
-            fx(t.mean_nm * 1e3, 2),
-            fx(t.max_nm * 1e3, 2)
+            fx(t.torque.mean_nm * 1e3, 2),
+            fx(t.torque.max_nm * 1e3, 2)
         ));
     }
     md.blank();
@@ -781,11 +542,12 @@ fn summary(md: &mut Md, d: &ReportData) {
 }
 
 fn design_section(md: &mut Md, d: &ReportData) {
-    let l = &d.law;
+    let a = &d.analysis;
+    let l = &a.law;
     md.heading(2, "Design");
     let family = match l.jumps {
         Some(k) => format!("{}, k = {k}", l.family),
-        None => l.family.clone(),
+        None => l.family.to_string(),
     };
     let stroke = match l.nominal_stroke_mm {
         Some(n) if (n - l.stroke_mm).abs() > 1e-9 => {
@@ -793,25 +555,22 @@ fn design_section(md: &mut Md, d: &ReportData) {
         }
         _ => fx(l.stroke_mm, 4),
     };
-    let tip = if l.tip_radius_mm == 0.0 {
+    let tip = if a.surface.tip_radius_mm == 0.0 {
         "0 (knife edge)".to_string()
     } else {
-        fx(l.tip_radius_mm, 3)
+        fx(a.surface.tip_radius_mm, 3)
     };
-    let w = &d.wall;
+    let w = &a.wall;
+    let [inner, _, outer] = &a.geometry.slope_angles;
     let rows = vec![
-        row(&["sliders n", &d.sliders.to_string(), ""]),
+        row(&["sliders n", &a.sliders.to_string(), ""]),
         row(&["law family", &family, ""]),
         row(&["stroke (exact)", &stroke, "mm"]),
         row(&["mean lift (exact)", &fx(l.mean_lift_mm, 4), "mm"]),
         row(&["pitch radius r_p", &fx(l.pitch_radius_mm, 3), "mm"]),
         row(&[
             "contact radii r_in … r_out",
-            &format!(
-                "{} … {}",
-                fx(l.inner_radius_mm, 3),
-                fx(l.outer_radius_mm, 3)
-            ),
+            &format!("{} … {}", fx(inner.radius_mm, 3), fx(outer.radius_mm, 3)),
             "mm",
         ]),
         row(&[
@@ -846,7 +605,7 @@ fn design_section(md: &mut Md, d: &ReportData) {
 }
 
 fn duty_section(md: &mut Md, d: &ReportData) {
-    let u = &d.duty;
+    let u = &d.analysis.duty;
     md.heading(2, "Duty fractions (exact)");
     md.table(
         &[
@@ -865,25 +624,23 @@ fn duty_section(md: &mut Md, d: &ReportData) {
 }
 
 fn geometry_section(md: &mut Md, d: &ReportData) {
-    let g = &d.geometry;
+    let (g, surface) = (&d.analysis.geometry, &d.analysis.surface);
     md.heading(2, "Geometry (exact)");
-    if !g.slopes.is_empty() {
-        let rows: Vec<Vec<String>> = g
-            .slopes
-            .iter()
-            .map(|s| {
-                vec![
-                    format!("{} {} mm", s.label, fx(s.radius_mm, 3)),
-                    fx(s.max_rise_deg, 3),
-                    fx(s.max_fall_deg, 3),
-                ]
-            })
-            .collect();
-        md.table(
-            &["contact radius", "steepest rise (°)", "steepest fall (°)"],
-            &rows,
-        );
-    }
+    let rows: Vec<Vec<String>> = ["inner", "pitch", "outer"]
+        .iter()
+        .zip(&g.slope_angles)
+        .map(|(label, s)| {
+            vec![
+                format!("{label} {} mm", fx(s.radius_mm, 3)),
+                fx(s.max_rise_angle_deg, 3),
+                fx(s.max_fall_angle_deg, 3),
+            ]
+        })
+        .collect();
+    md.table(
+        &["contact radius", "steepest rise (°)", "steepest fall (°)"],
+        &rows,
+    );
     md.table(
         &[
             "smallest radius of curvature",
@@ -894,12 +651,12 @@ fn geometry_section(md: &mut Md, d: &ReportData) {
             vec![
                 "crest (convex)".into(),
                 radius(g.min_convex_radius_mm),
-                radius(g.surface_min_convex_radius_mm),
+                radius(surface.min_convex_radius_mm),
             ],
             vec![
                 "valley (concave)".into(),
                 radius(g.min_concave_radius_mm),
-                radius(g.surface_min_concave_radius_mm),
+                radius(surface.min_concave_radius_mm),
             ],
         ],
     );
@@ -909,7 +666,7 @@ fn geometry_section(md: &mut Md, d: &ReportData) {
 }
 
 fn thrust_section(md: &mut Md, d: &ReportData) {
-    let t = &d.ideal;
+    let t = &d.analysis.ideal;
     md.heading(2, "Thrust");
     md.heading(3, "Ideal, friction-limited (exact)");
     md.line(
@@ -930,17 +687,17 @@ fn thrust_section(md: &mut Md, d: &ReportData) {
         row(&["peaks per revolution", &t.peaks_per_rev.to_string(), ""]),
         row(&[
             "sliders retracting",
-            &format!("{} … {}", t.retracting.0, t.retracting.1),
+            &format!("{} … {}", t.retracting_min, t.retracting_max),
             "",
         ]),
         row(&[
             "sliders advancing",
-            &format!("{} … {}", t.advancing.0, t.advancing.1),
+            &format!("{} … {}", t.advancing_min, t.advancing_max),
             "",
         ]),
     ];
     md.table(&["quantity", "value", "unit"], &rows);
-    if let Some(s) = &d.smoothed {
+    if let Some(s) = &t.smoothed {
         md.heading(3, "Smoothed force reversal f(λ)");
         md.table(
             &[
@@ -1020,80 +777,86 @@ fn thrust_section(md: &mut Md, d: &ReportData) {
 
 fn torque_section(md: &mut Md, d: &ReportData) {
     let plot = d.plot(PlotKind::Torque);
-    if d.torque.is_none() && d.separation.is_none() && d.motor.is_none() && plot.is_none() {
+    if d.torque.is_none() && plot.is_none() {
         return;
     }
     md.heading(2, "Torque and motor");
-    if let Some(t) = &d.torque {
-        md.line(&format!(
-            "At {} rpm, {} samples per revolution.",
-            sig(t.rpm),
-            t.samples
-        ));
-        let m = |v: f64| fx(v * 1e3, 2);
-        let mut rows = vec![
-            row(&[
-                "mean motor torque",
-                &m(t.mean_nm),
-                "mN·m",
-                "exact (work per revolution / 2π)",
-            ]),
-            row(&[
-                "min … max",
-                &format!("{} … {}", m(t.min_nm), m(t.max_nm)),
-                "mN·m",
-                "sampled",
-            ]),
-            row(&["rms", &m(t.rms_nm), "mN·m", "sampled"]),
-            row(&[
-                "peak without the springs' assist",
-                &m(t.peak_without_assist_nm),
-                "mN·m",
-                "sampled",
-            ]),
-            row(&[
-                "energy returned by the falling sliders",
-                &fx(t.assist_energy_j, 4),
-                "J per revolution",
-                "exact",
-            ]),
-            row(&[
-                "motor work",
-                &fx(t.work_per_rev_j, 4),
-                "J per revolution",
-                "exact",
-            ]),
-        ];
-        if let Some(r) = t.rocking_amplitude_nm {
-            rows.push(row(&[
-                "rocking moment amplitude",
-                &sig(r * 1e3),
-                "mN·m",
-                "sampled",
-            ]));
-        }
-        md.table(&["quantity", "value", "unit", "basis"], &rows);
+    if let Some(r) = &d.torque {
+        torque_tables(md, r);
     }
-    if let Some(s) = &d.separation {
-        md.heading(3, "Follower separation (exact)");
-        let safe = s
-            .max_safe_rpm
-            .map_or("no limit".to_string(), |v| format!("{} rpm", sig(v)));
-        md.table(
-            &["quantity", "value"],
-            &[
-                vec![
-                    format!("smallest contact force balance at {} rpm", sig(s.rpm)),
-                    format!("{} N at θ = {}°", fx(s.min_margin_n, 4), fx(s.at_deg, 2)),
-                ],
-                vec!["highest speed with contact everywhere".into(), safe],
+    if let Some(p) = plot {
+        md.image(p);
+    }
+}
+
+/// The torque, separation and motor tables of `camforge torque`'s report.
+fn torque_tables(md: &mut Md, r: &TorqueReport) {
+    let t = &r.torque;
+    md.line(&format!(
+        "At {} rpm, {} samples per revolution.",
+        sig(r.rpm),
+        r.samples
+    ));
+    let mnm = |v: f64| fx(v * 1e3, 2);
+    let rows = vec![
+        row(&[
+            "mean motor torque",
+            &mnm(t.mean_nm),
+            "mN·m",
+            "exact (work per revolution / 2π)",
+        ]),
+        row(&[
+            "min … max",
+            &format!("{} … {}", mnm(t.min_nm), mnm(t.max_nm)),
+            "mN·m",
+            "sampled",
+        ]),
+        row(&["rms", &mnm(t.rms_nm), "mN·m", "sampled"]),
+        row(&[
+            "peak without the springs' assist",
+            &mnm(t.peak_without_assist_nm),
+            "mN·m",
+            "sampled",
+        ]),
+        row(&[
+            "energy returned by the falling sliders",
+            &fx(t.assist_energy_j, 4),
+            "J per revolution",
+            "exact",
+        ]),
+        row(&[
+            "motor work",
+            &fx(t.work_per_rev_j, 4),
+            "J per revolution",
+            "exact",
+        ]),
+        row(&[
+            "rocking moment amplitude",
+            &sig(r.rocking.amplitude_nm * 1e3),
+            "mN·m",
+            "sampled",
+        ]),
+    ];
+    md.table(&["quantity", "value", "unit", "basis"], &rows);
+    let s = &r.separation;
+    md.heading(3, "Follower separation (exact)");
+    let safe = s
+        .max_safe_rpm
+        .map_or("no limit".to_string(), |v| format!("{} rpm", sig(v)));
+    md.table(
+        &["quantity", "value"],
+        &[
+            vec![
+                format!("smallest contact force balance at {} rpm", sig(r.rpm)),
+                format!("{} N at θ = {}°", fx(s.min_margin_n, 4), fx(s.at_deg, 2)),
             ],
-        );
-        if !s.reason.is_empty() {
-            md.line(&format!("Why: {}.", s.reason.trim_end_matches('.')));
-        }
+            vec!["highest speed with contact everywhere".into(), safe],
+        ],
+    );
+    if !s.reason.is_empty() {
+        md.line(&format!("Why: {}.", s.reason.trim_end_matches('.')));
     }
-    if let Some(m) = &d.motor {
+    if let Some(m) = &r.motor {
         md.heading(3, "Motor");
         let peak = match m.operating_rpm {
             Some(v) if !m.stalls => format!(
@@ -1125,9 +888,6 @@ fn torque_section(md: &mut Md, d: &ReportData) {
                 ],
             ],
         );
-    }
-    if let Some(p) = plot {
-        md.image(p);
     }
 }
 
@@ -1206,7 +966,7 @@ fn verification_section(md: &mut Md, d: &ReportData) {
                     b.gain_per_unit
                         .filter(|g| g.is_finite())
                         .map_or("not measured".to_string(), |g| format!("{}{per}", sig(g))),
-                    b.source.clone(),
+                    b.source.to_string(),
                 ]
             })
             .collect();
@@ -1245,122 +1005,7 @@ fn files_section(md: &mut Md, d: &ReportData) {
 }
 
 // ---------------------------------------------------------------------------------------
-// filling from the commands' reports
-
-impl ReportData {
-    /// The design, duty, geometry and ideal-thrust parts from `camforge analyze`'s report of
-    /// `design` (the rest stays empty).
-    pub fn from_analysis(a: &analyze::Report, design: &Design) -> ReportData {
-        let radii = design.law.radii();
-        let nominal_stroke_mm = match &design.law_kind {
-            LawKind::Oscar(p) => Some(p.stroke * 1e3),
-            LawKind::Polyline { .. } => None,
-        };
-        let labels = ["inner", "pitch", "outer"];
-        ReportData {
-            name: a.name.clone(),
-            spec_path: a.spec.clone(),
-            sliders: a.sliders,
-            law: LawFigures {
-                family: a.law.family.to_string(),
-                jumps: a.law.jumps,
-                stroke_mm: a.law.stroke_mm,
-                nominal_stroke_mm,
-                mean_lift_mm: a.law.mean_lift_mm,
-                pitch_radius_mm: a.law.pitch_radius_mm,
-                inner_radius_mm: a.geometry.slope_angles[0].radius_mm,
-                outer_radius_mm: a.geometry.slope_angles[2].radius_mm,
-                segments: a.law.segments,
-                sharp_corners: a.law.sharp_corners,
-                sharp_crest_corners: radii.sharp_convex,
-                tip_radius_mm: a.surface.tip_radius_mm,
-            },
-            wall: WallFigures {
-                friction_limit_n: a.wall.friction_limit_n,
-                static_limit_n: a.wall.static_limit_n,
-                loss_n: a.wall.loss_n,
-            },
-            duty: DutyFigures {
-                retract: a.duty.retract,
-                advance: a.duty.advance,
-                dwell: a.duty.dwell,
-                asymmetry: a.duty.asymmetry,
-            },
-            geometry: GeometryFigures {
-                slopes: a
-                    .geometry
-                    .slope_angles
-                    .iter()
-                    .zip(labels)
-                    .map(|(s, label)| SlopeFigures {
-                        label: label.into(),
-                        radius_mm: s.radius_mm,
-                        max_rise_deg: s.max_rise_angle_deg,
-                        max_fall_deg: s.max_fall_angle_deg,
-                    })
-                    .collect(),
-                min_concave_radius_mm: a.geometry.min_concave_radius_mm,
-                min_convex_radius_mm: a.geometry.min_convex_radius_mm,
-                surface_min_concave_radius_mm: a.surface.min_concave_radius_mm,
-                surface_min_convex_radius_mm: a.surface.min_convex_radius_mm,
-            },
-            ideal: IdealFigures {
-                mean_n: a.ideal.mean_n,
-                mean_normalized: a.ideal.mean_normalized,
-                std_n: a.ideal.std_n,
-                ripple_cv: a.ideal.ripple_cv,
-                peak_to_peak_n: a.ideal.peak_to_peak_n,
-                min_n: a.ideal.min_n,
-                max_n: a.ideal.max_n,
-                peaks_per_rev: a.ideal.peaks_per_rev,
-                retracting: (a.ideal.retracting_min, a.ideal.retracting_max),
-                advancing: (a.ideal.advancing_min, a.ideal.advancing_max),
-            },
-            smoothed: a.ideal.smoothed.as_ref().map(|s| SmoothedFigures {
-                lambda: s.lambda,
-                mean_n: s.mean_n,
-                std_n: s.std_n,
-                ripple_cv: s.ripple_cv,
-                peak_to_peak_n: s.peak_to_peak_n,
-                samples: 36_000,
-            }),
-            ..ReportData::default()
-        }
-    }
-
-    /// Fills the torque, separation and motor parts from `camforge torque`'s report.
-    pub fn set_torque(&mut self, t: &TorqueReport) {
-        self.torque = Some(TorqueFigures {
-            rpm: t.rpm,
-            samples: t.samples,
-            mean_nm: t.torque.mean_nm,
-            min_nm: t.torque.min_nm,
-            max_nm: t.torque.max_nm,
-            rms_nm: t.torque.rms_nm,
-            peak_without_assist_nm: t.torque.peak_without_assist_nm,
-            assist_energy_j: t.torque.assist_energy_j,
-            work_per_rev_j: t.torque.work_per_rev_j,
-            rocking_amplitude_nm: Some(t.rocking.amplitude_nm),
-        });
-        self.separation = Some(SeparationFigures {
-            rpm: t.rpm,
-            min_margin_n: t.separation.min_margin_n,
-            at_deg: t.separation.at_deg,
-            max_safe_rpm: t.separation.max_safe_rpm,
-            reason: t.separation.reason.clone(),
-        });
-        self.motor = t.motor.as_ref().map(|m| MotorFigures {
-            operating_rpm: m.operating_rpm,
-            stalls: m.stalls,
-            peak_demand_nm: m.peak_demand_nm,
-            available_nm: m.available_nm,
-            deficit_nm: m.deficit_nm,
-            operating_rpm_mean: m.operating_rpm_mean,
-            stalls_mean: m.stalls_mean,
-            available_at_speed_nm: m.available_at_speed_nm,
-        });
-    }
-}
+// the verification from the optimiser's report
 
 impl Verification {
     /// The checks and binding limits of `camforge optimize`'s report.
@@ -1376,33 +1021,7 @@ impl Verification {
                 .iter()
                 .map(|c| Check::from_limit_key(&c.limit, c.value, c.bound, c.ok))
                 .collect(),
-            binding: r
-                .binding
-                .iter()
-                .map(|b| BindingFigures {
-                    limit: b.limit.clone(),
-                    gain_per_unit: b.gain_per_unit,
-                    source: b.source.to_string(),
-                })
-                .collect(),
-        }
-    }
-}
-
-impl From<&SimulateReport> for ViscoelasticFigures {
-    fn from(r: &SimulateReport) -> ViscoelasticFigures {
-        ViscoelasticFigures {
-            model: r.model.clone(),
-            rpm: r.rpm,
-            converged: r.converged,
-            status: r.status.clone(),
-            revolutions: r.revolutions,
-            steps_per_rev: r.steps_per_rev,
-            mean_thrust_n: r.mean_thrust_n,
-            mean_slider_force_n: r.mean_slider_force_n,
-            mean_elastic_n: r.mean_elastic_n,
-            ripple_cv: r.ripple_cv,
-            slip_fraction: r.slip_fraction,
+            binding: r.binding.clone(),
         }
     }
 }
@@ -1410,60 +1029,73 @@ impl From<&SimulateReport> for ViscoelasticFigures {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::torque_cmd::{MotorReport, RockingReport, SeparationReport, TorqueSummary};
 
     fn minimal() -> ReportData {
+        let slope =
+            |radius_mm: f64, max_rise_angle_deg: f64, max_fall_angle_deg: f64| analyze::SlopeAt {
+                radius_mm,
+                max_rise_angle_deg,
+                max_fall_angle_deg,
+            };
         ReportData {
-            name: "OSCAR single-jump cam".into(),
-            spec_path: "examples/oscar-k1.toml".into(),
-            sliders: 12,
-            law: LawFigures {
-                family: "oscar".into(),
-                jumps: Some(1),
-                stroke_mm: 10.0,
-                nominal_stroke_mm: Some(10.0),
-                mean_lift_mm: 5.0,
-                pitch_radius_mm: 10.0,
-                inner_radius_mm: 9.0,
-                outer_radius_mm: 11.0,
-                segments: 3,
-                sharp_corners: 3,
-                sharp_crest_corners: 1,
-                tip_radius_mm: 0.0,
-            },
-            wall: WallFigures {
-                friction_limit_n: 0.14,
-                static_limit_n: 0.08,
-                loss_n: 0.0,
-            },
-            duty: DutyFigures {
-                retract: 0.909286,
-                advance: 0.085,
-                dwell: 0.005714,
-                asymmetry: 0.824286,
-            },
-            geometry: GeometryFigures {
-                slopes: vec![SlopeFigures {
-                    label: "inner".into(),
-                    radius_mm: 9.0,
-                    max_rise_deg: 11.07,
-                    max_fall_deg: 64.3,
-                }],
-                min_concave_radius_mm: Some(0.0),
-                min_convex_radius_mm: Some(0.0),
-                surface_min_concave_radius_mm: Some(0.0),
-                surface_min_convex_radius_mm: Some(0.0),
-            },
-            ideal: IdealFigures {
-                mean_n: 1.3848,
-                mean_normalized: Some(0.8243),
-                std_n: 0.0518,
-                ripple_cv: Some(0.0374),
-                peak_to_peak_n: 0.28,
-                min_n: 1.12,
-                max_n: 1.4,
-                peaks_per_rev: 12,
-                retracting: (10, 11),
-                advancing: (1, 2),
+            analysis: analyze::Report {
+                name: "OSCAR single-jump cam".into(),
+                spec: "examples/oscar-k1.toml".into(),
+                sliders: 12,
+                law: analyze::LawReport {
+                    family: "oscar",
+                    jumps: Some(1),
+                    stroke_mm: 10.0,
+                    nominal_stroke_mm: Some(10.0),
+                    mean_lift_mm: 5.0,
+                    pitch_radius_mm: 10.0,
+                    segments: 3,
+                    sharp_corners: 3,
+                    sharp_crest_corners: 1,
+                },
+                wall: analyze::WallReport {
+                    friction_limit_n: 0.14,
+                    static_limit_n: 0.08,
+                    loss_n: 0.0,
+                },
+                duty: analyze::DutyReport {
+                    retract: 0.909286,
+                    advance: 0.085,
+                    dwell: 0.005714,
+                    asymmetry: 0.824286,
+                },
+                geometry: analyze::GeometryReport {
+                    max_rise_angle_deg: 11.07,
+                    max_fall_angle_deg: 64.3,
+                    min_concave_radius_mm: Some(0.0),
+                    min_convex_radius_mm: Some(0.0),
+                    slope_angles: [
+                        slope(9.0, 11.07, 64.3),
+                        slope(10.0, 9.98, 61.9),
+                        slope(11.0, 9.08, 59.7),
+                    ],
+                },
+                surface: analyze::SurfaceReport {
+                    tip_radius_mm: 0.0,
+                    min_concave_radius_mm: Some(0.0),
+                    min_convex_radius_mm: Some(0.0),
+                },
+                ideal: analyze::IdealReport {
+                    mean_n: 1.3848,
+                    mean_normalized: Some(0.8243),
+                    std_n: 0.0518,
+                    ripple_cv: Some(0.0374),
+                    peak_to_peak_n: 0.28,
+                    min_n: 1.12,
+                    max_n: 1.4,
+                    peaks_per_rev: 12,
+                    retracting_min: 10,
+                    retracting_max: 11,
+                    advancing_min: 1,
+                    advancing_max: 2,
+                    smoothed: None,
+                },
             },
             ..ReportData::default()
         }
@@ -1471,7 +1103,7 @@ mod tests {
 
     fn filled() -> ReportData {
         let mut d = minimal();
-        d.smoothed = Some(SmoothedFigures {
+        d.analysis.ideal.smoothed = Some(analyze::SmoothedReport {
             lambda: 0.2,
             mean_n: 1.3,
             std_n: 0.04,
@@ -1480,7 +1112,7 @@ mod tests {
             samples: 36_000,
         });
         d.viscoelastic = vec![
-            ViscoelasticFigures {
+            SimulateReport {
                 model: "kv-coulomb".into(),
                 rpm: 10.0,
                 converged: true,
@@ -1492,8 +1124,9 @@ mod tests {
                 mean_elastic_n: Some(1.0819),
                 ripple_cv: Some(0.05),
                 slip_fraction: Some(0.796),
+                ..SimulateReport::default()
             },
-            ViscoelasticFigures {
+            SimulateReport {
                 model: "paper".into(),
                 rpm: 60.0,
                 converged: false,
@@ -1501,51 +1134,55 @@ mod tests {
                 revolutions: 4,
                 steps_per_rev: 3600,
                 mean_thrust_n: Some(987.654),
-                ..ViscoelasticFigures::default()
+                ..SimulateReport::default()
             },
         ];
-        d.torque = Some(TorqueFigures {
+        d.torque = Some(TorqueReport {
             rpm: 10.0,
             samples: 3600,
-            mean_nm: 0.0061,
-            min_nm: -0.529,
-            max_nm: 0.489,
-            rms_nm: 0.2,
-            peak_without_assist_nm: 0.6,
-            assist_energy_j: 3.2,
-            work_per_rev_j: 0.038,
-            rocking_amplitude_nm: Some(0.001),
-        });
-        d.separation = Some(SeparationFigures {
-            rpm: 10.0,
-            min_margin_n: 1.5,
-            at_deg: 300.0,
-            max_safe_rpm: Some(0.0),
-            reason: "sharp crest corner at θ = 327.4°".into(),
-        });
-        d.motor = Some(MotorFigures {
-            operating_rpm: None,
-            stalls: true,
-            peak_demand_nm: 0.489,
-            available_nm: 0.1,
-            deficit_nm: 0.389,
-            operating_rpm_mean: Some(50.0),
-            stalls_mean: false,
-            available_at_speed_nm: 0.1,
+            torque: TorqueSummary {
+                mean_nm: 0.0061,
+                min_nm: -0.529,
+                max_nm: 0.489,
+                rms_nm: 0.2,
+                peak_without_assist_nm: 0.6,
+                assist_energy_j: 3.2,
+                work_per_rev_j: 0.038,
+            },
+            separation: SeparationReport {
+                min_margin_n: 1.5,
+                at_deg: 300.0,
+                max_safe_rpm: Some(0.0),
+                reason: "sharp crest corner at θ = 327.4°".into(),
+            },
+            motor: Some(MotorReport {
+                operating_rpm: None,
+                stalls: true,
+                peak_demand_nm: 0.489,
+                available_nm: 0.1,
+                deficit_nm: 0.389,
+                operating_rpm_mean: Some(50.0),
+                stalls_mean: false,
+                available_at_speed_nm: 0.1,
+            }),
+            rocking: RockingReport {
+                amplitude_nm: 0.001,
+            },
+            ..TorqueReport::default()
         });
         d.verification = Some(Verification {
             source: "re-analysed from scratch after optimisation".into(),
             objective: "asymmetry".into(),
             binding: vec![
-                BindingFigures {
+                BindingOut {
                     limit: "max_fall_angle_deg".into(),
                     gain_per_unit: Some(0.0021),
-                    source: "dual".into(),
+                    source: "dual",
                 },
-                BindingFigures {
+                BindingOut {
                     limit: "max_motor_torque_mnm".into(),
                     gain_per_unit: None,
-                    source: "finite-difference".into(),
+                    source: "finite-difference",
                 },
             ],
             checks: vec![
@@ -1684,8 +1321,8 @@ mod tests {
     #[test]
     fn report_without_optional_parts_omits_them() {
         let mut d = minimal();
-        d.law.sharp_corners = 0;
-        d.law.sharp_crest_corners = 0;
+        d.analysis.law.sharp_corners = 0;
+        d.analysis.law.sharp_crest_corners = 0;
         let md = render(&d);
         clean(&md);
         for h in [
@@ -1718,7 +1355,7 @@ mod tests {
     #[test]
     fn report_verdicts_and_escaping() {
         let mut d = minimal();
-        d.name = "cam | test".into();
+        d.analysis.name = "cam | test".into();
         d.verification = Some(Verification::default());
         assert_eq!(d.verdict(), "no limits were set: nothing to verify");
         d.verification = Some(Verification {
@@ -1733,8 +1370,8 @@ mod tests {
             ..Verification::default()
         });
         assert_eq!(d.verdict(), "✓ the one limit holds");
-        d.law.nominal_stroke_mm = Some(10.2);
-        d.geometry.min_convex_radius_mm = None;
+        d.analysis.law.nominal_stroke_mm = Some(10.2);
+        d.analysis.geometry.min_convex_radius_mm = None;
         let md = render(&d);
         clean(&md);
         assert!(md.starts_with("# cam | test — camforge design report\n"));
@@ -1749,8 +1386,8 @@ mod tests {
         }];
         assert!(render(&d).contains("| a \\| b | [x.csv](x.csv) |"));
         // non-finite numbers render as a dash
-        d.ideal.std_n = f64::NAN;
-        d.ideal.mean_n = f64::INFINITY;
+        d.analysis.ideal.std_n = f64::NAN;
+        d.analysis.ideal.mean_n = f64::INFINITY;
         clean(&render(&d));
     }
 
@@ -1759,17 +1396,37 @@ mod tests {
         let path = std::path::Path::new("examples/oscar-torque.toml");
         let design = crate::spec::load(path).unwrap();
         let a = analyze::report(&design, path);
-        let mut d = ReportData::from_analysis(&a, &design);
-        assert_eq!(d.sliders, 12);
-        assert_eq!(d.geometry.slopes.len(), 3);
-        assert_eq!(d.geometry.slopes[0].label, "inner");
-        assert!((d.ideal.mean_n - a.ideal.mean_n).abs() < 1e-15);
+        // the facts the report needs beyond the figures: the filleted law's nominal stroke
+        // and its sharp crests (none: every corner is filleted)
+        assert_eq!(a.sliders, 12);
+        assert_eq!(a.law.nominal_stroke_mm, Some(10.0));
+        assert!(a.law.stroke_mm < 10.0);
+        assert_eq!(a.law.sharp_crest_corners, design.law.radii().sharp_convex);
+        assert_eq!(a.law.sharp_crest_corners, 0);
+        let mut d = ReportData {
+            analysis: a,
+            ..ReportData::default()
+        };
+        let md = render(&d);
+        clean(&md);
+        assert!(md.contains("| inner 9.000 mm | 11.006 | 64.328 |"), "{md}");
+        assert!(md.contains("| outer 11.000 mm |"));
+        assert!(md.contains("(nominal 10.0000)") && md.contains("not the nominal 10.0000 mm"));
+        assert!(!md.contains("## Torque"));
         let (t, _) = crate::torque_cmd::analyse(&design, path, None, 720, false).unwrap();
-        d.set_torque(&t);
-        assert!(d.torque.is_some() && d.separation.is_some() && d.motor.is_some());
+        d.torque = Some(t);
         let md = render(&d);
         clean(&md);
         assert!(md.contains("## Torque and motor") && md.contains("### Motor"));
+        assert!(md.contains("### Follower separation (exact)"));
+        assert!(md.contains("At 10.00 rpm, 720 samples per revolution."));
+        assert!(md.contains("| rocking moment amplitude |"));
+        // a sharp law: its crest corner is counted for the caveats
+        let path = std::path::Path::new("examples/oscar-k1.toml");
+        let design = crate::spec::load(path).unwrap();
+        let a = analyze::report(&design, path);
+        assert_eq!((a.law.sharp_corners, a.law.sharp_crest_corners), (3, 1));
+        assert_eq!(a.law.nominal_stroke_mm, Some(a.law.stroke_mm));
     }
 
     #[test]

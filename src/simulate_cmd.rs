@@ -37,7 +37,7 @@ pub struct SimulateArgs {
 }
 
 /// The `simulate --json` report: numbers are null when the run did not settle.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct SimulateReport {
     /// Design name.
     pub name: String,

@@ -29,7 +29,7 @@ pub struct TorqueArgs {
 }
 
 /// Torque summary.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct TorqueSummary {
     /// Exact mean motor torque (work per revolution / 2π), N·m.
     pub mean_nm: f64,
@@ -48,7 +48,7 @@ pub struct TorqueSummary {
 }
 
 /// Separation summary.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct SeparationReport {
     /// Smallest contact force balance at the speed, N (negative: the slider leaves the cam).
     pub min_margin_n: f64,
@@ -61,7 +61,7 @@ pub struct SeparationReport {
 }
 
 /// Motor summary.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct MotorReport {
     /// Cam speed where the motor covers the peak demand (conservative), rpm; null = stalls.
     pub operating_rpm: Option<f64>,
@@ -82,14 +82,14 @@ pub struct MotorReport {
 }
 
 /// Rocking summary.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct RockingReport {
     /// Largest transverse moment of the sliders' inertial forces, N·m.
     pub amplitude_nm: f64,
 }
 
 /// The `torque --json` report.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct TorqueReport {
     /// Design name.
     pub name: String,

@@ -1,7 +1,9 @@
 //! An independent audit of the exported DXF, written from the DXF reference rather than with
 //! the `dxf` crate that writes it: the group-code pairs are well formed, the sections open and
-//! close, every handle is unique and below `$HANDSEED`, the version and units are right, every
-//! LINE/ARC/ELLIPSE carries its defining groups, and every layer an entity uses is defined.
+//! close, every handle is unique and below `$HANDSEED`, every TABLE head has a handle, the
+//! owner 0 and its true entry count, every table entry a handle and its table as owner, the
+//! version and units are right, every entity has a handle, every LINE/ARC/ELLIPSE carries its
+//! defining groups, and every layer an entity uses is defined.
 
 use std::collections::{HashMap, HashSet};
 use std::path::PathBuf;
@@ -102,6 +104,85 @@ fn audit(text: &str) {
             assert!(h < seed, "handle {v} not below $HANDSEED {seed:x}");
         }
     }
+    // symbol tables: every head has one handle, the owner 0 and the number of its entries in
+    // its 70; every entry starts with its handle (group 105 in a DIMSTYLE, whose group 5 is
+    // DIMBLK) and, after any `102 {…}` groups, names its table as owner (330)
+    let tables = p
+        .iter()
+        .position(|(c, v)| *c == 2 && v == "TABLES")
+        .expect("a TABLES section");
+    let next_zero = |i: usize| {
+        i + p[i..]
+            .iter()
+            .position(|(c, _)| *c == 0)
+            .expect("a 0 group follows")
+    };
+    let mut names = Vec::new();
+    let mut i = tables + 1;
+    while p[i] != (0, "ENDSEC".into()) {
+        assert_eq!(p[i], (0, "TABLE".into()), "pair {i}: a TABLE expected");
+        let head_end = next_zero(i + 1);
+        let head = &p[i + 1..head_end];
+        let group = |code: i32| -> Vec<&str> {
+            head.iter()
+                .filter(|(c, _)| *c == code)
+                .map(|(_, v)| v.as_str())
+                .collect()
+        };
+        let name = group(2).first().expect("a table name").to_string();
+        let handle = match group(5)[..] {
+            [h] => h.to_string(),
+            ref h => panic!("table {name} has {} handles", h.len()),
+        };
+        assert!(
+            u64::from_str_radix(&handle, 16).is_ok_and(|h| h != 0),
+            "table {name}: handle {handle:?}"
+        );
+        assert_eq!(group(330), ["0"], "table {name}: owner");
+        let count: usize = match group(70)[..] {
+            [n] => n.parse().expect("an entry count"),
+            _ => panic!("table {name} has no single entry count (70)"),
+        };
+        let mut j = head_end;
+        let mut entries = 0;
+        while p[j] != (0, "ENDTAB".into()) {
+            assert_eq!(p[j].0, 0);
+            assert_eq!(p[j].1, name, "an entry of table {name}");
+            let end = next_zero(j + 1);
+            let e = &p[j + 1..end];
+            let code = if name == "DIMSTYLE" { 105 } else { 5 };
+            assert_eq!(e[0].0, code, "{name} entry at pair {j}: handle group");
+            let mut k = 1;
+            while e[k].0 == 102 && e[k].1.starts_with('{') {
+                k += 1 + e[k..].iter().position(|x| *x == (102, "}".into())).unwrap();
+            }
+            assert_eq!(
+                e[k],
+                (330, handle.clone()),
+                "{name} entry {} at pair {j}: owner",
+                e[0].1
+            );
+            entries += 1;
+            j = end;
+        }
+        assert_eq!(
+            count, entries,
+            "table {name}: 70 = {count}, {entries} entries"
+        );
+        names.push(name);
+        i = j + 1;
+    }
+    for t in [
+        "APPID",
+        "BLOCK_RECORD",
+        "DIMSTYLE",
+        "LAYER",
+        "LTYPE",
+        "STYLE",
+        "VPORT",
+    ] {
+        assert!(names.iter().any(|n| n == t), "table {t} missing: {names:?}");
+    }
     // layers defined in the LAYER table
     let mut layers = HashSet::new();
     let mut in_layer = false;
@@ -133,6 +214,7 @@ fn audit(text: &str) {
                 .position(|(c, _)| *c == 0)
                 .unwrap_or(end - i - 1);
         let codes: HashMap<i32, &str> = p[i + 1..j].iter().map(|(c, v)| (*c, v.as_str())).collect();
+        assert!(codes.contains_key(&5), "{kind} at pair {i} has no handle");
         let need: &[i32] = match kind.as_str() {
             "LINE" => &[8, 10, 20, 11, 21],
             "ARC" => &[8, 10, 20, 40, 50, 51],
@@ -189,9 +271,34 @@ fn dxf_audit_filleted_polyline() {
     );
 }
 
+/// The pairs written back as the `dxf` crate writes them.
+fn join(pairs: &[(i32, String)]) -> String {
+    pairs
+        .iter()
+        .map(|(c, v)| format!("{c:>3}\r\n{v}\r\n"))
+        .collect()
+}
+
+/// `text` with the pairs changed by `f`.
+fn edit(text: &str, f: impl FnOnce(&mut Vec<(i32, String)>)) -> String {
+    let mut p = pairs(text);
+    f(&mut p);
+    join(&p)
+}
+
+/// Index of the first pair `(code, value)` at or after `from`.
+fn find(p: &[(i32, String)], from: usize, code: i32, value: &str) -> usize {
+    from + p[from..]
+        .iter()
+        .position(|(c, v)| *c == code && v == value)
+        .unwrap_or_else(|| panic!("no ({code}, {value}) after pair {from}"))
+}
+
 #[test]
 fn dxf_audit_catches_broken_files() {
     let text = export("examples/oscar-k1.toml");
+    // the mutations below rewrite the pairs (values trimmed): unmutated, that passes
+    audit(&join(&pairs(&text)));
     // the file has CRLF line ends
     let broken = [
         text.replacen("\r\nAC1015\r\n", "\r\nAC1009\r\n", 1),
@@ -207,6 +314,50 @@ fn dxf_audit_catches_broken_files() {
             .trim_end_matches("EOF")
             .trim_end()
             .to_string(),
+        // the first TABLE head loses its handle (as the dxf crate writes it)
+        edit(&text, |p| {
+            let i = find(p, 0, 0, "TABLE");
+            let h = i + p[i..].iter().position(|(c, _)| *c == 5).unwrap();
+            p.remove(h);
+        }),
+        // a TABLE head's owner is not 0
+        edit(&text, |p| {
+            let i = find(p, find(p, 0, 0, "TABLE"), 330, "0");
+            p[i].1 = "1".into();
+        }),
+        // the LAYER table counts one entry too few
+        edit(&text, |p| {
+            let t = find(p, 0, 2, "LAYER");
+            let i = t + p[t..].iter().position(|(c, _)| *c == 70).unwrap();
+            let n: usize = p[i].1.parse().unwrap();
+            assert!(n > 0);
+            p[i].1 = format!("{:>6}", n - 1);
+        }),
+        // the first LAYER entry names another owner than its table
+        edit(&text, |p| {
+            let i = find(p, find(p, 0, 2, "LAYER"), 0, "LAYER");
+            let o = i + p[i..].iter().position(|(c, _)| *c == 330).unwrap();
+            p[o].1 = "1".into();
+        }),
+        // a LAYER entry without its owner
+        edit(&text, |p| {
+            let i = find(p, find(p, 0, 2, "LAYER"), 0, "LAYER");
+            let o = i + p[i..].iter().position(|(c, _)| *c == 330).unwrap();
+            p.remove(o);
+        }),
+        // a DIMSTYLE entry's handle with group code 5 (DIMBLK in a DIMSTYLE)
+        edit(&text, |p| {
+            let i = find(p, 0, 0, "DIMSTYLE");
+            assert_eq!(p[i + 1].0, 105);
+            p[i + 1].0 = 5;
+        }),
+        // a table head's handle used again by an entity
+        edit(&text, |p| {
+            let i = find(p, 0, 0, "TABLE");
+            let h = i + p[i..].iter().position(|(c, _)| *c == 5).unwrap();
+            let e = find(p, find(p, 0, 2, "ENTITIES"), 0, "LINE");
+            p[e + 1].1 = p[h].1.clone();
+        }),
     ];
     for (i, b) in broken.iter().enumerate() {
         assert_ne!(b, &text, "mutation {i} did not apply");

@@ -25,12 +25,23 @@
 //! # Precision and reproducibility
 //!
 //! The `dxf` crate writes ASCII doubles with 12 decimals (`{:.12}`), so every coordinate in
-//! mm is within 5·10⁻¹³ mm of the f64 value; [`DxfFormat::Binary`] writes the f64 values
-//! bit for bit. The header carries no clock or random value: the dates (`$TDCREATE`,
-//! `$TDUPDATE` and their UTC forms) are fixed at the DXF epoch 1900-01-01 (written as the
-//! Julian day 2415021, the same in every time zone), `$TDINDWG` is 0, and
-//! `$FINGERPRINTGUID` / `$VERSIONGUID` are hashes of the drawing's content; handles are
-//! assigned in order. The same input gives the same file, byte for byte.
+//! mm is within 5·10⁻¹³ mm of the f64 value. The header carries no clock or random value:
+//! the dates (`$TDCREATE`, `$TDUPDATE` and their UTC forms) are fixed at the DXF epoch
+//! 1900-01-01 (written as the Julian day 2415021, the same in every time zone), `$TDINDWG`
+//! is 0, and `$FINGERPRINTGUID` / `$VERSIONGUID` are hashes of the drawing's content;
+//! handles are assigned in order. The same input gives the same file, byte for byte.
+//!
+//! # Handles and owners
+//!
+//! The `dxf` crate 0.6.2 writes no handle or owner on the `TABLE` heads, `70 = 0` as every
+//! table's entry count, no owner on the table entries, and the DIMSTYLE entries' handles with
+//! group code 5 (which in a DIMSTYLE entry means DIMBLK; its handle is 105). [`write_dxf`]
+//! repairs the crate's ASCII output pair by pair: every table head gets a fresh handle from
+//! `$HANDSEED`, the owner `330 0` and its true entry count, every entry the owner `330` = its
+//! table's handle right after its handle, and `$HANDSEED` is bumped past the new handles.
+//! Every other pair keeps the crate's bytes, so the file stays reproducible. Binary DXF is not
+//! offered: the crate's binary writer has the same defects, and repairing its output would
+//! take a second, binary parser of every group code's type.
 
 use std::f64::consts::{FRAC_PI_2, TAU};
 use std::io::Write;
@@ -43,6 +54,7 @@ use camdesign::{Arc, Bend, CamLaw, FLAT_SLOPE, Segment};
 use chrono::TimeZone;
 
 use crate::body::{CamBody, check_same_pitch};
+use crate::dxf_tables::fix_table_handles;
 use crate::error::ExportError;
 use crate::plane::arc_span;
 
@@ -61,16 +73,6 @@ pub const LAYER_CONTACT: &str = "CONTACT";
 /// Layer of the text.
 pub const LAYER_ANNOTATION: &str = "ANNOTATION";
 
-/// Encoding of the DXF file.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum DxfFormat {
-    /// Text (the usual DXF): doubles with 12 decimals.
-    #[default]
-    Ascii,
-    /// Binary DXF: doubles stored exactly.
-    Binary,
-}
-
 /// What the drawing needs besides the law and its surface (SI: metres).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DxfParams {
@@ -84,12 +86,10 @@ pub struct DxfParams {
     pub tip_radius: f64,
     /// First line of the text.
     pub title: String,
-    /// Text or binary DXF.
-    pub format: DxfFormat,
 }
 
 impl DxfParams {
-    /// Parameters with the title "camforge face cam" and a text (ASCII) file.
+    /// Parameters with the title "camforge face cam".
     pub fn new(
         inner_contact_radius: f64,
         outer_contact_radius: f64,
@@ -102,7 +102,6 @@ impl DxfParams {
             body,
             tip_radius,
             title: "camforge face cam".into(),
-            format: DxfFormat::Ascii,
         }
     }
 
@@ -236,7 +235,9 @@ pub fn drawing(law: &CamLaw, surface: &CamLaw, params: &DxfParams) -> Result<Dra
     Ok(d)
 }
 
-/// Writes the drawing (see [`drawing`]) to `out` in `params.format`.
+/// Writes the drawing (see [`drawing`]) to `out` as ASCII DXF, with the symbol tables'
+/// handles, owners and entry counts that the `dxf` crate leaves out (see the
+/// [module docs](self#handles-and-owners)).
 pub fn write_dxf(
     law: &CamLaw,
     surface: &CamLaw,
@@ -244,10 +245,9 @@ pub fn write_dxf(
     out: &mut impl Write,
 ) -> Result<(), ExportError> {
     let d = drawing(law, surface, params)?;
-    match params.format {
-        DxfFormat::Ascii => d.save(out)?,
-        DxfFormat::Binary => d.save_binary(out)?,
-    }
+    let mut ascii = Vec::new();
+    d.save(&mut ascii)?;
+    out.write_all(&fix_table_handles(&ascii)?)?;
     Ok(())
 }
 
@@ -647,56 +647,52 @@ mod tests {
         .unwrap();
         let tip = 0.0005;
         let surface = law.surface(tip).unwrap();
-        let mut p = DxfParams::new(0.009, 0.011, BODY, tip);
-        for (format, tol) in [(DxfFormat::Ascii, 1e-9), (DxfFormat::Binary, 1e-12)] {
-            p.format = format;
-            let d = load(&dxf_bytes(&law, &surface, &p).unwrap());
-            assert_eq!(d.header.version, AcadVersion::R2000);
-            assert_eq!(d.header.default_drawing_units, Units::Millimeters);
-            assert_layer(&d, LAYER_PITCH, &law, 1.0, tol);
-            assert_layer(&d, LAYER_SURFACE, &surface, 1.0, tol);
-            assert_layer(&d, LAYER_SURFACE_RIN, &surface, 0.9, tol);
-            assert_layer(&d, LAYER_SURFACE_ROUT, &surface, 1.1, tol);
-            let kinds = |layer| {
-                on(&d, layer)
-                    .map(|e| match e {
-                        EntityType::Line(_) => 'L',
-                        EntityType::Arc(_) => 'A',
-                        EntityType::Ellipse(_) => 'E',
-                        EntityType::Circle(_) => 'C',
-                        EntityType::Text(_) => 'T',
-                        _ => '?',
-                    })
-                    .collect::<String>()
-            };
-            assert!(kinds(LAYER_PITCH).contains('A') && !kinds(LAYER_PITCH).contains('E'));
-            assert!(
-                kinds(LAYER_SURFACE_RIN).contains('E') && !kinds(LAYER_SURFACE_RIN).contains('A')
-            );
-            assert_eq!(kinds(LAYER_END_VIEW), "CCL");
-            assert_eq!(kinds(LAYER_CONTACT), "CCC");
-            let radii: Vec<f64> = on(&d, LAYER_END_VIEW)
-                .filter_map(|e| match e {
-                    EntityType::Circle(c) => Some(c.radius),
-                    _ => None,
+        let p = DxfParams::new(0.009, 0.011, BODY, tip);
+        let tol = 1e-9;
+        let d = load(&dxf_bytes(&law, &surface, &p).unwrap());
+        assert_eq!(d.header.version, AcadVersion::R2000);
+        assert_eq!(d.header.default_drawing_units, Units::Millimeters);
+        assert_layer(&d, LAYER_PITCH, &law, 1.0, tol);
+        assert_layer(&d, LAYER_SURFACE, &surface, 1.0, tol);
+        assert_layer(&d, LAYER_SURFACE_RIN, &surface, 0.9, tol);
+        assert_layer(&d, LAYER_SURFACE_ROUT, &surface, 1.1, tol);
+        let kinds = |layer| {
+            on(&d, layer)
+                .map(|e| match e {
+                    EntityType::Line(_) => 'L',
+                    EntityType::Arc(_) => 'A',
+                    EntityType::Ellipse(_) => 'E',
+                    EntityType::Circle(_) => 'C',
+                    EntityType::Text(_) => 'T',
+                    _ => '?',
                 })
-                .collect();
-            assert_eq!(radii, vec![6.0, 12.0]);
-            let text: Vec<String> = on(&d, LAYER_ANNOTATION)
-                .filter_map(|e| match e {
-                    EntityType::Text(t) => Some(t.value.clone()),
-                    _ => None,
-                })
-                .collect();
-            let all = text.join("\n");
-            assert!(all.contains("stroke H = 9.594583 mm, jumps k = 2"), "{all}");
-            assert!(all.contains("asymmetry d_ret - d_adv = "), "{all}");
-            assert!(
-                all.contains("r_in = 9 mm, r_out = 11 mm; follower tip radius 0.5 mm"),
-                "{all}"
-            );
-            assert!(all.contains("units: mm"), "{all}");
-        }
+                .collect::<String>()
+        };
+        assert!(kinds(LAYER_PITCH).contains('A') && !kinds(LAYER_PITCH).contains('E'));
+        assert!(kinds(LAYER_SURFACE_RIN).contains('E') && !kinds(LAYER_SURFACE_RIN).contains('A'));
+        assert_eq!(kinds(LAYER_END_VIEW), "CCL");
+        assert_eq!(kinds(LAYER_CONTACT), "CCC");
+        let radii: Vec<f64> = on(&d, LAYER_END_VIEW)
+            .filter_map(|e| match e {
+                EntityType::Circle(c) => Some(c.radius),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(radii, vec![6.0, 12.0]);
+        let text: Vec<String> = on(&d, LAYER_ANNOTATION)
+            .filter_map(|e| match e {
+                EntityType::Text(t) => Some(t.value.clone()),
+                _ => None,
+            })
+            .collect();
+        let all = text.join("\n");
+        assert!(all.contains("stroke H = 9.594583 mm, jumps k = 2"), "{all}");
+        assert!(all.contains("asymmetry d_ret - d_adv = "), "{all}");
+        assert!(
+            all.contains("r_in = 9 mm, r_out = 11 mm; follower tip radius 0.5 mm"),
+            "{all}"
+        );
+        assert!(all.contains("units: mm"), "{all}");
     }
 
     #[test]
@@ -772,6 +768,102 @@ mod tests {
         };
         assert_ne!(guid(&text), guid(&c));
         assert_eq!(guid(&text), guid(&String::from_utf8(b).unwrap()));
+    }
+
+    /// The pairs of an ASCII DXF: (code line, value line) as written.
+    fn raw_pairs(bytes: &[u8]) -> Vec<(String, String)> {
+        let text = std::str::from_utf8(bytes).unwrap();
+        let lines: Vec<&str> = text.strip_suffix("\r\n").unwrap().split("\r\n").collect();
+        assert!(lines.len().is_multiple_of(2));
+        lines
+            .chunks(2)
+            .map(|c| (c[0].to_string(), c[1].to_string()))
+            .collect()
+    }
+
+    #[test]
+    fn dxf_tables_get_handles_owners_and_counts_and_nothing_else_changes() {
+        let law = paper(0.00015, 1);
+        let surface = law.surface(0.0001).unwrap();
+        let p = DxfParams::new(0.009, 0.011, BODY, 0.0001);
+        let mut raw = Vec::new();
+        drawing(&law, &surface, &p).unwrap().save(&mut raw).unwrap();
+        let fixed = dxf_bytes(&law, &surface, &p).unwrap();
+        let (raw, fixed) = (raw_pairs(&raw), raw_pairs(&fixed));
+        let hex = |v: &str| u64::from_str_radix(v, 16).unwrap();
+        let seed_of = |p: &[(String, String)]| {
+            let i = p.iter().position(|(_, v)| v == "$HANDSEED").unwrap();
+            hex(&p[i + 1].1)
+        };
+        // the tables as the repair leaves them: name, handle, owner, count, entry owners
+        let mut tables = Vec::new();
+        let mut i = 0;
+        while i < fixed.len() {
+            if fixed[i].1 != "TABLE" || fixed[i].0.trim() != "0" {
+                i += 1;
+                continue;
+            }
+            let head: Vec<&(String, String)> = fixed[i + 1..]
+                .iter()
+                .take_while(|(c, _)| c.trim() != "0")
+                .collect();
+            let codes: Vec<&str> = head.iter().map(|(c, _)| c.trim()).collect();
+            assert_eq!(codes, ["2", "5", "330", "100", "70"], "the R2000 order");
+            let (name, handle) = (head[0].1.clone(), head[1].1.clone());
+            assert_eq!(head[2].1, "0");
+            let mut owners = Vec::new();
+            let mut j = i + 1 + head.len();
+            while fixed[j].1 != "ENDTAB" {
+                let code = if name == "DIMSTYLE" { "105" } else { "  5" };
+                assert_eq!(fixed[j + 1].0, code, "{name}: the entry's handle");
+                assert_eq!(fixed[j + 2].0, "330", "{name}: the owner after the handle");
+                owners.push(fixed[j + 2].1.clone());
+                j += 1 + fixed[j + 1..]
+                    .iter()
+                    .position(|(c, _)| c.trim() == "0")
+                    .unwrap();
+            }
+            tables.push((
+                name,
+                handle,
+                head[4].1.trim().parse::<usize>().unwrap(),
+                owners,
+            ));
+            i = j;
+        }
+        assert_eq!(tables.len(), 7);
+        let (old_seed, new_seed) = (seed_of(&raw), seed_of(&fixed));
+        assert_eq!(new_seed, old_seed + 7);
+        for (k, (name, handle, count, owners)) in tables.iter().enumerate() {
+            // fresh handles from the old $HANDSEED, in file order
+            assert_eq!(hex(handle), old_seed + k as u64, "{name}");
+            assert_eq!(*count, owners.len(), "{name}");
+            assert!(owners.iter().all(|o| o == handle), "{name}: {owners:?}");
+        }
+        let count = |t: &str| tables.iter().find(|x| x.0 == t).unwrap().2;
+        assert_eq!(count("LAYER"), 8); // 0 and the seven of the drawing
+        assert_eq!(count("BLOCK_RECORD"), 2);
+        assert_eq!(count("DIMSTYLE"), 2);
+        // undoing the repair gives the crate's file, pair by pair and byte by byte
+        let mut back = Vec::new();
+        let mut head = false;
+        let mut in_tables = false;
+        for (c, v) in &fixed {
+            if c.trim() == "0" {
+                head = v == "TABLE";
+            }
+            in_tables |= c.trim() == "2" && v == "TABLES";
+            in_tables &= !(c.trim() == "0" && v == "ENDSEC");
+            match c.trim() {
+                "330" if in_tables => {}
+                "5" if head => {}
+                "70" if head => back.push((c.clone(), "     0".to_string())),
+                "105" => back.push(("  5".to_string(), v.clone())),
+                "5" if hex(v) == new_seed => back.push((c.clone(), format!("{old_seed:X}"))),
+                _ => back.push((c.clone(), v.clone())),
+            }
+        }
+        assert_eq!(back, raw);
     }
 
     #[test]

@@ -39,6 +39,7 @@
 
 mod body;
 pub mod dxf;
+mod dxf_tables;
 mod error;
 mod plane;
 pub mod stl;

@@ -379,9 +379,9 @@ pub fn run(path: &Path, json: bool) -> anyhow::Result<()> {
     design.require_starting_surface(path)?;
     let r = report(&design, path);
     if json {
-        println!("{}", serde_json::to_string_pretty(&r)?);
+        crate::output::print(&(serde_json::to_string_pretty(&r)? + "\n"))?;
     } else {
-        print!("{}", render(&r, &design));
+        crate::output::print(&render(&r, &design))?;
     }
     Ok(())
 }

@@ -406,14 +406,14 @@ pub fn run(a: &DesignArgs, optimise: bool) -> anyhow::Result<()> {
     check_out(&a.out, a.force)?;
     let (files, summary) = build(&a.spec, optimise)?;
     write_dir(&a.out, &files, a.force)?;
-    println!(
-        "camforge {}: wrote {}",
+    let mut text = format!(
+        "camforge {}: wrote {}\n",
         if optimise { "design" } else { "export" },
         a.out.display()
     );
     for (name, bytes) in &files {
-        println!("  {:<16} {:>9} bytes", name, bytes.len());
+        text += &format!("  {:<16} {:>9} bytes\n", name, bytes.len());
     }
-    println!("\n{summary}");
-    Ok(())
+    text += &format!("\n{summary}\n");
+    crate::output::print(&text)
 }

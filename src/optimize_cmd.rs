@@ -429,9 +429,9 @@ pub fn run(a: &OptimizeArgs) -> anyhow::Result<()> {
     drop(spinner);
     let rep = report(&p, &result);
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&rep)?);
+        crate::output::print(&(serde_json::to_string_pretty(&rep)? + "\n"))?;
     } else {
-        print!("{}", render(&rep, &d));
+        crate::output::print(&render(&rep, &d))?;
     }
     match result.best {
         Some(i) => {

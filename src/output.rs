@@ -45,16 +45,24 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Writes to `path`, or to standard output when `path` is `None`.
+/// Writes to `path`, or to standard output when `path` is `None` (see [`print`]).
 pub fn emit(path: Option<&Path>, text: &str) -> anyhow::Result<()> {
     match path {
         Some(p) => write_atomic(p, text.as_bytes()),
-        None => {
-            let mut out = std::io::stdout().lock();
-            out.write_all(text.as_bytes())
-                .context("cannot write to standard output")?;
-            Ok(())
-        }
+        None => print(text),
+    }
+}
+
+/// Writes `text` to standard output and flushes it. A reader that has gone away (a closed
+/// pipe, as `camforge analyze … | head` does) is not an error: the rest is dropped quietly,
+/// as other command-line tools do. Any other failure (a full disk, say) is an
+/// [`OutputError`] (exit code 2), never a panic as `println!` would give.
+pub fn print(text: &str) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(OutputError(format!("cannot write to standard output: {e}")).into()),
     }
 }
 

@@ -217,9 +217,9 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<()> {
         output::write_atomic(p, trace_csv(&run).as_bytes())?;
     }
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        crate::output::print(&(serde_json::to_string_pretty(&report)? + "\n"))?;
     } else {
-        print!("{}", render(&report));
+        crate::output::print(&render(&report))?;
     }
     Ok(())
 }

@@ -104,31 +104,35 @@ pub fn run(a: &FitTissueArgs) -> anyhow::Result<()> {
         convention: format!("{:?}", f.convention),
     };
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&r)?);
+        crate::output::print(&(serde_json::to_string_pretty(&r)? + "\n"))?;
     } else {
-        println!(
-            "camforge fit-tissue: {} ({} samples, dt {} s)\n",
+        let t = format!(
+            "camforge fit-tissue: {} ({} samples, dt {} s)\n\n\
+             [wall]                       # fitted; paste into a spec\n\
+             stiffness_n_per_m = {:.4}    # ± {:.4}\n\
+             damping_n_s_per_m = {:.4}    # ± {:.4}\n\
+             friction_limit_n = {:.5}\n\
+             static_limit_n = {:.5}\n\
+             tau_retract_s = {:.5}\n\
+             tau_advance_s = {:.5}\n\n\
+             re-simulated with the paper's model: RMSE {:.5} N, NRMSE {:.2} % of the force range ({} stick and {} slip samples used)\n",
             r.recording,
             rec.len(),
-            f.dt_s
+            f.dt_s,
+            r.stiffness_n_per_m,
+            r.stiffness_se_n_per_m,
+            r.damping_n_s_per_m,
+            r.damping_se_n_s_per_m,
+            r.friction_limit_n,
+            r.static_limit_n,
+            r.tau_retract_s,
+            r.tau_advance_s,
+            r.rmse_n,
+            r.nrmse_percent,
+            r.stick_samples,
+            r.slip_samples
         );
-        println!("[wall]                       # fitted; paste into a spec");
-        println!(
-            "stiffness_n_per_m = {:.4}    # ± {:.4}",
-            r.stiffness_n_per_m, r.stiffness_se_n_per_m
-        );
-        println!(
-            "damping_n_s_per_m = {:.4}    # ± {:.4}",
-            r.damping_n_s_per_m, r.damping_se_n_s_per_m
-        );
-        println!("friction_limit_n = {:.5}", r.friction_limit_n);
-        println!("static_limit_n = {:.5}", r.static_limit_n);
-        println!("tau_retract_s = {:.5}", r.tau_retract_s);
-        println!("tau_advance_s = {:.5}", r.tau_advance_s);
-        println!(
-            "\nre-simulated with the paper's model: RMSE {:.5} N, NRMSE {:.2} % of the force range ({} stick and {} slip samples used)",
-            r.rmse_n, r.nrmse_percent, r.stick_samples, r.slip_samples
-        );
+        crate::output::print(&t)?;
     }
     Ok(())
 }

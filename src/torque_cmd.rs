@@ -313,9 +313,9 @@ pub fn run(a: &TorqueArgs) -> anyhow::Result<()> {
         output::write_atomic(path, text.as_bytes())?;
     }
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        crate::output::print(&(serde_json::to_string_pretty(&report)? + "\n"))?;
     } else {
-        print!("{}", render(&report));
+        crate::output::print(&render(&report))?;
     }
     Ok(())
 }

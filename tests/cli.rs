@@ -196,6 +196,45 @@ fn cli_usage_error_exits_2() {
     assert_eq!(out.status.code(), Some(2));
 }
 
+/// Runs camforge with its standard output on `stdout` (stderr captured).
+fn camforge_to(args: &[&str], stdout: std::process::Stdio) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_camforge"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(stdout)
+        .stderr(std::process::Stdio::piped())
+        .output()
+        .expect("run camforge")
+}
+
+#[test]
+fn closed_or_full_standard_output_is_not_a_panic() {
+    let commands: [&[&str]; 4] = [
+        &["analyze", "examples/oscar-k1.toml"],
+        &["analyze", "--json", "examples/oscar-k1.toml"],
+        &["torque", "--json", "examples/oscar-torque.toml"],
+        &["sweep", "ripple", "--sliders", "12", "--jumps", "1"],
+    ];
+    for args in commands {
+        // a reader that went away (`… | head`): the output is dropped quietly, exit 0
+        let (reader, writer) = std::io::pipe().expect("pipe");
+        drop(reader);
+        let out = camforge_to(args, writer.into());
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{args:?} into a closed pipe: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        // a full disk: a clear error, exit 2
+        let full = std::fs::File::create("/dev/full").expect("/dev/full");
+        let out = camforge_to(args, full.into());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?} into /dev/full: {err}");
+        assert!(err.contains("cannot write to standard output"), "{err}");
+    }
+}
+
 #[test]
 fn torque_json_has_contract_keys_and_honest_numbers() {
     let v = json(&["torque", "examples/oscar-torque.toml", "--json"]);

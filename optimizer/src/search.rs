@@ -1084,6 +1084,35 @@ mod tests {
     }
 
     #[test]
+    fn fall_chain_search_beats_a_grid_of_its_outer_space() {
+        // as examples/oscar-torque-limited.toml: the torque limit binds and the best fall is a
+        // chain; the two Nelder–Mead starts must reach the best point of a 25 × 25 grid over
+        // the same outer space (fall shape, preload), every point meeting every limit
+        let mut l = limits();
+        l.min_blend = 0.0003;
+        l.min_separation_margin = Some(0.1);
+        l.max_motor_torque = Some(0.300);
+        for k in [1, 2] {
+            let p = Problem {
+                family: Family::FallChain { segments: 3 },
+                ..problem(l.clone(), vec![k])
+            };
+            let j = &optimize(&p).unwrap().per_jumps[0];
+            assert!(j.verified, "k = {k}: {:?}", j.checks);
+            let grid = Search::new(&p, k);
+            for a in 0..25 {
+                for b in 0..25 {
+                    grid.evaluate(&[a as f64 / 24.0, b as f64 / 24.0]);
+                }
+            }
+            let best = grid.best.borrow().as_ref().map(|c| c.score);
+            let brute = best.expect("the grid found a feasible point");
+            let v = j.value.unwrap();
+            assert!(v >= brute - 1e-6, "k = {k}: search {v} < grid {brute}");
+        }
+    }
+
+    #[test]
     fn optimize_rounds_every_crest_to_the_tip() {
         let mut l = limits();
         l.min_blend = 0.0002;

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use camdesign::stickslip::{TargetSign, WallModel};
 use camdesign::{DriveModel, IdealThrust, Motion, SliderLoads};
-use export::{CamBody, dxf, stl, toolpath};
+use export::{CamBody, ExportError, dxf, stl, toolpath};
 
 use crate::analyze;
 use crate::optimize_cmd::{self, Infeasible};
@@ -54,12 +54,6 @@ fn export_files(
     files: &mut Files,
     data: &mut ReportData,
 ) -> anyhow::Result<()> {
-    let bad = |key: &str, e: String| SpecError {
-        file: path.to_path_buf(),
-        at: None,
-        key: Some(key.into()),
-        message: e,
-    };
     let Some(ex) = d.export else {
         data.notes
             .push("No [cam_body] section: no DXF, STL or machining table was written.".into());
@@ -72,26 +66,21 @@ fn export_files(
     };
     let tool = ex.wire_radius + ex.spark_gap;
     let table = toolpath::machining_table(&d.surface, tool, ex.table_step)
-        .map_err(|e| bad("export.wire_radius_mm", e.to_string()))?;
+        .map_err(|e| export_error(path, d, &ex, e))?;
     files.push(("machining.csv".into(), table.to_csv().into_bytes()));
     let mut params = dxf::DxfParams::new(d.inner_radius, d.outer_radius, body, d.tip_radius);
     params.title = d.name.clone();
     let dxf_bytes =
-        dxf::dxf_bytes(&d.law, &d.surface, &params).map_err(|e| bad("cam_body", e.to_string()))?;
+        dxf::dxf_bytes(&d.law, &d.surface, &params).map_err(|e| export_error(path, d, &ex, e))?;
     files.push(("cam.dxf".into(), dxf_bytes));
-    let mesh_key = |e: &export::ExportError| match e {
-        export::ExportError::MeshTooLarge { .. } => "export.chordal_tolerance_mm",
-        _ => "cam_body",
-    };
     let mesh = stl::tessellate(&d.surface, &body, ex.chordal_tolerance)
-        .map_err(|e| bad(mesh_key(&e), e.to_string()))?;
-    mesh.validate()
-        .map_err(|e| bad("cam_body", e.to_string()))?;
+        .map_err(|e| export_error(path, d, &ex, e))?;
+    mesh.validate().map_err(|e| export_error(path, d, &ex, e))?;
     let exact = body.exact_volume(&d.surface);
     data.notes.push(format!(
         "STL: {} triangles at a chordal tolerance of {} mm; volume {:.6} mm³ against the exact {:.6} mm³ (difference {:.2e} mm³).",
         mesh.triangles().len(),
-        ex.chordal_tolerance * 1e3,
+        camdesign::LawError::format_mm(ex.chordal_tolerance),
         mesh.volume() * 1e9,
         exact * 1e9,
         (mesh.volume() - exact).abs() * 1e9
@@ -100,7 +89,7 @@ fn export_files(
     if tool > 0.0 {
         let [inner, outer] =
             toolpath::contact_deviation(&d.surface, tool, d.inner_radius, d.outer_radius)
-                .map_err(|e| bad("export.wire_radius_mm", e.to_string()))?;
+                .map_err(|e| export_error(path, d, &ex, e))?;
         data.notes.push(format!(
             "Machining table: the tool path of a {:.3} mm wire or cutter (radius + spark gap) is planned in the developed plane at r_p; cut on a rotary axis it departs from the intended surface at the other radii: at r_in = {:.3} mm by up to {:.4} mm into the surface (θ = {:.2}°) and {:.4} mm above it, at r_out = {:.3} mm by {:.4} mm into and {:.4} mm above it. The table's linear interpolation between rows adds at most {:.2e} mm.",
             tool * 1e3,
@@ -124,6 +113,68 @@ fn export_files(
         path: "machining.csv".into(),
     });
     Ok(())
+}
+
+/// An export error as bad input naming the spec key it comes from, at its line, or — for a
+/// mesh or a file that could not be made from valid input — an internal error.
+///
+/// The spec loader checks every setting the exports check (ranges, the base height against
+/// the surface), so what is left here is geometry: a tool that does not fit the cam surface
+/// (`export.wire_radius_mm`, with the spark gap it adds) and a mesh beyond the triangle limit
+/// (`export.chordal_tolerance_mm`). The other keys are backstops.
+fn export_error(
+    path: &Path,
+    d: &Design,
+    ex: &spec::ExportSettings,
+    e: ExportError,
+) -> anyhow::Error {
+    use ExportError as E;
+    let key = match &e {
+        E::BaseTooLow { .. } => "cam_body.base_height_mm",
+        E::MeshTooLarge { .. } => "export.chordal_tolerance_mm",
+        E::Law(_) | E::Gouge { .. } => "export.wire_radius_mm",
+        E::InvalidInput { name, .. } => match *name {
+            "table step" => "export.table_step_deg",
+            "tessellation tolerance" => "export.chordal_tolerance_mm",
+            "cam body inner radius" => "cam_body.inner_radius_mm",
+            "cam body outer radius" => "cam_body.outer_radius_mm",
+            "cam body base height" => "cam_body.base_height_mm",
+            "inner contact radius" => "capsule.contact_inner_radius_mm",
+            "outer contact radius" => "capsule.contact_outer_radius_mm",
+            "tip radius" => "follower.tip_radius_mm",
+            _ => "export",
+        },
+        _ => {
+            return anyhow::anyhow!(
+                "internal error: the export of {} failed on input that passed the spec's checks: {e}",
+                path.display()
+            );
+        }
+    };
+    let mm = camdesign::LawError::format_mm;
+    let message = if key == "export.wire_radius_mm" {
+        format!(
+            "{} mm (with the spark gap of {} mm, a tool of radius {} mm): {e}",
+            mm(ex.wire_radius),
+            mm(ex.spark_gap),
+            mm(ex.wire_radius + ex.spark_gap)
+        )
+    } else if let E::MeshTooLarge { .. } = e {
+        // the triangle count grows with the steepest flank too: name it, since no
+        // tolerance helps a nearly vertical one
+        let steep = d
+            .surface
+            .max_fall_angle(ex.inner_radius)
+            .max(d.surface.max_rise_angle(ex.inner_radius))
+            .to_degrees();
+        format!(
+            "{e}, or a law with less steep flanks (the steepest is {steep:.4}° at the bore radius {} mm)",
+            mm(ex.inner_radius)
+        )
+    } else {
+        e.to_string()
+    };
+    SpecError::at_key(path, key, message).into()
 }
 
 /// Everything `design` writes, in memory.
@@ -154,11 +205,12 @@ pub fn build(path: &Path, optimise: bool) -> anyhow::Result<(Files, String)> {
         d.law_kind = LawKind::Polyline {
             corners: best.corners.len(),
         };
-        d.surface = d.law.surface(d.tip_radius).map_err(|e| SpecError {
-            file: path.to_path_buf(),
-            at: None,
-            key: Some("follower.tip_radius_mm".into()),
-            message: format!("the optimum cannot be followed by the tip: {e}"),
+        d.surface = d.law.surface(d.tip_radius).map_err(|e| {
+            SpecError::at_key(
+                path,
+                "follower.tip_radius_mm",
+                format!("the optimum cannot be followed by the tip: {e}"),
+            )
         })?;
         if let Some(l) = d.loads.as_mut() {
             l.preload = best.preload;
@@ -277,12 +329,7 @@ pub fn build(path: &Path, optimise: bool) -> anyhow::Result<(Files, String)> {
             d.bearing_loss,
             d.inner_radius,
         )
-        .map_err(|e| SpecError {
-            file: path.to_path_buf(),
-            at: None,
-            key: Some(torque_cmd::drive_error_key(&e).into()),
-            message: e.to_string(),
-        })?;
+        .map_err(|e| SpecError::at_key(path, torque_cmd::drive_error_key(&e), e.to_string()))?;
         let mt = model.motor_torque(omega, 3600);
         let without = plots::torque_without_assist(&model, omega, &mt.theta, d.bearing_loss);
         plot(

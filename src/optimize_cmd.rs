@@ -374,26 +374,19 @@ fn render(r: &OptimizeReport, d: &Design) -> String {
 /// Loads a spec with its problem, or a clear error.
 pub fn load(path: &Path) -> anyhow::Result<(Design, optimizer::Problem)> {
     let d = spec::load(path)?;
-    let p = d.problem.clone().ok_or_else(|| SpecError {
-        file: path.to_path_buf(),
-        at: None,
-        key: Some("optimize".into()),
-        message: "optimize needs an [optimize] section (and [limits])".into(),
+    let p = d.problem.clone().ok_or_else(|| {
+        SpecError::at_key(
+            path,
+            "optimize",
+            "the optimisation needs an [optimize] section and its [limits]: add them, e.g. at the end of the file",
+        )
     })?;
     Ok((d, p))
 }
 
 /// Runs the optimiser on a problem, mapping bad data to a spec error.
 pub fn solve(path: &Path, p: &optimizer::Problem) -> anyhow::Result<OptimizeResult> {
-    optimizer::optimize(p).map_err(|e| {
-        SpecError {
-            file: path.to_path_buf(),
-            at: None,
-            key: Some("limits".into()),
-            message: e.to_string(),
-        }
-        .into()
-    })
+    optimizer::optimize(p).map_err(|e| SpecError::at_key(path, "limits", e.to_string()).into())
 }
 
 /// Runs the subcommand.
@@ -411,12 +404,11 @@ pub fn run(a: &OptimizeArgs) -> anyhow::Result<()> {
             }
         };
         if which == ParetoLimit::Torque && d.loads.is_none() {
-            return Err(SpecError {
-                file: a.spec.clone(),
-                at: None,
-                key: Some("spring".into()),
-                message: "a torque front needs a [spring] section".into(),
-            }
+            return Err(SpecError::at_key(
+                &a.spec,
+                "spring",
+                "a torque front needs a [spring] section (rate_n_per_mm, preload_n): add one, e.g. at the end of the file",
+            )
             .into());
         }
         let spinner = crate::progress::Spinner::start("sweeping the Pareto front");

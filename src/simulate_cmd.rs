@@ -1,14 +1,16 @@
 //! `camforge simulate`: the viscoelastic stick–slip thrust of the capsule at a cam speed.
 
+use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use camdesign::IdealThrust;
-use camdesign::stickslip::{StickSlip, StickSlipSettings, TargetSign, WallModel, simulate_capsule};
+use camdesign::stickslip::{
+    MAX_SLIDER_STEPS, StickSlip, StickSlipSettings, TargetSign, WallModel, simulate_capsule,
+};
 use serde::Serialize;
 
-use crate::output;
 use crate::spec::{self, Design, SpecError};
-use crate::sweep_cmd::BadArgument;
+use crate::sweep_cmd::{BadArgument, Sink};
 
 /// Options of `camforge simulate`.
 #[derive(Debug, clap::Args)]
@@ -21,7 +23,7 @@ pub struct SimulateArgs {
     /// Cam speed, rpm (default: `[drive] speed_rpm`).
     #[arg(long)]
     pub rpm: Option<f64>,
-    /// Time steps per revolution.
+    /// Time steps per revolution (sliders × steps at most 4 000 000).
     #[arg(long, default_value_t = 3600, value_parser = clap::value_parser!(u32).range(12..=1_000_000))]
     pub steps_per_rev: u32,
     /// Reading of Algorithm 1's `sign(v_wall(i))`: `slider-velocity` (default),
@@ -31,7 +33,7 @@ pub struct SimulateArgs {
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
-    /// Write the last revolution (θ, t, per-slider forces, sums) as CSV.
+    /// Write the last revolution (θ, t, per-slider forces, sums) as CSV (streamed).
     #[arg(long)]
     pub trace: Option<PathBuf>,
 }
@@ -69,8 +71,12 @@ pub struct SimulateReport {
     pub slip_fraction: Option<f64>,
     /// The ideal (friction-limited) mean for comparison, N.
     pub ideal_mean_n: f64,
-    /// Change of the mean over the last revolution, N.
+    /// Change of the mean over the last revolution, N (null after a single revolution).
     pub last_change_n: Option<f64>,
+    /// Largest wall or elastic force of one slider over the last revolution, N.
+    pub peak_force_n: Option<f64>,
+    /// The runaway bound: a `peak_force_n` above it is a runaway, N.
+    pub runaway_bound_n: Option<f64>,
 }
 
 fn parse_model(s: &str) -> Result<WallModel, BadArgument> {
@@ -93,7 +99,22 @@ fn finite(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
 }
 
+/// Refuses a run beyond [`MAX_SLIDER_STEPS`] slider-steps per revolution, naming the argument.
+fn check_work(sliders: usize, steps: usize) -> Result<(), BadArgument> {
+    let work = sliders as u64 * steps as u64;
+    if work > MAX_SLIDER_STEPS as u64 {
+        return Err(BadArgument(format!(
+            "--steps-per-rev {steps}: {sliders} sliders × {steps} steps = {work} slider-steps per \
+             revolution, more than the limit of {MAX_SLIDER_STEPS}; with {sliders} sliders use at \
+             most {} steps per revolution",
+            MAX_SLIDER_STEPS / sliders.max(1)
+        )));
+    }
+    Ok(())
+}
+
 /// Runs a simulation of a design: the report and the run (with its last-revolution trace).
+/// A bad input error (exit 2) when `sliders × steps` exceeds [`MAX_SLIDER_STEPS`].
 pub fn simulate(
     d: &Design,
     spec_path: &std::path::Path,
@@ -102,17 +123,14 @@ pub fn simulate(
     steps: usize,
     target: TargetSign,
 ) -> anyhow::Result<(SimulateReport, StickSlip)> {
+    check_work(d.sliders, steps)?;
     let omega = rpm * std::f64::consts::TAU / 60.0;
     let mut settings = StickSlipSettings::new(model, d.sliders, omega);
     settings.steps_per_rev = steps;
     settings.target_sign = target;
     let wall = d.wall_params();
-    let run = simulate_capsule(&d.law, &wall, &settings).map_err(|e| SpecError {
-        file: spec_path.to_path_buf(),
-        at: None,
-        key: Some("wall".into()),
-        message: e.to_string(),
-    })?;
+    let run = simulate_capsule(&d.law, &wall, &settings)
+        .map_err(|e| SpecError::at_key(spec_path, "wall", e.to_string()))?;
     let s = &run.summary;
     let ok = s.converged;
     let keep = |v: f64| if ok { finite(v) } else { None };
@@ -134,37 +152,75 @@ pub fn simulate(
         slip_fraction: keep(s.slip_fraction),
         ideal_mean_n: ideal,
         last_change_n: finite(s.last_change_n),
+        peak_force_n: finite(s.peak_force_n),
+        runaway_bound_n: finite(s.runaway_bound_n),
     };
     Ok((report, run))
 }
 
-/// The last revolution as CSV: θ, t, each slider's wall and slider force and slip, the sums.
-pub fn trace_csv(run: &StickSlip) -> String {
+/// Streams the last revolution as CSV to `sink`: θ, t, each slider's wall and slider force
+/// and slip, the sums; one row at a time (memory `O(sliders)`).
+pub fn write_trace(run: &StickSlip, sink: &mut Sink) -> anyhow::Result<()> {
     let t = &run.trace;
-    let n = t.sliders();
-    let mut out = String::from("theta_deg,time_s");
+    let n = run.summary.sliders;
+    let mut line = String::from("theta_deg,time_s");
     for i in 0..n {
-        out += &format!(",wall_force_{i}_n,slider_force_{i}_n,slip_{i}");
+        write!(line, ",wall_force_{i}_n,slider_force_{i}_n,slip_{i}")?;
     }
-    out += ",wall_sum_n,slider_sum_n,elastic_sum_n\n";
-    for j in 0..t.len() {
-        out += &format!("{:.6},{:.9}", t.theta()[j].to_degrees(), t.time()[j]);
-        for i in 0..n {
-            out += &format!(
-                ",{:.9},{:.9},{}",
-                t.wall_force(i)[j],
-                t.slider_force(i)[j],
-                t.slip(i)[j]
-            );
+    line += ",wall_sum_n,slider_sum_n,elastic_sum_n\n";
+    sink.write_all(line.as_bytes())?;
+    run.for_each_sample(|row| -> anyhow::Result<()> {
+        let j = row.index;
+        line.clear();
+        write!(line, "{:.6},{:.9}", row.theta.to_degrees(), row.time)?;
+        for s in row.sliders {
+            write!(line, ",{:.9},{:.9},{}", s.wall, s.slider, s.slip)?;
         }
-        out += &format!(
-            ",{:.9},{:.9},{:.9}\n",
+        writeln!(
+            line,
+            ",{:.9},{:.9},{:.9}",
             t.wall_sum()[j],
             t.slider_sum()[j],
             t.elastic_sum()[j]
-        );
+        )?;
+        sink.write_all(line.as_bytes())?;
+        Ok(())
+    })
+}
+
+/// Why a run did not settle, in words.
+fn why_not_converged(r: &SimulateReport) -> String {
+    let n = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{v:.4} N"));
+    let revs = |k: usize| if k == 1 { "revolution" } else { "revolutions" };
+    let mut o = format!(
+        "NOT CONVERGED ({}) after {} {}: no mean is reported. ",
+        r.status,
+        r.revolutions,
+        revs(r.revolutions)
+    );
+    o += &match r.status.as_str() {
+        "runaway" => format!(
+            "A slider's wall force reached {}, beyond the {} that friction and one step's \
+             jump can account for.",
+            n(r.peak_force_n),
+            n(r.runaway_bound_n)
+        ),
+        "max-revolutions" => format!(
+            "The cycle mean still changed by {} in the last revolution.",
+            r.last_change_n
+                .map_or("—".to_string(), |v| format!("{v:.2e} N"))
+        ),
+        "non-finite" => "A force became NaN or infinite.".to_string(),
+        "step-sensitive" => "The check run at twice the steps per revolution gave another mean \
+             or did not settle: the result is an artefact of the step."
+            .to_string(),
+        _ => String::new(),
+    };
+    if r.model == "paper" {
+        o += " The paper's Algorithm 1 drags the wall with its stick steps at higher speeds and \
+               when mu_k N is small beside mu_s N; try --model kv-coulomb.";
     }
-    out
+    o + "\n"
 }
 
 fn render(r: &SimulateReport) -> String {
@@ -176,10 +232,7 @@ fn render(r: &SimulateReport) -> String {
     if r.converged {
         o += &format!("steady state after {} revolutions\n", r.revolutions);
     } else {
-        o += &format!(
-            "NOT CONVERGED ({}) after {} revolutions: no mean is reported. The paper's Algorithm 1 drifts at higher speeds; try --model kv-coulomb.\n",
-            r.status, r.revolutions
-        );
+        o += &why_not_converged(r);
     }
     o += &format!("capsule thrust Σ F_wall      {}\n", n(r.mean_thrust_n));
     o += &format!(
@@ -214,7 +267,9 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<()> {
     let (report, run) = simulate(&d, &a.spec, model, rpm, a.steps_per_rev as usize, target)?;
     drop(spinner);
     if let Some(p) = &a.trace {
-        output::write_atomic(p, trace_csv(&run).as_bytes())?;
+        let mut sink = Sink::open(Some(p))?;
+        write_trace(&run, &mut sink)?;
+        sink.finish()?;
     }
     if a.json {
         crate::output::print(&(serde_json::to_string_pretty(&report)? + "\n"))?;
@@ -222,4 +277,54 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<()> {
         crate::output::print(&render(&report))?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn work_per_revolution_is_bounded() {
+        assert!(check_work(1000, 4000).is_ok());
+        assert!(check_work(12, 333_333).is_ok());
+        let e = check_work(1000, 4001).unwrap_err().to_string();
+        assert!(
+            e.starts_with("--steps-per-rev 4001: 1000 sliders × 4001 steps"),
+            "{e}"
+        );
+        assert!(check_work(12, 333_334).is_err());
+    }
+
+    #[test]
+    fn non_convergence_is_explained() {
+        let r = SimulateReport {
+            model: "paper".into(),
+            status: "runaway".into(),
+            revolutions: 1,
+            peak_force_n: Some(0.8578),
+            runaway_bound_n: Some(0.8076),
+            ..SimulateReport::default()
+        };
+        let text = why_not_converged(&r);
+        assert!(
+            text.starts_with("NOT CONVERGED (runaway) after 1 revolution: "),
+            "{text}"
+        );
+        assert!(
+            text.contains("reached 0.8578 N, beyond the 0.8076 N"),
+            "{text}"
+        );
+        assert!(text.contains("try --model kv-coulomb"));
+        let r = SimulateReport {
+            model: "kv-coulomb".into(),
+            status: "max-revolutions".into(),
+            revolutions: 200,
+            last_change_n: Some(2e-5),
+            ..SimulateReport::default()
+        };
+        let text = why_not_converged(&r);
+        assert!(text.contains("after 200 revolutions"), "{text}");
+        assert!(text.contains("still changed by 2.00e-5 N"), "{text}");
+        assert!(!text.contains("kv-coulomb;"));
+    }
 }

@@ -134,12 +134,7 @@ pub fn drive_error_key(e: &camdesign::LawError) -> &'static str {
 }
 
 fn bad(path: &Path, key: &str, message: String) -> SpecError {
-    SpecError {
-        file: path.to_path_buf(),
-        at: None,
-        key: Some(key.into()),
-        message,
-    }
+    SpecError::at_key(path, key, message)
 }
 
 /// Runs the analysis and builds the report (and the trace CSV text when asked).
@@ -154,7 +149,7 @@ pub fn analyse(
         bad(
             path,
             "spring",
-            "the torque analysis needs a [spring] section (rate_n_per_mm, preload_n)".into(),
+            "the torque analysis needs a [spring] section (rate_n_per_mm, preload_n): add one, e.g. at the end of the file".into(),
         )
     })?;
     let rpm = d.speed(rpm)?;

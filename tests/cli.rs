@@ -317,7 +317,7 @@ fn torque_without_spring_is_bad_input() {
     let err = String::from_utf8(out.stderr).unwrap();
     assert_eq!(
         err,
-        "error: examples/oscar-k2.toml: key `spring`: the torque analysis needs a [spring] section (rate_n_per_mm, preload_n)\n"
+        "error: examples/oscar-k2.toml:43:1: key `spring`: the torque analysis needs a [spring] section (rate_n_per_mm, preload_n): add one, e.g. at the end of the file\n"
     );
     let out = camforge(&["torque", "examples/oscar-torque.toml", "--rpm", "-3"]);
     assert_eq!(out.status.code(), Some(2));

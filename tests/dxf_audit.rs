@@ -3,7 +3,14 @@
 //! close, every handle is unique and below `$HANDSEED`, every TABLE head has a handle, the
 //! owner 0 and its true entry count, every table entry a handle and its table as owner, the
 //! version and units are right, every entity has a handle, every LINE/ARC/ELLIPSE carries its
-//! defining groups, and every layer an entity uses is defined.
+//! defining groups, and every layer an entity uses is defined. And the content an R13+ reader
+//! needs (ezdxf's "Minimal DXF Content, DXF R13/14 and later"): the sections HEADER, CLASSES,
+//! TABLES, BLOCKS, ENTITIES, OBJECTS in this order; the nine tables with their required entries
+//! (VPORT `*ACTIVE`; LTYPE ByBlock, ByLayer, Continuous; LAYER 0; STYLE and DIMSTYLE STANDARD;
+//! APPID ACAD; BLOCK_RECORD `*MODEL_SPACE`, `*PAPER_SPACE`; VIEW and UCS possibly empty); the
+//! blocks `*MODEL_SPACE` and `*PAPER_SPACE`, empty, BLOCK and ENDBLK owned by their block
+//! record; the root dictionary (the first object, owner 0) with an entry ACAD_GROUP naming a
+//! dictionary the root owns; every entity owned by the `*MODEL_SPACE` record.
 
 use std::collections::{HashMap, HashSet};
 use std::path::PathBuf;
@@ -69,12 +76,13 @@ fn audit(text: &str) {
         }
     }
     assert!(!open, "a SECTION is not closed");
-    for s in ["HEADER", "TABLES", "ENTITIES"] {
-        assert!(
-            sections.iter().any(|x| x == s),
-            "section {s} missing: {sections:?}"
-        );
-    }
+    assert_eq!(
+        sections,
+        [
+            "HEADER", "CLASSES", "TABLES", "BLOCKS", "ENTITIES", "OBJECTS"
+        ],
+        "the sections of an R13+ file, in order"
+    );
     // header variables
     let var = |name: &str| -> Vec<(i32, String)> {
         let i = p
@@ -118,6 +126,8 @@ fn audit(text: &str) {
             .expect("a 0 group follows")
     };
     let mut names = Vec::new();
+    // per table: its handle and its entries' (upper-case name, handle)
+    let mut table_entries: HashMap<String, (String, Vec<(String, String)>)> = HashMap::new();
     let mut i = tables + 1;
     while p[i] != (0, "ENDSEC".into()) {
         assert_eq!(p[i], (0, "TABLE".into()), "pair {i}: a TABLE expected");
@@ -145,6 +155,7 @@ fn audit(text: &str) {
         };
         let mut j = head_end;
         let mut entries = 0;
+        let mut listed = Vec::new();
         while p[j] != (0, "ENDTAB".into()) {
             assert_eq!(p[j].0, 0);
             assert_eq!(p[j].1, name, "an entry of table {name}");
@@ -162,6 +173,8 @@ fn audit(text: &str) {
                 "{name} entry {} at pair {j}: owner",
                 e[0].1
             );
+            let entry_name = e.iter().find(|(c, _)| *c == 2).map_or("", |(_, v)| v);
+            listed.push((entry_name.to_uppercase(), e[0].1.clone()));
             entries += 1;
             j = end;
         }
@@ -169,20 +182,141 @@ fn audit(text: &str) {
             count, entries,
             "table {name}: 70 = {count}, {entries} entries"
         );
+        assert!(
+            table_entries
+                .insert(name.clone(), (handle, listed))
+                .is_none(),
+            "table {name} twice"
+        );
         names.push(name);
         i = j + 1;
     }
-    for t in [
-        "APPID",
-        "BLOCK_RECORD",
-        "DIMSTYLE",
-        "LAYER",
-        "LTYPE",
-        "STYLE",
-        "VPORT",
+    // the nine tables of an R13+ file and the entries each needs (VIEW and UCS may be empty)
+    for (t, required) in [
+        ("VPORT", &["*ACTIVE"][..]),
+        ("LTYPE", &["BYBLOCK", "BYLAYER", "CONTINUOUS"]),
+        ("LAYER", &["0"]),
+        ("STYLE", &["STANDARD"]),
+        ("VIEW", &[]),
+        ("UCS", &[]),
+        ("APPID", &["ACAD"]),
+        ("DIMSTYLE", &["STANDARD"]),
+        ("BLOCK_RECORD", &["*MODEL_SPACE", "*PAPER_SPACE"]),
     ] {
-        assert!(names.iter().any(|n| n == t), "table {t} missing: {names:?}");
+        let (_, listed) = table_entries
+            .get(t)
+            .unwrap_or_else(|| panic!("table {t} missing: {names:?}"));
+        for r in required {
+            assert!(
+                listed.iter().any(|(n, _)| n == r),
+                "table {t} has no entry {r}: {listed:?}"
+            );
+        }
     }
+    let record = |name: &str| -> String {
+        let (_, records) = &table_entries["BLOCK_RECORD"];
+        let found: Vec<&String> = records
+            .iter()
+            .filter(|(n, _)| n == name)
+            .map(|(_, h)| h)
+            .collect();
+        assert_eq!(found.len(), 1, "one block record {name}: {records:?}");
+        found[0].clone()
+    };
+    let (model, paper) = (record("*MODEL_SPACE"), record("*PAPER_SPACE"));
+    // the objects of a section: from each 0 pair up to the next (the section's own pairs left out)
+    let section_objects = |name: &str| -> Vec<&[(i32, String)]> {
+        let start = 1 + p
+            .windows(2)
+            .position(|w| w[0] == (0, "SECTION".into()) && w[1] == (2, name.into()))
+            .unwrap_or_else(|| panic!("no {name} section"));
+        let end = start
+            + p[start..]
+                .iter()
+                .position(|x| *x == (0, "ENDSEC".into()))
+                .unwrap();
+        let mut objects = Vec::new();
+        let mut k = start + 1;
+        while k < end {
+            let next = k
+                + 1
+                + p[k + 1..end]
+                    .iter()
+                    .position(|(c, _)| *c == 0)
+                    .unwrap_or(end - k - 1);
+            objects.push(&p[k..next]);
+            k = next;
+        }
+        objects
+    };
+    let owner = |o: &[(i32, String)]| -> Option<String> {
+        // after the handle and any `102 {…}` groups
+        let mut k = 1 + usize::from(o.get(1).is_some_and(|(c, _)| *c == 5));
+        while o
+            .get(k)
+            .is_some_and(|(c, v)| *c == 102 && v.starts_with('{'))
+        {
+            k += 1 + o[k..].iter().position(|x| *x == (102, "}".into())).unwrap();
+        }
+        o.get(k).filter(|(c, _)| *c == 330).map(|(_, v)| v.clone())
+    };
+    let group_of = |o: &[(i32, String)], code: i32| -> Option<String> {
+        o.iter().find(|(c, _)| *c == code).map(|(_, v)| v.clone())
+    };
+    // BLOCKS: *MODEL_SPACE and *PAPER_SPACE, each an empty BLOCK … ENDBLK with handles, owned
+    // by its block record
+    let blocks = section_objects("BLOCKS");
+    for (name, rec) in [("*MODEL_SPACE", &model), ("*PAPER_SPACE", &paper)] {
+        let at = blocks
+            .iter()
+            .position(|b| {
+                b[0] == (0, "BLOCK".into())
+                    && group_of(b, 2).is_some_and(|n| n.eq_ignore_ascii_case(name))
+            })
+            .unwrap_or_else(|| panic!("no block {name}"));
+        let end = blocks.get(at + 1).expect("ENDBLK");
+        assert_eq!(
+            end[0],
+            (0, "ENDBLK".into()),
+            "block {name} is empty and closed"
+        );
+        for (part, o) in [("BLOCK", blocks[at]), ("ENDBLK", *end)] {
+            assert_eq!(o[1].0, 5, "{name} {part}: handle");
+            assert_eq!(owner(o).as_ref(), Some(rec), "{name} {part}: owner");
+        }
+    }
+    // OBJECTS: the root dictionary first, owner 0, with ACAD_GROUP naming a dictionary it owns
+    let objects = section_objects("OBJECTS");
+    let root = objects.first().expect("an object: the root dictionary");
+    assert_eq!(
+        root[0],
+        (0, "DICTIONARY".into()),
+        "the root dictionary first"
+    );
+    assert_eq!(
+        owner(root).as_deref(),
+        Some("0"),
+        "the root dictionary's owner"
+    );
+    let group = root
+        .windows(2)
+        .find(|w| w[0] == (3, "ACAD_GROUP".into()) && (w[1].0 == 350 || w[1].0 == 360))
+        .map(|w| w[1].1.clone())
+        .expect("the root dictionary has an entry ACAD_GROUP");
+    let target = objects
+        .iter()
+        .find(|o| o[0].0 == 0 && o.get(1) == Some(&(5, group.clone())))
+        .unwrap_or_else(|| panic!("ACAD_GROUP names {group}, which is no object"));
+    assert_eq!(
+        target[0],
+        (0, "DICTIONARY".into()),
+        "ACAD_GROUP is a dictionary"
+    );
+    assert_eq!(
+        owner(target),
+        Some(root[1].1.clone()),
+        "ACAD_GROUP's owner is the root"
+    );
     // layers defined in the LAYER table
     let mut layers = HashSet::new();
     let mut in_layer = false;
@@ -215,6 +349,11 @@ fn audit(text: &str) {
                 .unwrap_or(end - i - 1);
         let codes: HashMap<i32, &str> = p[i + 1..j].iter().map(|(c, v)| (*c, v.as_str())).collect();
         assert!(codes.contains_key(&5), "{kind} at pair {i} has no handle");
+        assert_eq!(
+            owner(&p[i..j]).as_ref(),
+            Some(&model),
+            "{kind} at pair {i}: owner, the *MODEL_SPACE record"
+        );
         let need: &[i32] = match kind.as_str() {
             "LINE" => &[8, 10, 20, 11, 21],
             "ARC" => &[8, 10, 20, 40, 50, 51],
@@ -284,6 +423,17 @@ fn edit(text: &str, f: impl FnOnce(&mut Vec<(i32, String)>)) -> String {
     let mut p = pairs(text);
     f(&mut p);
     join(&p)
+}
+
+/// Removes the pairs from `p[i]` through the next `(0, end)`.
+fn cut(p: &mut Vec<(i32, String)>, i: usize, end: &str) {
+    let j = find(p, i + 1, 0, end);
+    p.drain(i..=j);
+}
+
+/// Index of the `0 TABLE` of the table `name`.
+fn table_at(p: &[(i32, String)], name: &str) -> usize {
+    find(p, 0, 2, name) - 1
 }
 
 /// Index of the first pair `(code, value)` at or after `from`.
@@ -359,9 +509,178 @@ fn dxf_audit_catches_broken_files() {
             p[e + 1].1 = p[h].1.clone();
         }),
     ];
+    // R13+ content: a file missing each piece of it
+    let mut missing: Vec<(String, String)> = Vec::new();
+    for section in ["CLASSES", "BLOCKS", "OBJECTS"] {
+        missing.push((
+            edit(&text, |p| {
+                let i = find(p, 0, 2, section) - 1;
+                cut(p, i, "ENDSEC");
+            }),
+            "the sections of an R13+ file, in order".into(),
+        ));
+    }
+    // the sections out of order: OBJECTS before ENTITIES
+    missing.push((
+        edit(&text, |p| {
+            let o = find(p, 0, 2, "OBJECTS") - 1;
+            let objects: Vec<_> = p.drain(o..find(p, o, 0, "ENDSEC") + 1).collect();
+            let e = find(p, 0, 2, "ENTITIES") - 1;
+            p.splice(e..e, objects);
+        }),
+        "the sections of an R13+ file, in order".into(),
+    ));
+    for table in [
+        "VPORT",
+        "LTYPE",
+        "LAYER",
+        "STYLE",
+        "VIEW",
+        "UCS",
+        "APPID",
+        "DIMSTYLE",
+        "BLOCK_RECORD",
+    ] {
+        missing.push((
+            edit(&text, |p| {
+                let i = table_at(p, table);
+                cut(p, i, "ENDTAB");
+            }),
+            format!("table {table} missing"),
+        ));
+    }
+    // a required entry renamed (the entry stays, so its table's count stays right)
+    for (table, entry) in [
+        ("VPORT", "*ACTIVE"),
+        ("LTYPE", "BYBLOCK"),
+        ("LTYPE", "BYLAYER"),
+        ("LTYPE", "CONTINUOUS"),
+        ("LAYER", "0"),
+        ("STYLE", "STANDARD"),
+        ("APPID", "ACAD"),
+        ("DIMSTYLE", "STANDARD"),
+        ("BLOCK_RECORD", "*MODEL_SPACE"),
+        ("BLOCK_RECORD", "*PAPER_SPACE"),
+    ] {
+        missing.push((
+            edit(&text, |p| {
+                let i = find(p, table_at(p, table), 2, entry);
+                assert!(
+                    i < find(p, table_at(p, table), 0, "ENDTAB"),
+                    "{entry} in {table}"
+                );
+                p[i].1 = "OTHER".into();
+            }),
+            format!("table {table} has no entry {entry}"),
+        ));
+    }
+    for block in ["*MODEL_SPACE", "*PAPER_SPACE"] {
+        // the block missing
+        missing.push((
+            edit(&text, |p| {
+                let i = find(p, find(p, 0, 2, "BLOCKS"), 2, block);
+                let b = (0..i).rev().find(|&k| p[k] == (0, "BLOCK".into())).unwrap();
+                cut(p, b, "ENDBLK");
+                let e = b + p[b..].iter().position(|(c, _)| *c == 0).unwrap();
+                p.drain(b..e);
+            }),
+            format!("no block {block}"),
+        ));
+        // its BLOCK, then its ENDBLK, owned by the other record
+        for part in ["BLOCK", "ENDBLK"] {
+            missing.push((
+                edit(&text, |p| {
+                    let i = find(p, find(p, 0, 2, "BLOCKS"), 2, block);
+                    let b = (0..i).rev().find(|&k| p[k] == (0, "BLOCK".into())).unwrap();
+                    let at = find(p, b, 0, part);
+                    let o = at + p[at..].iter().position(|(c, _)| *c == 330).unwrap();
+                    let other = if block == "*MODEL_SPACE" {
+                        "*PAPER_SPACE"
+                    } else {
+                        "*MODEL_SPACE"
+                    };
+                    let r = find(p, find(p, 0, 2, "BLOCK_RECORD") + 1, 2, other);
+                    let h = (0..r).rev().find(|&k| p[k].0 == 5).unwrap();
+                    p[o].1 = p[h].1.clone();
+                }),
+                format!("{block} {part}: owner"),
+            ));
+        }
+    }
+    // the root dictionary: its owner 0 missing; no ACAD_GROUP entry; ACAD_GROUP names a
+    // missing object; the ACAD_GROUP dictionary owned by another object
+    missing.push((
+        edit(&text, |p| {
+            let i = find(p, find(p, 0, 2, "OBJECTS"), 330, "0");
+            p.remove(i);
+        }),
+        "the root dictionary's owner".into(),
+    ));
+    missing.push((
+        edit(&text, |p| {
+            let i = find(p, 0, 3, "ACAD_GROUP");
+            p[i].1 = "ACAD_OTHER".into();
+        }),
+        "has an entry ACAD_GROUP".into(),
+    ));
+    missing.push((
+        edit(&text, |p| {
+            let i = find(p, 0, 3, "ACAD_GROUP") + 1;
+            p[i].1 = "FFFF".into();
+        }),
+        "which is no object".into(),
+    ));
+    missing.push((
+        edit(&text, |p| {
+            let o = find(p, 0, 2, "OBJECTS");
+            let second = find(p, find(p, o, 0, "DICTIONARY") + 1, 0, "DICTIONARY");
+            let i = find(
+                p,
+                second,
+                330,
+                &p[find(p, o, 0, "DICTIONARY") + 1].1.clone(),
+            );
+            p[i].1 = "0".into();
+        }),
+        "ACAD_GROUP's owner is the root".into(),
+    ));
+    // an entity without its owner, and one in the paper space's record
+    missing.push((
+        edit(&text, |p| {
+            let e = find(p, find(p, 0, 2, "ENTITIES"), 0, "LINE");
+            assert_eq!(p[e + 2].0, 330);
+            p.remove(e + 2);
+        }),
+        "owner, the *MODEL_SPACE record".into(),
+    ));
+    missing.push((
+        edit(&text, |p| {
+            let r = find(p, find(p, 0, 2, "BLOCK_RECORD") + 1, 2, "*PAPER_SPACE");
+            let h = (0..r).rev().find(|&k| p[k].0 == 5).unwrap();
+            let e = find(p, find(p, 0, 2, "ENTITIES"), 0, "CIRCLE");
+            p[e + 2].1 = p[h].1.clone();
+        }),
+        "owner, the *MODEL_SPACE record".into(),
+    ));
     for (i, b) in broken.iter().enumerate() {
         assert_ne!(b, &text, "mutation {i} did not apply");
         let caught = std::panic::catch_unwind(|| audit(b)).is_err();
         assert!(caught, "mutation {i} passed the audit");
+    }
+    // each caught by the check meant for it
+    for (b, why) in &missing {
+        assert_ne!(b, &text, "mutation {why:?} did not apply");
+        let message = match std::panic::catch_unwind(|| audit(b)) {
+            Ok(()) => panic!("mutation {why:?} passed the audit"),
+            Err(e) => e
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| e.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_default(),
+        };
+        assert!(
+            message.contains(why.as_str()),
+            "{why:?} caught as: {message}"
+        );
     }
 }

@@ -85,14 +85,20 @@ pub fn polyline(
             return bad(format!("θ = {:.6}° must be below 360°", t.to_degrees()));
         }
         if h < 0.0 {
-            return bad(format!("lift h = {} mm must not be negative", h * 1e3));
+            return bad(format!(
+                "lift h = {} mm must not be negative",
+                LawError::format_mm(h)
+            ));
         }
     }
     for (i, &r) in fillets.iter().enumerate() {
         if !(r.is_finite() && r >= 0.0) {
             return Err(LawError::BadCorner {
                 corner: i,
-                rule: format!("fillet radius {} mm must be a finite length ≥ 0", r * 1e3),
+                rule: format!(
+                    "fillet radius {} mm must be a finite length ≥ 0",
+                    LawError::format_mm(r)
+                ),
             });
         }
     }

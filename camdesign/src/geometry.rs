@@ -1,7 +1,7 @@
 //! Geometry of a law: slope (reversal) angles at a radius, radii of curvature, and the cam
 //! surface as the exact offset of the pitch curve by the follower tip radius.
 
-use crate::error::LawError;
+use crate::error::{LawError, reduce_deg};
 use crate::law::CamLaw;
 use crate::segment::{LiftCurve, Segment};
 use crate::{Bend, GEOMETRY_TOLERANCE, Line};
@@ -20,6 +20,11 @@ pub struct RadiusSummary {
     pub sharp_concave: usize,
     /// Number of sharp crest corners.
     pub sharp_convex: usize,
+}
+
+/// A length in metres, written in mm for a message.
+fn mm(metres: f64) -> String {
+    LawError::format_mm(metres)
 }
 
 fn min_opt(a: Option<f64>, b: f64) -> Option<f64> {
@@ -99,7 +104,7 @@ impl CamLaw {
         if tip_radius == 0.0 {
             return Ok(self.clone());
         }
-        let deg = |s: f64| self.theta_of(s).to_degrees();
+        let deg = |s: f64| reduce_deg(self.theta_of(s).to_degrees());
         let rho = tip_radius;
         for c in self.corners() {
             if c.is_convex() {
@@ -107,8 +112,8 @@ impl CamLaw {
                     theta_deg: deg(c.s),
                     reason: format!(
                         "a tip of radius {} mm cannot follow a sharp crest of the law; fillet it with a radius of at least {} mm",
-                        rho * 1e3,
-                        rho * 1e3
+                        mm(rho),
+                        mm(rho)
                     ),
                 });
             }
@@ -122,9 +127,9 @@ impl CamLaw {
                         return Err(LawError::Undercut {
                             theta_deg: deg(0.5 * (a.s0 + a.s1)),
                             reason: format!(
-                                "crest radius {:.4} mm is smaller than the tip radius {} mm",
-                                a.radius * 1e3,
-                                rho * 1e3
+                                "crest radius {} mm is smaller than the tip radius {} mm",
+                                mm(a.radius),
+                                mm(rho)
                             ),
                         });
                     }
@@ -159,7 +164,7 @@ impl CamLaw {
                     theta_deg: deg(g.start()),
                     reason: format!(
                         "the tip of radius {} mm does not fit in the valley here",
-                        rho * 1e3
+                        mm(rho)
                     ),
                 });
             }
@@ -171,7 +176,7 @@ impl CamLaw {
             theta_deg: 0.0,
             reason: format!(
                 "the surface offset by the tip radius {} mm is not a valid law: {e}",
-                rho * 1e3
+                mm(rho)
             ),
         })
     }
@@ -189,21 +194,21 @@ impl CamLaw {
                 && a.radius < tool_radius - GEOMETRY_TOLERANCE
             {
                 return Err(LawError::Undercut {
-                    theta_deg: self.theta_of(0.5 * (a.s0 + a.s1)).to_degrees(),
+                    theta_deg: reduce_deg(self.theta_of(0.5 * (a.s0 + a.s1)).to_degrees()),
                     reason: format!(
-                        "valley radius {:.4} mm is smaller than the tool radius {} mm",
-                        a.radius * 1e3,
-                        tool_radius * 1e3
+                        "valley radius {} mm is smaller than the tool radius {} mm",
+                        mm(a.radius),
+                        mm(tool_radius)
                     ),
                 });
             }
         }
         if let Some(c) = self.corners().iter().find(|c| !c.is_convex()) {
             return Err(LawError::Undercut {
-                theta_deg: self.theta_of(c.s).to_degrees(),
+                theta_deg: reduce_deg(self.theta_of(c.s).to_degrees()),
                 reason: format!(
                     "a tool of radius {} mm cannot cut a sharp valley",
-                    tool_radius * 1e3
+                    mm(tool_radius)
                 ),
             });
         }
@@ -238,7 +243,7 @@ impl CamLaw {
         if d == 0.0 {
             return Ok(self.clone());
         }
-        let deg = |s: f64| self.theta_of(s).to_degrees();
+        let deg = |s: f64| reduce_deg(self.theta_of(s).to_degrees());
         let n = self.segments().len();
         let period = self.period();
         let mut off: Vec<Option<Segment>> = Vec::with_capacity(n);
@@ -251,11 +256,11 @@ impl CamLaw {
                         return Err(LawError::Undercut {
                             theta_deg: deg(0.5 * (a.s0 + a.s1)),
                             reason: format!(
-                                "the tool of radius {} mm does not fit the valley of radius {:.6} mm; use a tool of radius at most {:.6} mm or blend the valley with a radius of at least {} mm",
-                                d * 1e3,
-                                a.radius * 1e3,
-                                a.radius * 1e3,
-                                d * 1e3
+                                "the tool of radius {} mm does not fit the valley of radius {} mm; use a tool of radius at most {} mm or blend the valley with a radius of at least {} mm",
+                                mm(d),
+                                mm(a.radius),
+                                mm(a.radius),
+                                mm(d)
                             ),
                         });
                     }
@@ -304,7 +309,7 @@ impl CamLaw {
                     theta_deg: deg(g.start()),
                     reason: format!(
                         "the tool of radius {} mm does not fit in the valley here: the offsets of its flanks cross beyond their ends",
-                        d * 1e3
+                        mm(d)
                     ),
                 });
             }
@@ -315,7 +320,7 @@ impl CamLaw {
             theta_deg: 0.0,
             reason: format!(
                 "the path of a tool of radius {} mm is not a valid law: {e}",
-                d * 1e3
+                mm(d)
             ),
         })
     }
@@ -733,7 +738,7 @@ mod tests {
         let e = blended(0.0002).offset_up(0.0003).unwrap_err();
         let msg = e.to_string();
         assert!(
-            msg.contains("the tool of radius 0.3 mm does not fit the valley of radius 0.200000 mm"),
+            msg.contains("the tool of radius 0.3 mm does not fit the valley of radius 0.2 mm"),
             "{msg}"
         );
         assert!(matches!(e, LawError::Undercut { theta_deg, .. } if theta_deg > 0.0));

@@ -38,11 +38,27 @@
 //!   at its own phase `θ = −φ_i`. A mode switch decided at step `j` acts from step `j + 1`
 //!   (the mode a step reports is the branch it took).
 //!
+//! One guard is camforge's own: STICK holds only while `|F_w| < mu_s N`, which no force
+//! meets when `mu_s N = 0`, so such a contact starts in SLIP and never re-sticks. Without the
+//! guard every re-stick would take one stick step at a force static friction cannot hold, and
+//! a frictionless contact (`mu_s N = mu_k N = 0`) would drag the wall along instead of
+//! transmitting nothing; with it, that contact gives `F_w ≡ 0` exactly.
+//!
 //! The model is not derived from a force balance: the relaxation `α` is tied to the sampling
 //! step, the slip exit test `|F_w| < |k x_w|` compares two quantities that coincide when the
 //! wall has relaxed (so with `α = 1` it is decided by rounding), and a stick step costs a
 //! force jump `k Δx` that grows with `Δt`. [`simulate_capsule`] reports when it does not reach
 //! a periodic state instead of hiding it.
+//!
+//! The same exit test makes the printed algorithm run away when the kinetic limit is small
+//! beside the static one: when `F_target` is small the slipping `F_w` relaxes faster than
+//! `k x_w` follows it, so `|F_w| < |k x_w|` holds a step or two after every break-away and
+//! the contact re-sticks; each stick step moves the wall with the slider. On the paper's cam
+//! at 10 rpm with `mu_s N = 0.08 N` this happens for `mu_k N` = 0, 1e-9 or 0.05 N alike: one
+//! slider's wall force reaches 0.85 N, ten times the stick threshold, within the first
+//! revolution (a [`SteadyState::Runaway`]), while `kv-coulomb` settles at 0.0261 N for
+//! `mu_k N = 0` (its static limit still holds the wall up to 0.08 N: `mu_k N = 0` alone is
+//! not zero friction).
 //!
 //! # `kv-coulomb`: Kelvin–Voigt wall with Coulomb friction ([`KvCoulombWall`])
 //!
@@ -92,6 +108,12 @@
 //! Revolution `r` holds samples `j = r·steps … (r+1)·steps − 1` (θ in `[0, 2π)`); sample 0 is
 //! the initial state. The summary and the trace are of the last revolution run.
 //!
+//! - Memory: one revolution of every slider's displacement (`n · steps_per_rev` values, at
+//!   most [`MAX_SLIDER_STEPS`] of them: 32 MB), the per-sample capsule sums of one revolution
+//!   and the `n` wall states; no per-slider time series is kept. The per-slider values of the
+//!   last revolution are recomputed on request from the walls' state at its start
+//!   ([`StickSlip::for_each_sample`]), bit for bit as the run computed them.
+//!
 //! - Periodic steady state: after each revolution the cycle means of the capsule thrust
 //!   `Σ F_wall` and of the elastic force `Σ k x_w` are compared with the previous
 //!   revolution's. Both must change by at most `tol = abs_tol + rel_tol |mean|`, and so must
@@ -100,9 +122,10 @@
 //! - Not converged: `max_revolutions` reached, a non-finite value, or a runaway — a wall or
 //!   elastic force beyond [`RUNAWAY_FACTOR`] times `L_s + (c + k Δt) v_max`, more than
 //!   friction can hold plus one step's jump (`v_max` the fastest sampled slider speed).
-//! - Step check (on by default): the run is repeated at twice the steps per revolution; if
-//!   that run does not converge or its cycle mean differs by more than
-//!   `step_tol · n · L_s`, a converged run is reported as [`SteadyState::StepSensitive`].
+//! - Step check (on by default): a converged run is repeated at twice the steps per
+//!   revolution; if that run does not converge or its cycle mean differs by more than
+//!   `step_tol · n · L_s`, the run is reported as [`SteadyState::StepSensitive`]. A run that
+//!   did not converge is not checked (the check could not change its status).
 //!
 //! What this finds on the paper's single-jump cam (n = 12, the paper's wall, 3600 steps):
 //! Algorithm 1 settles at 10 rpm (`Σ F_wall` 0.963 N, `Σ F_slider` 1.110 N) but from about
@@ -139,6 +162,11 @@ use crate::law::CamLaw;
 /// force scale `L_s + (c + k Δt) v_max` of the run: what friction can hold plus one step's
 /// viscous and elastic jump (`kv-coulomb` never exceeds 1).
 pub const RUNAWAY_FACTOR: f64 = 4.0;
+
+/// Most slider-steps per revolution of a capsule run, `sliders × steps_per_rev` (1000 sliders
+/// at 4000 steps, 12 at 333 333): the run keeps one revolution of every slider's displacement
+/// (at most 32 MB; the step check doubles it) and its time grows with the product.
+pub const MAX_SLIDER_STEPS: usize = 4_000_000;
 
 /// Most mode switches integrated within one step of [`KvCoulombWall`] (at most five can
 /// occur; the bound only guards against non-finite input).
@@ -237,7 +265,8 @@ pub struct WallParams {
     pub stiffness: f64,
     /// Viscous damping of the wall `c_tissue`, N·s/m (≥ 0).
     pub damping: f64,
-    /// Static friction limit `mu_s N` of one slider, N (≥ 0).
+    /// Static friction limit `mu_s N` of one slider, N (≥ 0; at 0 the `paper` contact never
+    /// sticks).
     pub static_limit: f64,
     /// Kinetic friction limit `mu_k N` of one slider, N (≥ 0).
     pub friction_limit: f64,
@@ -361,8 +390,8 @@ pub struct PaperWall {
 }
 
 impl PaperWall {
-    /// The documented initial state (STICK, `x_w = v_w = F_w = 0`) with the slider at
-    /// `x_slider0` (m), for a fixed step `dt` (s).
+    /// The documented initial state (STICK, or SLIP when `mu_s N = 0`; `x_w = v_w = F_w = 0`)
+    /// with the slider at `x_slider0` (m), for a fixed step `dt` (s).
     pub fn new(
         params: &WallParams,
         dt: f64,
@@ -387,7 +416,8 @@ impl PaperWall {
             alpha_ret: -(-dt / params.tau_retract).exp_m1(),
             alpha_adv: -(-dt / params.tau_advance).exp_m1(),
             target,
-            slip: false,
+            // STICK needs |F_w| < mu_s N: no force meets that when mu_s N = 0
+            slip: params.static_limit == 0.0,
             x_slider: x_slider0,
             x_wall: 0.0,
             v_wall: 0.0,
@@ -444,7 +474,7 @@ impl WallContact for PaperWall {
             let x_target = f_w / self.k;
             x_w = x_prev + alpha * (x_target - x_prev);
             self.v_wall = (x_w - x_prev) * self.inv_dt;
-            if f_w.abs() < (self.k * x_w).abs() {
+            if f_w.abs() < (self.k * x_w).abs() && self.mu_s > 0.0 {
                 self.slip = false;
             }
             f_slider = f_target;
@@ -699,6 +729,18 @@ impl Wall {
     }
 }
 
+impl From<PaperWall> for Wall {
+    fn from(w: PaperWall) -> Wall {
+        Wall::Paper(w)
+    }
+}
+
+impl From<KvCoulombWall> for Wall {
+    fn from(w: KvCoulombWall) -> Wall {
+        Wall::KvCoulomb(w)
+    }
+}
+
 impl WallContact for Wall {
     #[inline]
     fn step(&mut self, x_slider: f64) -> WallSample {
@@ -752,7 +794,8 @@ pub struct StickSlipSettings {
     pub sliders: usize,
     /// Cam speed `ω`, rad/s (> 0).
     pub omega: f64,
-    /// Steps per revolution (≥ 8); `Δt = 2π/(ω steps_per_rev)`.
+    /// Steps per revolution (≥ 8, and `sliders × steps_per_rev ≤` [`MAX_SLIDER_STEPS`]);
+    /// `Δt = 2π/(ω steps_per_rev)`.
     pub steps_per_rev: usize,
     /// Largest number of revolutions run (≥ 2).
     pub max_revolutions: usize,
@@ -762,8 +805,8 @@ pub struct StickSlipSettings {
     pub rel_tol: f64,
     /// Sign reading of Algorithm 1's `F_target` (`paper` only).
     pub target_sign: TargetSign,
-    /// Repeat the run at twice the steps per revolution and refuse a result that depends
-    /// on the step (see [`simulate_capsule`]). Triples the cost.
+    /// Repeat a converged run at twice the steps per revolution and refuse a result that
+    /// depends on the step (see [`simulate_capsule`]). Triples the cost.
     pub step_check: bool,
     /// Allowed change of the cycle mean in the step check, as a share of the friction
     /// capacity `n L_s`.
@@ -822,6 +865,14 @@ impl StickSlipSettings {
                 "steps per revolution",
                 self.steps_per_rev as f64,
                 "must be at least 8",
+            ));
+        }
+        let work = self.sliders.checked_mul(self.steps_per_rev);
+        if work.is_none_or(|w| w > MAX_SLIDER_STEPS) {
+            return Err(invalid(
+                "sliders × steps per revolution",
+                self.sliders as f64 * self.steps_per_rev as f64,
+                &format!("must be at most {MAX_SLIDER_STEPS}"),
             ));
         }
         if self.max_revolutions < 2 {
@@ -926,53 +977,50 @@ pub struct StickSlipSummary {
     pub mean_slider_force_n: f64,
     /// Cycle mean of `Σ_i k x_w,i`, N.
     pub mean_elastic_n: f64,
-    /// Ripple: standard deviation over mean of the capsule thrust trace.
+    /// Ripple: standard deviation over mean of the capsule thrust trace (NaN when the mean is
+    /// 0: the cv is undefined).
     pub ripple_cv: f64,
     /// Half the peak-to-peak of the capsule thrust trace, N.
     pub ripple_half_p2p_n: f64,
     /// Share of slider-steps spent slipping, in `[0, 1]`.
     pub slip_fraction: f64,
     /// Change of the cycle mean thrust from the revolution before the last, N (NaN after
-    /// fewer than two revolutions).
+    /// fewer than two revolutions: there is nothing to compare).
     pub last_change_n: f64,
+    /// Largest `|F_wall|` or `|k x_w|` of one slider over the last revolution, N.
+    pub peak_force_n: f64,
+    /// The runaway bound of the run, [`RUNAWAY_FACTOR`] `· (L_s + (c + k Δt) v_max)`, N: a
+    /// `peak_force_n` above it is a [`SteadyState::Runaway`].
+    pub runaway_bound_n: f64,
     /// Cycle mean thrust of the check run at twice the steps per revolution, N (`None`
-    /// without `step_check`).
+    /// without `step_check`, or when the run did not converge and was not checked).
     pub step_check_mean_n: Option<f64>,
 }
 
-/// The last revolution of a capsule run, sample by sample.
+/// The last revolution of a capsule run, sample by sample: the capsule sums (the per-slider
+/// values are recomputed by [`StickSlip::for_each_sample`]).
 ///
 /// Sample `j` (`0 ≤ j < steps`) is at `θ_j = 2π j / steps` and absolute time `t`; it reports
 /// the step ending there (`paper`: the values at that sample; `kv-coulomb`: exact means over
-/// the step). Per-slider columns are indexed by slider.
+/// the step).
 #[derive(Debug, Clone, PartialEq)]
 pub struct StickSlipTrace {
-    sliders: usize,
-    steps: usize,
     theta: Vec<f64>,
     time: Vec<f64>,
-    wall: Vec<f64>,
-    slider: Vec<f64>,
-    slip: Vec<f64>,
     wall_sum: Vec<f64>,
     slider_sum: Vec<f64>,
     elastic_sum: Vec<f64>,
 }
 
 impl StickSlipTrace {
-    /// Number of sliders.
-    pub fn sliders(&self) -> usize {
-        self.sliders
-    }
-
     /// Number of samples (steps per revolution).
     pub fn len(&self) -> usize {
-        self.steps
+        self.theta.len()
     }
 
     /// Whether the trace has no samples (never, for a trace from [`simulate_capsule`]).
     pub fn is_empty(&self) -> bool {
-        self.steps == 0
+        self.theta.is_empty()
     }
 
     /// Cam angle of each sample, rad, in `[0, 2π)`.
@@ -983,27 +1031,6 @@ impl StickSlipTrace {
     /// Absolute time of each sample since the start of the run, s.
     pub fn time(&self) -> &[f64] {
         &self.time
-    }
-
-    /// Wall force `F_wall` of slider `i`, N, per sample.
-    ///
-    /// Panics if `i >= sliders()`.
-    pub fn wall_force(&self, i: usize) -> &[f64] {
-        &self.wall[i * self.steps..(i + 1) * self.steps]
-    }
-
-    /// Slider force `F_slider` of slider `i`, N, per sample.
-    ///
-    /// Panics if `i >= sliders()`.
-    pub fn slider_force(&self, i: usize) -> &[f64] {
-        &self.slider[i * self.steps..(i + 1) * self.steps]
-    }
-
-    /// Share of each step slider `i` spent slipping (0 or 1 for `paper`).
-    ///
-    /// Panics if `i >= sliders()`.
-    pub fn slip(&self, i: usize) -> &[f64] {
-        &self.slip[i * self.steps..(i + 1) * self.steps]
     }
 
     /// Capsule thrust `Σ_i F_wall,i`, N, per sample.
@@ -1022,22 +1049,81 @@ impl StickSlipTrace {
     }
 }
 
+/// One sample of the last revolution with every slider's contact
+/// ([`StickSlip::for_each_sample`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TraceRow<'a> {
+    /// Sample index `j` within the revolution.
+    pub index: usize,
+    /// Cam angle `θ_j`, rad, in `[0, 2π)`.
+    pub theta: f64,
+    /// Absolute time since the start of the run, s.
+    pub time: f64,
+    /// Each slider's contact over the step ending at this sample, by slider index.
+    pub sliders: &'a [WallSample],
+}
+
+/// What [`StickSlip::for_each_sample`] needs to recompute the last revolution.
+#[derive(Debug, Clone, PartialEq)]
+struct Replay {
+    law: CamLaw,
+    /// The walls at the start of the last revolution.
+    start: Vec<Wall>,
+    /// The last revolution is the first (its sample 0 is the initial state).
+    first_revolution: bool,
+}
+
 /// Result of [`simulate_capsule`]: the summary figures and the last revolution's trace.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StickSlip {
     /// Figures over the last revolution.
     pub summary: StickSlipSummary,
-    /// The last revolution, sample by sample.
+    /// The last revolution's capsule sums, sample by sample.
     pub trace: StickSlipTrace,
+    replay: Replay,
+}
+
+impl StickSlip {
+    /// Calls `f` with every sample of the last revolution in order, each with every slider's
+    /// [`WallSample`], and stops at the first error `f` returns. The samples are recomputed
+    /// from the walls' state at the start of that revolution, exactly as the run computed
+    /// them (their sums are the trace's, bit for bit); the memory used is `O(sliders)`.
+    pub fn for_each_sample<E>(
+        &self,
+        mut f: impl FnMut(TraceRow<'_>) -> Result<(), E>,
+    ) -> Result<(), E> {
+        let r = &self.replay;
+        let n = r.start.len();
+        let mut walls = r.start.clone();
+        let phi: Vec<f64> = (0..n).map(|i| slider_phase(i, n)).collect();
+        let mut row = vec![WallSample::default(); n];
+        for (j, (&theta, &time)) in self.trace.theta.iter().zip(&self.trace.time).enumerate() {
+            // sample 0 of the run is the initial state
+            if !(r.first_revolution && j == 0) {
+                for ((s, w), &p) in row.iter_mut().zip(&mut walls).zip(&phi) {
+                    *s = w.step(r.law.h(theta - p));
+                }
+            }
+            f(TraceRow {
+                index: j,
+                theta,
+                time,
+                sliders: &row,
+            })?;
+        }
+        Ok(())
+    }
 }
 
 /// Runs the capsule's `n` sliders against the wall at constant cam speed until a periodic
 /// steady state (see the module docs). `Err` only for bad input; a run that does not settle
 /// is reported by `summary.converged = false` and `summary.status`.
 ///
-/// With `settings.step_check` the run is repeated at twice the steps per revolution; when
-/// the two cycle means differ by more than `step_tol · n · L_s`, or the finer run does not
-/// converge, a converged run is reported as [`SteadyState::StepSensitive`].
+/// With `settings.step_check` a converged run is repeated at twice the steps per revolution;
+/// when the two cycle means differ by more than `step_tol · n · L_s`, or the finer run does
+/// not converge, the run is reported as [`SteadyState::StepSensitive`].
+///
+/// `Err` also when `sliders × steps_per_rev` exceeds [`MAX_SLIDER_STEPS`].
 pub fn simulate_capsule(
     law: &CamLaw,
     wall: &WallParams,
@@ -1046,7 +1132,7 @@ pub fn simulate_capsule(
     wall.validate()?;
     settings.validate()?;
     let mut run = run_model(law, wall, settings)?;
-    if settings.step_check {
+    if settings.step_check && run.summary.status == SteadyState::Converged {
         let fine_settings = StickSlipSettings {
             steps_per_rev: 2 * settings.steps_per_rev,
             step_check: false,
@@ -1058,7 +1144,7 @@ pub fn simulate_capsule(
         let allowed = settings.step_tol * settings.sliders as f64 * wall.kv_static_limit();
         let agrees = fine.status == SteadyState::Converged
             && (fine.mean_thrust_n - s.mean_thrust_n).abs() <= allowed;
-        if s.status == SteadyState::Converged && !agrees {
+        if !agrees {
             s.status = SteadyState::StepSensitive;
             s.converged = false;
         }
@@ -1100,7 +1186,7 @@ fn settled(change: f64, previous: f64, tol: f64) -> bool {
     q < 1.0 && d / (1.0 - q) <= tol
 }
 
-fn run_capsule<W: WallContact>(
+fn run_capsule<W: WallContact + Clone + Into<Wall>>(
     law: &CamLaw,
     params: &WallParams,
     settings: &StickSlipSettings,
@@ -1110,7 +1196,8 @@ fn run_capsule<W: WallContact>(
     let steps = settings.steps_per_rev;
     let dt = settings.dt();
     let theta: Vec<f64> = (0..steps).map(|j| TAU * j as f64 / steps as f64).collect();
-    // one revolution of each slider's displacement, exact from the law
+    // one revolution of each slider's displacement, exact from the law (n · steps is bounded
+    // by MAX_SLIDER_STEPS, so this table is at most 32 MB, 64 MB for the step check's run)
     let mut xs = vec![0.0; n * steps];
     for i in 0..n {
         let phi = slider_phase(i, n);
@@ -1132,12 +1219,14 @@ fn run_capsule<W: WallContact>(
     let scale = params.kv_static_limit() + (params.damping + params.stiffness * dt) * v_max;
     let bound = RUNAWAY_FACTOR * scale;
 
-    let mut wall_f = vec![0.0; n * steps];
-    let mut slider_f = vec![0.0; n * steps];
-    let mut slip = vec![0.0; n * steps];
+    // the capsule sums of the current revolution and the walls at its start: all the summary
+    // needs, and enough to recompute the last revolution slider by slider
     let mut wall_sum = vec![0.0; steps];
     let mut slider_sum = vec![0.0; steps];
     let mut elastic_sum = vec![0.0; steps];
+    let mut slip_total = 0.0;
+    let mut peak = 0.0f64;
+    let mut start = walls.clone();
 
     let mut status = SteadyState::MaxRevolutions;
     let mut revolutions = 0;
@@ -1146,33 +1235,22 @@ fn run_capsule<W: WallContact>(
     let mut last_change = f64::NAN;
     let tol = |m: f64| settings.abs_tol + settings.rel_tol * m.abs();
     for rev in 0..settings.max_revolutions {
+        start.clone_from(&walls);
         wall_sum.fill(0.0);
         slider_sum.fill(0.0);
         elastic_sum.fill(0.0);
-        let mut peak = 0.0f64;
+        slip_total = 0.0;
+        peak = 0.0;
         for (i, w) in walls.iter_mut().enumerate() {
-            let row = i * steps..(i + 1) * steps;
-            let x = &xs[row.clone()];
-            let fw = &mut wall_f[row.clone()];
-            let fs = &mut slider_f[row.clone()];
-            let sl = &mut slip[row];
-            // sample 0 of the run is the initial state
-            let first = if rev == 0 {
-                fw[0] = 0.0;
-                fs[0] = 0.0;
-                sl[0] = 0.0;
-                1
-            } else {
-                0
-            };
+            let x = &xs[i * steps..(i + 1) * steps];
+            // sample 0 of the run is the initial state (all zero)
+            let first = usize::from(rev == 0);
             for j in first..steps {
                 let s = w.step(x[j]);
-                fw[j] = s.wall;
-                fs[j] = s.slider;
-                sl[j] = s.slip;
                 wall_sum[j] += s.wall;
                 slider_sum[j] += s.slider;
                 elastic_sum[j] += s.elastic;
+                slip_total += s.slip;
                 peak = peak.max(s.wall.abs()).max(s.elastic.abs());
             }
             peak = peak.max((params.stiffness * w.wall_displacement()).abs());
@@ -1201,6 +1279,7 @@ fn run_capsule<W: WallContact>(
         }
         prev_means = Some((mean_thrust, mean_elastic));
     }
+    drop(xs);
 
     let mean_thrust = mean(&wall_sum);
     let (lo, hi) = wall_sum
@@ -1224,28 +1303,35 @@ fn run_capsule<W: WallContact>(
         steps_per_rev: steps,
         dt_s: dt,
         mean_thrust_n: mean_thrust,
-        mean_wall_traction_n: -mean_thrust,
+        // 0 − x, not −x: a zero thrust is a zero traction, not −0
+        mean_wall_traction_n: 0.0 - mean_thrust,
         mean_slider_force_n: mean(&slider_sum),
         mean_elastic_n: mean(&elastic_sum),
         ripple_cv: var.sqrt() / mean_thrust,
         ripple_half_p2p_n: 0.5 * (hi - lo),
-        slip_fraction: mean(&slip),
+        slip_fraction: slip_total / (n * steps) as f64,
         last_change_n: last_change,
+        peak_force_n: peak,
+        runaway_bound_n: bound,
         step_check_mean_n: None,
     };
     let trace = StickSlipTrace {
-        sliders: n,
-        steps,
         time: (0..steps).map(|j| t0 + j as f64 * dt).collect(),
         theta,
-        wall: wall_f,
-        slider: slider_f,
-        slip,
         wall_sum,
         slider_sum,
         elastic_sum,
     };
-    Ok(StickSlip { summary, trace })
+    let replay = Replay {
+        law: law.clone(),
+        start: start.into_iter().map(Into::into).collect(),
+        first_revolution: revolutions == 1,
+    };
+    Ok(StickSlip {
+        summary,
+        trace,
+        replay,
+    })
 }
 
 fn mean(v: &[f64]) -> f64 {
@@ -1403,14 +1489,16 @@ mod tests {
                 r.summary.mean_thrust_n
             );
             assert_eq!(r.summary.slip_fraction, 1.0);
-            for i in 0..12 {
-                for &f in r.trace.slider_force(i) {
+            r.for_each_sample(|row| {
+                for f in row.sliders.iter().map(|s| s.slider) {
                     assert!(
                         f == 0.0 || (f.abs() - 0.14).abs() < 1e-15,
                         "slider force {f} is not 0 or ±mu_k N"
                     );
                 }
-            }
+                Ok::<(), ()>(())
+            })
+            .unwrap();
         }
     }
 
@@ -1769,14 +1857,11 @@ mod tests {
                 false,
             );
             assert!(r.summary.converged, "{speed} rpm, {steps} steps");
-            for i in 0..12 {
-                assert!(
-                    r.trace
-                        .wall_force(i)
-                        .iter()
-                        .all(|f| f.abs() <= 0.14 + 1e-15)
-                );
-            }
+            r.for_each_sample(|row| {
+                assert!(row.sliders.iter().all(|s| s.wall.abs() <= 0.14 + 1e-15));
+                Ok::<(), ()>(())
+            })
+            .unwrap();
             assert!(r.trace.wall_sum().iter().all(|f| f.abs() <= CAPACITY));
             // Found: 1.2566 N (60 rpm), 1.2061 N (60 rpm, 50 steps), 1.0621 N (10 rpm, 50
             // steps), 1.3899 N (600 rpm): above the ideal 1.3848 N, since the wall cannot
@@ -1902,17 +1987,43 @@ mod tests {
         st.steps_per_rev = 360;
         let r = simulate_capsule(&paper_cam(), &WallParams::PAPER, &st).unwrap();
         let (s, t) = (&r.summary, &r.trace);
-        assert_eq!((t.sliders(), t.len(), t.is_empty()), (3, 360, false));
+        assert_eq!((t.len(), t.is_empty()), (360, false));
         let dt = st.dt();
         assert_eq!(s.dt_s, dt);
-        for j in 0..360 {
+        let mut slip = 0.0;
+        let mut rows = 0;
+        r.for_each_sample(|row| {
+            let j = row.index;
+            assert_eq!(j, rows);
+            rows += 1;
+            assert_eq!((row.theta, row.time), (t.theta()[j], t.time()[j]));
             assert!((t.theta()[j] - TAU * j as f64 / 360.0).abs() < 1e-15);
-            let sum: f64 = (0..3).map(|i| t.wall_force(i)[j]).sum();
-            assert!((t.wall_sum()[j] - sum).abs() < 1e-15);
-            let sum: f64 = (0..3).map(|i| t.slider_force(i)[j]).sum();
-            assert!((t.slider_sum()[j] - sum).abs() < 1e-15);
-            assert!((0.0..=1.0).contains(&t.slip(0)[j]));
-        }
+            assert_eq!(row.sliders.len(), 3);
+            // recomputed exactly as the run computed them: the sums agree bit for bit
+            let sum = |f: fn(&WallSample) -> f64| row.sliders.iter().map(f).fold(0.0, |a, v| a + v);
+            assert_eq!(t.wall_sum()[j], sum(|s| s.wall));
+            assert_eq!(t.slider_sum()[j], sum(|s| s.slider));
+            assert_eq!(t.elastic_sum()[j], sum(|s| s.elastic));
+            assert!(row.sliders.iter().all(|s| (0.0..=1.0).contains(&s.slip)));
+            slip += sum(|s| s.slip);
+            Ok::<(), ()>(())
+        })
+        .unwrap();
+        assert_eq!(rows, 360);
+        // the callback's error stops the replay
+        let mut seen = 0;
+        assert_eq!(
+            r.for_each_sample(|row| {
+                seen += 1;
+                if row.index == 9 {
+                    Err(row.index)
+                } else {
+                    Ok(())
+                }
+            }),
+            Err(9)
+        );
+        assert_eq!(seen, 10);
         assert!(t.theta().iter().all(|&th| (0.0..TAU).contains(&th)));
         let t_last = (s.revolutions * 360 - 1) as f64 * dt;
         assert!((t.time()[359] - t_last).abs() < 1e-9);
@@ -1927,8 +2038,7 @@ mod tests {
         assert!((s.ripple_half_p2p_n - 0.5 * (hi - lo)).abs() < 1e-15);
         let sd = (t.wall_sum().iter().map(|f| (f - m) * (f - m)).sum::<f64>() / 360.0).sqrt();
         assert!((s.ripple_cv - sd / m).abs() < 1e-12);
-        let slip: f64 = (0..3).map(|i| t.slip(i).iter().sum::<f64>()).sum::<f64>() / 1080.0;
-        assert!((s.slip_fraction - slip).abs() < 1e-12);
+        assert!((s.slip_fraction - slip / 1080.0).abs() < 1e-12);
     }
 
     #[test]
@@ -2089,6 +2199,149 @@ mod tests {
             .unwrap()
             .is_empty()
         );
+    }
+
+    /// The paper cam at 10 rpm with the given friction limits, both models, step check on.
+    fn low_friction(mu_k: f64, mu_s: f64) -> [StickSlipSummary; 2] {
+        let wall = WallParams {
+            friction_limit: mu_k,
+            static_limit: mu_s,
+            ..WallParams::PAPER
+        };
+        WallModel::ALL.map(|m| run(&paper_cam(), m, &wall, 10.0, 3600, true).summary)
+    }
+
+    #[test]
+    fn frictionless_contact_transmits_nothing() {
+        // mu_s N = mu_k N = 0: the paper contact never sticks, so it never moves the wall
+        for (mu_k, mu_s) in [(0.0, 0.0), (1e-9, 0.0)] {
+            for s in low_friction(mu_k, mu_s) {
+                let what = format!("{} at mu_k N = {mu_k}", s.model);
+                assert_eq!(s.status, SteadyState::Converged, "{what}");
+                let all = [
+                    s.mean_thrust_n,
+                    s.mean_slider_force_n,
+                    s.mean_elastic_n,
+                    s.ripple_half_p2p_n,
+                    s.last_change_n,
+                ];
+                assert!(all.iter().all(|v| v.is_finite()), "{what}: {s:?}");
+                // bounded by what friction can transmit: n mu_k N
+                for v in &all[..3] {
+                    assert!(v.abs() <= 12.0 * mu_k, "{what}: {v}");
+                }
+                assert!(s.peak_force_n <= mu_k + 1e-18, "{what}: {}", s.peak_force_n);
+                assert!(s.step_check_mean_n.unwrap().abs() <= 12.0 * mu_k);
+                if mu_k == 0.0 {
+                    // exactly nothing; the cv of a zero mean is undefined (NaN, documented)
+                    assert_eq!(s.mean_thrust_n, 0.0, "{what}");
+                    assert_eq!(s.peak_force_n, 0.0, "{what}");
+                    assert!(s.ripple_cv.is_nan());
+                } else {
+                    assert!(s.ripple_cv.is_finite(), "{what}");
+                }
+            }
+        }
+        let w = PaperWall::new(
+            &WallParams {
+                static_limit: 0.0,
+                ..WallParams::PAPER
+            },
+            0.01,
+            0.0,
+            TargetSign::default(),
+        )
+        .unwrap();
+        assert!(w.is_slipping());
+    }
+
+    #[test]
+    fn low_kinetic_limit_runs_algorithm_1_away_honestly() {
+        // mu_k N = 0 or 1e-9 beside mu_s N = 0.08: not zero friction (static friction holds
+        // the wall up to 0.08 N). Algorithm 1 re-sticks a step or two after every break-away
+        // and its stick steps drag the wall with the slider: a runaway in the first
+        // revolution, reported with finite figures (no 0/0: `last_change_n` is NaN because
+        // there was no second revolution to compare). kv-coulomb settles, bounded by its
+        // static limit. Found: kv-coulomb 0.026140 N at both.
+        let mut kv_means = Vec::new();
+        for mu_k in [0.0, 1e-9] {
+            let [paper, kv] = low_friction(mu_k, 0.08);
+            assert_eq!(paper.status, SteadyState::Runaway, "mu_k N = {mu_k}");
+            assert_eq!(paper.revolutions, 1);
+            assert!(paper.last_change_n.is_nan());
+            assert_eq!(
+                paper.step_check_mean_n, None,
+                "not checked: did not converge"
+            );
+            for v in [
+                paper.mean_thrust_n,
+                paper.mean_elastic_n,
+                paper.peak_force_n,
+                paper.runaway_bound_n,
+            ] {
+                assert!(v.is_finite(), "{paper:?}");
+            }
+            // ten times the stick threshold: no friction can transmit that
+            assert!(paper.peak_force_n > paper.runaway_bound_n);
+            assert!(paper.peak_force_n > 10.0 * 0.08, "{}", paper.peak_force_n);
+            assert_eq!(kv.status, SteadyState::Converged, "mu_k N = {mu_k}");
+            assert!(kv.peak_force_n <= 0.08 + 1e-15);
+            assert!(kv.mean_thrust_n > 0.0 && kv.mean_thrust_n < 12.0 * 0.08);
+            kv_means.push(kv.mean_thrust_n);
+        }
+        assert!((kv_means[0] - 0.02614).abs() < 1e-5, "{kv_means:?}");
+        assert!((kv_means[1] - kv_means[0]).abs() < 1e-7, "{kv_means:?}");
+    }
+
+    #[test]
+    fn replay_of_a_first_revolution_starts_from_the_initial_state() {
+        let wall = WallParams {
+            friction_limit: 0.0,
+            ..WallParams::PAPER
+        };
+        let st = StickSlipSettings::new(WallModel::Paper, 12, rpm(10.0));
+        let r = simulate_capsule(&paper_cam(), &wall, &st).unwrap();
+        assert_eq!(
+            (r.summary.status, r.summary.revolutions),
+            (SteadyState::Runaway, 1)
+        );
+        let t = &r.trace;
+        let mut peak = 0.0f64;
+        r.for_each_sample(|row| {
+            if row.index == 0 {
+                assert!(row.sliders.iter().all(|s| *s == WallSample::default()));
+                assert_eq!(row.time, 0.0);
+            }
+            let sum = row.sliders.iter().fold(0.0, |a, s| a + s.wall);
+            assert_eq!(sum, t.wall_sum()[row.index]);
+            for s in row.sliders {
+                peak = peak.max(s.wall.abs()).max(s.elastic.abs());
+            }
+            Ok::<(), ()>(())
+        })
+        .unwrap();
+        // the samples' peak; the summary's also counts the walls' final state
+        assert!(peak <= r.summary.peak_force_n && peak > 0.9 * r.summary.peak_force_n);
+    }
+
+    #[test]
+    fn settings_bound_the_work_per_revolution() {
+        let law = paper_cam();
+        let mut s = StickSlipSettings::new(WallModel::KvCoulomb, 1000, rpm(10.0));
+        s.steps_per_rev = MAX_SLIDER_STEPS / 1000;
+        assert!(s.validate().is_ok());
+        s.steps_per_rev += 1;
+        match simulate_capsule(&law, &WallParams::PAPER, &s) {
+            Err(LawError::InvalidInput { name, value, rule }) => {
+                assert_eq!(name, "sliders × steps per revolution");
+                assert_eq!(value, 4_001_000.0);
+                assert!(rule.contains("4000000"), "{rule}");
+            }
+            other => panic!("{other:?}"),
+        }
+        // no overflow
+        s.sliders = usize::MAX;
+        assert!(s.validate().is_err());
     }
 
     #[test]

@@ -6,6 +6,10 @@
 //! dwell `(1 − d_ret − d_adv)/k`, whose motion phases are built directly (no geometry needed:
 //! the ideal model depends on the phases only), and is evaluated exactly by
 //! [`IdealThrust::from_phases`] with `mu_k N = 1`, no loss.
+//!
+//! The grid cells are generated lazily ([`cells`]) and evaluated a chunk at a time
+//! ([`for_each_chunk`]), so a sweep streamed to its output holds one chunk of points, not the
+//! whole map; [`duty_map`] and [`ripple_map`] collect the same points into a vector.
 
 use std::f64::consts::TAU;
 
@@ -113,65 +117,172 @@ pub fn linspace(lo: f64, hi: f64, grid: usize) -> Vec<f64> {
     }
 }
 
+/// The lattice of `(d_ret, d_adv)` a sweep walks for each `k` and `n`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Lattice {
+    /// Every point of a `grid × grid` lattice of `[0, 1]²` with `d_ret + d_adv ≤ 1`
+    /// (`grid (grid + 1) / 2` points; the duty map).
+    Triangle,
+    /// No dwell: `Δd` on `grid` values over `[−1, 1]`, `d_ret = (1 + Δd)/2`,
+    /// `d_adv = (1 − Δd)/2` (the paper's Fig. 5b).
+    DwellFree,
+}
+
+impl Lattice {
+    /// Points of the lattice for one `(k, n)`.
+    pub fn points(self, grid: usize) -> u64 {
+        let g = grid as u64;
+        match self {
+            Lattice::Triangle => g * (g + 1) / 2,
+            Lattice::DwellFree => g,
+        }
+    }
+}
+
+/// One grid cell of a sweep: `(k, n, d_ret, d_adv)`.
+pub type Cell = (u32, usize, f64, f64);
+
+/// The cells of a sweep in output order (`k`, then `n`, then the lattice), generated lazily:
+/// [`Lattice::points`]`(grid)` cells per `(k, n)`.
+pub fn cells<'a>(
+    lattice: Lattice,
+    grid: usize,
+    jumps: &'a [u32],
+    sliders: &'a [usize],
+) -> Cells<'a> {
+    let (lo, hi) = match lattice {
+        Lattice::Triangle => (0.0, 1.0),
+        Lattice::DwellFree => (-1.0, 1.0),
+    };
+    Cells {
+        lattice,
+        axis: linspace(lo, hi, grid),
+        jumps,
+        sliders,
+        pair: 0,
+        i: 0,
+        j: 0,
+    }
+}
+
+/// Iterator over the cells of a sweep ([`cells`]).
+#[derive(Debug, Clone)]
+pub struct Cells<'a> {
+    lattice: Lattice,
+    axis: Vec<f64>,
+    jumps: &'a [u32],
+    sliders: &'a [usize],
+    /// Index of the current `(k, n)`, `k`-major.
+    pair: usize,
+    i: usize,
+    j: usize,
+}
+
+impl Iterator for Cells<'_> {
+    type Item = Cell;
+
+    fn next(&mut self) -> Option<Cell> {
+        let g = self.axis.len();
+        let m = self.sliders.len();
+        while self.pair < self.jumps.len() * m {
+            let (k, n) = (self.jumps[self.pair / m], self.sliders[self.pair % m]);
+            match self.lattice {
+                Lattice::DwellFree => {
+                    if self.i < g {
+                        let dd = self.axis[self.i];
+                        self.i += 1;
+                        return Some((k, n, 0.5 * (1.0 + dd), 0.5 * (1.0 - dd)));
+                    }
+                }
+                Lattice::Triangle => {
+                    while self.i < g {
+                        let r = self.axis[self.i];
+                        while self.j < g {
+                            let a = self.axis[self.j];
+                            self.j += 1;
+                            if r + a <= 1.0 + 1e-12 {
+                                return Some((k, n, r, a.min(1.0 - r).max(0.0)));
+                            }
+                        }
+                        self.i += 1;
+                        self.j = 0;
+                    }
+                }
+            }
+            self.pair += 1;
+            self.i = 0;
+            self.j = 0;
+        }
+        None
+    }
+}
+
+/// Cells evaluated per chunk by [`for_each_chunk`] when the caller has no preference.
+pub const CHUNK: usize = 1 << 16;
+
+/// Evaluates `cells` in parallel, `chunk` (≥ 1) at a time, and hands each chunk's points to
+/// `sink` in order; stops at the first error `sink` returns. `progress` is called with the
+/// number of cells done after each chunk. Memory: one chunk of cells and points.
+pub fn for_each_chunk<E>(
+    cells: impl Iterator<Item = Cell>,
+    chunk: usize,
+    progress: &(dyn Fn(usize) + Sync),
+    mut sink: impl FnMut(&[SweepPoint]) -> Result<(), E>,
+) -> Result<(), E> {
+    let chunk = chunk.max(1);
+    let mut cells = cells.peekable();
+    let mut batch: Vec<Cell> = Vec::with_capacity(chunk);
+    let mut points: Vec<SweepPoint> = Vec::with_capacity(chunk);
+    let mut done = 0;
+    while cells.peek().is_some() {
+        batch.clear();
+        batch.extend(cells.by_ref().take(chunk));
+        batch
+            .par_iter()
+            .with_min_len(256)
+            .map(|&(k, n, r, a)| evaluate(k, n, r, a))
+            .collect_into_vec(&mut points);
+        done += batch.len();
+        progress(done);
+        sink(&points)?;
+    }
+    Ok(())
+}
+
+fn collect(
+    cells: impl Iterator<Item = Cell>,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Vec<SweepPoint> {
+    let mut out = Vec::new();
+    let _ = for_each_chunk(cells, CHUNK, progress, |p| {
+        out.extend_from_slice(p);
+        Ok::<(), ()>(())
+    });
+    out
+}
+
 /// The duty map: every `(d_ret, d_adv)` on a `grid × grid` lattice of `[0, 1]²` with
-/// `d_ret + d_adv ≤ 1`, for each `k` and `n`. `progress` is called with the number of points
-/// done so far (from the worker threads).
+/// `d_ret + d_adv ≤ 1`, for each `k` and `n` ([`Lattice::Triangle`]). `progress` is called
+/// with the number of points done so far.
 pub fn duty_map(
     grid: usize,
     jumps: &[u32],
     sliders: &[usize],
     progress: &(dyn Fn(usize) + Sync),
 ) -> Vec<SweepPoint> {
-    let axis = linspace(0.0, 1.0, grid);
-    let mut cells = Vec::new();
-    for &k in jumps {
-        for &n in sliders {
-            for &r in &axis {
-                for &a in &axis {
-                    if r + a <= 1.0 + 1e-12 {
-                        cells.push((k, n, r, (a).min(1.0 - r).max(0.0)));
-                    }
-                }
-            }
-        }
-    }
-    run(&cells, progress)
+    collect(cells(Lattice::Triangle, grid, jumps, sliders), progress)
 }
 
 /// The ripple map of the paper's Fig. 5b: no dwell, `Δd` on `grid` values over `[−1, 1]`
-/// (`d_ret = (1 + Δd)/2`, `d_adv = (1 − Δd)/2`), for each `k` and `n`.
+/// (`d_ret = (1 + Δd)/2`, `d_adv = (1 − Δd)/2`), for each `k` and `n`
+/// ([`Lattice::DwellFree`]).
 pub fn ripple_map(
     grid: usize,
     jumps: &[u32],
     sliders: &[usize],
     progress: &(dyn Fn(usize) + Sync),
 ) -> Vec<SweepPoint> {
-    let axis = linspace(-1.0, 1.0, grid);
-    let mut cells = Vec::new();
-    for &k in jumps {
-        for &n in sliders {
-            for &dd in &axis {
-                cells.push((k, n, 0.5 * (1.0 + dd), 0.5 * (1.0 - dd)));
-            }
-        }
-    }
-    run(&cells, progress)
-}
-
-fn run(cells: &[(u32, usize, f64, f64)], progress: &(dyn Fn(usize) + Sync)) -> Vec<SweepPoint> {
-    let done = std::sync::atomic::AtomicUsize::new(0);
-    cells
-        .par_chunks(4096)
-        .flat_map_iter(|chunk| {
-            let out: Vec<SweepPoint> = chunk
-                .iter()
-                .map(|&(k, n, r, a)| evaluate(k, n, r, a))
-                .collect();
-            let d = done.fetch_add(chunk.len(), std::sync::atomic::Ordering::Relaxed) + chunk.len();
-            progress(d);
-            out
-        })
-        .collect()
+    collect(cells(Lattice::DwellFree, grid, jumps, sliders), progress)
 }
 
 #[cfg(test)]
@@ -209,6 +320,68 @@ mod tests {
         for p in &pts {
             assert_relative_eq!(p.mean_normalized, p.asymmetry(), epsilon = 1e-12);
         }
+    }
+
+    #[test]
+    fn cells_count_and_order() {
+        for g in [1, 2, 3, 21, 101, 2001] {
+            for (lattice, jumps, sliders) in [
+                (Lattice::Triangle, vec![1, 3], vec![5, 12, 13]),
+                (Lattice::DwellFree, vec![2], vec![1]),
+            ] {
+                let all: Vec<Cell> = cells(lattice, g, &jumps, &sliders).collect();
+                let pairs = (jumps.len() * sliders.len()) as u64;
+                assert_eq!(
+                    all.len() as u64,
+                    pairs * lattice.points(g),
+                    "{lattice:?} {g}"
+                );
+                // k-major, then n; every cell a valid pair of fractions
+                assert_eq!((all[0].0, all[0].1), (jumps[0], sliders[0]));
+                assert!(all.windows(2).all(|w| (w[0].0, w[0].1) <= (w[1].0, w[1].1)));
+                assert!(
+                    all.iter()
+                        .all(|c| c.2 >= 0.0 && c.3 >= 0.0 && c.2 + c.3 <= 1.0 + 1e-12)
+                );
+            }
+        }
+        assert_eq!(cells(Lattice::Triangle, 0, &[1], &[12]).count(), 0);
+        assert_eq!(cells(Lattice::DwellFree, 5, &[], &[12]).count(), 0);
+    }
+
+    #[test]
+    fn chunks_stream_the_same_points_and_stop_on_error() {
+        let whole = duty_map(31, &[1, 2], &[7, 12], &|_| {});
+        let mut streamed = Vec::new();
+        let mut sizes = Vec::new();
+        for_each_chunk(
+            cells(Lattice::Triangle, 31, &[1, 2], &[7, 12]),
+            100,
+            &|_| {},
+            |p| {
+                sizes.push(p.len());
+                streamed.extend_from_slice(p);
+                Ok::<(), ()>(())
+            },
+        )
+        .unwrap();
+        // (Debug text, as NaN ≠ NaN: a zero mean has no cv)
+        assert!(format!("{streamed:?}") == format!("{whole:?}"));
+        assert_eq!(whole.len(), 4 * 496);
+        assert!(sizes[..sizes.len() - 1].iter().all(|&n| n == 100));
+        let done = std::sync::Mutex::new(Vec::new());
+        let mut calls = 0;
+        let r = for_each_chunk(
+            cells(Lattice::DwellFree, 50, &[1], &[12]),
+            10,
+            &|d| done.lock().unwrap().push(d),
+            |_| {
+                calls += 1;
+                if calls == 2 { Err("stop") } else { Ok(()) }
+            },
+        );
+        assert_eq!((r, calls), (Err("stop"), 2));
+        assert_eq!(*done.lock().unwrap(), vec![10, 20]);
     }
 
     #[test]

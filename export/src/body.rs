@@ -2,9 +2,9 @@
 
 use std::f64::consts::PI;
 
-use camdesign::{Bend, CamLaw, LiftCurve, Segment};
+use camdesign::{Bend, CamLaw, LawError, LiftCurve, Segment};
 
-use crate::error::ExportError;
+use crate::error::{ExportError, Quantity};
 
 /// Thinnest cam body accepted between the top face and the bottom `z = 0`, m (1 µm): an STL
 /// stores f32 millimetres, and a thinner wall has faces of almost no area.
@@ -31,6 +31,7 @@ impl CamBody {
             return Err(ExportError::InvalidInput {
                 name: "cam body inner radius",
                 value: self.inner_radius,
+                quantity: Quantity::Length,
                 rule: "must be a finite radius above 0".into(),
             });
         }
@@ -38,9 +39,10 @@ impl CamBody {
             return Err(ExportError::InvalidInput {
                 name: "cam body outer radius",
                 value: self.outer_radius,
+                quantity: Quantity::Length,
                 rule: format!(
                     "must be finite and larger than the inner radius {} mm",
-                    self.inner_radius * 1e3
+                    LawError::format_mm(self.inner_radius)
                 ),
             });
         }
@@ -48,6 +50,7 @@ impl CamBody {
             return Err(ExportError::InvalidInput {
                 name: "cam body base height",
                 value: self.base_height,
+                quantity: Quantity::Length,
                 rule: "must be a finite height".into(),
             });
         }
@@ -144,7 +147,11 @@ mod tests {
         };
         let e = body.check_surface(&surf).unwrap_err();
         let msg = e.to_string();
-        assert!(msg.contains("use a base height above 0.501"), "{msg}");
+        assert!(
+            msg.contains("comes down to -0.1 mm")
+                && msg.contains("use a base height of at least 0.501 mm"),
+            "{msg}"
+        );
         assert!(matches!(e, ExportError::BaseTooLow { lowest_mm, .. } if lowest_mm < 0.0));
         let ok = CamBody {
             base_height: 0.004,

@@ -31,31 +31,51 @@
 //! is 0, and `$FINGERPRINTGUID` / `$VERSIONGUID` are hashes of the drawing's content;
 //! handles are assigned in order. The same input gives the same file, byte for byte.
 //!
-//! # Handles and owners
+//! # Structure, handles and owners
 //!
-//! The `dxf` crate 0.6.2 writes no handle or owner on the `TABLE` heads, `70 = 0` as every
-//! table's entry count, no owner on the table entries, and the DIMSTYLE entries' handles with
-//! group code 5 (which in a DIMSTYLE entry means DIMBLK; its handle is 105). [`write_dxf`]
-//! repairs the crate's ASCII output pair by pair: every table head gets a fresh handle from
-//! `$HANDSEED`, the owner `330 0` and its true entry count, every entry the owner `330` = its
-//! table's handle right after its handle, and `$HANDSEED` is bumped past the new handles.
-//! Every other pair keeps the crate's bytes, so the file stays reproducible. Binary DXF is not
-//! offered: the crate's binary writer has the same defects, and repairing its output would
-//! take a second, binary parser of every group code's type.
+//! The file holds what ezdxf's "Minimal DXF Content, DXF R13/14 and later" lists: the
+//! sections HEADER (with `$ACADVER`, `$HANDSEED`), CLASSES (empty), TABLES, BLOCKS, ENTITIES
+//! and OBJECTS, in this order; the tables APPID (ACAD …), BLOCK_RECORD
+//! (`*MODEL_SPACE`, `*PAPER_SPACE`), DIMSTYLE (STANDARD …), LTYPE (ByBlock, ByLayer,
+//! Continuous), LAYER (0 and ours), STYLE (STANDARD …), UCS and VIEW (both empty), VPORT
+//! (`*ACTIVE`); the empty blocks `*MODEL_SPACE` and `*PAPER_SPACE`, each owned (330) by its
+//! block record; every entity owned by the `*MODEL_SPACE` record; in OBJECTS the root
+//! dictionary (owner 0) with the entry `ACAD_GROUP`, an empty dictionary it owns. As in
+//! ezdxf's minimal file there are no LAYOUT objects (the block records' `340` is 0; the
+//! crate's LAYOUT writer leaves out the AcDbPlotSettings part a LAYOUT needs); ezdxf builds
+//! them when it loads the file.
+//!
+//! [`drawing`] builds what the `dxf` crate 0.6.2 can express: the tables `Drawing::new`
+//! fills, the two blocks (`Drawing::add_block` also adds a second block record of each name,
+//! which is removed), the entities' owner, and the two dictionaries. The crate cannot write
+//! the rest: it writes no handle or owner on the `TABLE` heads, `70 = 0` as every table's
+//! entry count, no owner on the table entries, the DIMSTYLE entries' handles with group code 5
+//! (which in a DIMSTYLE entry means DIMBLK; its handle is 105), no CLASSES section and no
+//! table without entries, each `ENDBLK` with its `BLOCK`'s handle, and no owner `330 0` on the
+//! root dictionary. [`write_dxf`] repairs the crate's ASCII output pair by pair
+//! (`dxf_tables.rs`): every table head gets a fresh handle from `$HANDSEED`, the owner `330 0`
+//! and its true entry count, every entry the owner `330` = its table's handle right after its
+//! handle; an empty CLASSES section, empty UCS and VIEW tables (in the crate's alphabetical
+//! place of the tables, which keeps LTYPE before LAYER as the reference asks), fresh handles
+//! on the ENDBLKs and `330 0` on the root are added, and `$HANDSEED` is bumped past the new
+//! handles. Every other pair keeps the crate's bytes, so the file stays reproducible. Binary
+//! DXF is not offered: the crate's binary writer has the same defects, and repairing its
+//! output would take a second, binary parser of every group code's type.
 
 use std::f64::consts::{FRAC_PI_2, TAU};
 use std::io::Write;
 
 use ::dxf::entities::{Arc as DxfArc, Circle, Ellipse, Entity, EntityType, Line as DxfLine, Text};
-use ::dxf::enums::{AcadVersion, DrawingUnits, Units};
+use ::dxf::enums::{AcadVersion, DictionaryDuplicateRecordHandling, DrawingUnits, Units};
+use ::dxf::objects::{Dictionary, Object, ObjectType};
 use ::dxf::tables::Layer;
-use ::dxf::{Color, Drawing, Point, Vector};
+use ::dxf::{Block, Color, Drawing, Handle, Point, Vector};
 use camdesign::{Arc, Bend, CamLaw, FLAT_SLOPE, Segment};
 use chrono::TimeZone;
 
 use crate::body::{CamBody, check_same_pitch};
-use crate::dxf_tables::fix_table_handles;
-use crate::error::ExportError;
+use crate::dxf_tables::repair;
+use crate::error::{ExportError, Quantity};
 use crate::plane::arc_span;
 
 /// Layer of the pitch curve (the law) at the pitch radius.
@@ -111,6 +131,7 @@ impl DxfParams {
             return Err(ExportError::InvalidInput {
                 name: "inner contact radius",
                 value: ri,
+                quantity: Quantity::Length,
                 rule: "must be a finite radius above 0".into(),
             });
         }
@@ -118,9 +139,10 @@ impl DxfParams {
             return Err(ExportError::InvalidInput {
                 name: "outer contact radius",
                 value: ro,
+                quantity: Quantity::Length,
                 rule: format!(
                     "must be finite and at least the inner contact radius {} mm",
-                    ri * 1e3
+                    camdesign::LawError::format_mm(ri)
                 ),
             });
         }
@@ -128,6 +150,7 @@ impl DxfParams {
             return Err(ExportError::InvalidInput {
                 name: "tip radius",
                 value: self.tip_radius,
+                quantity: Quantity::Length,
                 rule: "must be a finite radius ≥ 0".into(),
             });
         }
@@ -147,6 +170,7 @@ pub fn drawing(law: &CamLaw, surface: &CamLaw, params: &DxfParams) -> Result<Dra
     d.header.drawing_units = DrawingUnits::Metric;
     d.header.unit_precision = 6;
     fix_header(&mut d, law, surface, params);
+    add_blocks_and_dictionaries(&mut d);
     for (name, color) in [
         (LAYER_PITCH, 1),
         (LAYER_SURFACE, 7),
@@ -235,9 +259,9 @@ pub fn drawing(law: &CamLaw, surface: &CamLaw, params: &DxfParams) -> Result<Dra
     Ok(d)
 }
 
-/// Writes the drawing (see [`drawing`]) to `out` as ASCII DXF, with the symbol tables'
-/// handles, owners and entry counts that the `dxf` crate leaves out (see the
-/// [module docs](self#handles-and-owners)).
+/// Writes the drawing (see [`drawing`]) to `out` as ASCII DXF, with the handles, owners,
+/// entry counts and empty sections and tables that the `dxf` crate leaves out (see the
+/// [module docs](self#structure-handles-and-owners)).
 pub fn write_dxf(
     law: &CamLaw,
     surface: &CamLaw,
@@ -247,7 +271,7 @@ pub fn write_dxf(
     let d = drawing(law, surface, params)?;
     let mut ascii = Vec::new();
     d.save(&mut ascii)?;
-    out.write_all(&fix_table_handles(&ascii)?)?;
+    out.write_all(&repair(&ascii)?)?;
     Ok(())
 }
 
@@ -296,9 +320,70 @@ pub fn count_falls(law: &CamLaw) -> usize {
         .count()
 }
 
+/// Name of the model space's block record and block.
+const MODEL_SPACE: &str = "*MODEL_SPACE";
+/// Name of the paper space's block record and block.
+const PAPER_SPACE: &str = "*PAPER_SPACE";
+
+/// The handle of the block record `name` (0 if there is none).
+fn block_record(d: &Drawing, name: &str) -> Handle {
+    d.block_records()
+        .find(|r| r.name == name)
+        .map_or(Handle::empty(), |r| r.handle)
+}
+
+/// Adds what a DXF R13+ reader needs besides the symbol tables that `Drawing::new` fills
+/// (see the [module docs](self#structure-handles-and-owners)): the empty blocks
+/// `*MODEL_SPACE` and `*PAPER_SPACE`, each owned by its block record, and the root dictionary
+/// with its entry `ACAD_GROUP`, an empty dictionary that the root owns.
+fn add_blocks_and_dictionaries(d: &mut Drawing) {
+    for (name, paper) in [(MODEL_SPACE, false), (PAPER_SPACE, true)] {
+        let mut block = Block {
+            name: name.into(),
+            is_in_paperspace: paper,
+            ..Default::default()
+        };
+        // `Block::set_owner` needs the drawing and one of its items borrowed mutably at once
+        block.__owner_handle = block_record(d, name);
+        d.add_block(block);
+    }
+    // `add_block` adds a block record of the block's name even when there is one: drop the
+    // copies (their handles are left unused)
+    let names: Vec<String> = d.block_records().map(|r| r.name.clone()).collect();
+    for i in (0..names.len()).rev() {
+        if names[..i].contains(&names[i]) {
+            d.remove_block_record(i);
+        }
+    }
+    let dictionary = || Dictionary {
+        duplicate_record_handling: DictionaryDuplicateRecordHandling::KeepExisting,
+        ..Default::default()
+    };
+    // the root dictionary: the first object, owner 0
+    let root = d
+        .add_object(Object::new(ObjectType::Dictionary(dictionary())))
+        .common
+        .handle;
+    let mut group = Object::new(ObjectType::Dictionary(dictionary()));
+    if let Some(item) = d.item_by_handle_mut(root) {
+        group.common.set_owner(&item);
+    }
+    let group = d.add_object(group).common.handle;
+    for o in d.objects_mut().filter(|o| o.common.handle == root) {
+        if let ObjectType::Dictionary(dict) = &mut o.specific {
+            dict.value_handles.insert("ACAD_GROUP".into(), group);
+        }
+    }
+}
+
+/// Adds an entity on `layer` to the model space (its owner is the `*MODEL_SPACE` record).
 fn add(d: &mut Drawing, layer: &str, specific: EntityType) {
     let mut e = Entity::new(specific);
     e.common.layer = layer.into();
+    let model = block_record(d, MODEL_SPACE);
+    if let Some(item) = d.item_by_handle_mut(model) {
+        e.common.set_owner(&item);
+    }
     d.add_entity(e);
 }
 
@@ -782,7 +867,48 @@ mod tests {
     }
 
     #[test]
-    fn dxf_tables_get_handles_owners_and_counts_and_nothing_else_changes() {
+    fn dxf_has_the_blocks_and_dictionaries_of_r13_and_entities_in_model_space() {
+        let law = paper(0.00015, 1);
+        let surface = law.surface(0.0001).unwrap();
+        let p = DxfParams::new(0.009, 0.011, BODY, 0.0001);
+        let built = drawing(&law, &surface, &p).unwrap();
+        let names: Vec<&str> = built.block_records().map(|r| r.name.as_str()).collect();
+        assert_eq!(
+            names,
+            [MODEL_SPACE, PAPER_SPACE],
+            "no copies of the records"
+        );
+        // read back, too (the crate's reader adds a record per block it reads: not checked)
+        for d in [built, load(&dxf_bytes(&law, &surface, &p).unwrap())] {
+            let blocks: Vec<(&str, Handle, bool)> = d
+                .blocks()
+                .map(|b| (b.name.as_str(), b.__owner_handle, b.is_in_paperspace))
+                .collect();
+            let (model, paper) = (block_record(&d, MODEL_SPACE), block_record(&d, PAPER_SPACE));
+            assert_eq!(
+                blocks,
+                [(MODEL_SPACE, model, false), (PAPER_SPACE, paper, true)]
+            );
+            assert!(d.blocks().all(|b| b.entities.is_empty()));
+            assert!(d.entities().all(|e| e.common.__owner_handle == model));
+            let objects: Vec<&Object> = d.objects().collect();
+            assert_eq!(objects.len(), 2);
+            let (root, group) = (objects[0], objects[1]);
+            assert_eq!(root.common.__owner_handle, Handle::empty());
+            assert_eq!(group.common.__owner_handle, root.common.handle);
+            match (&root.specific, &group.specific) {
+                (ObjectType::Dictionary(r), ObjectType::Dictionary(g)) => {
+                    assert_eq!(r.value_handles.len(), 1);
+                    assert_eq!(r.value_handles["ACAD_GROUP"], group.common.handle);
+                    assert!(g.value_handles.is_empty());
+                }
+                other => panic!("two dictionaries expected: {other:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn dxf_repair_adds_only_handles_owners_counts_and_empty_structure() {
         let law = paper(0.00015, 1);
         let surface = law.surface(0.0001).unwrap();
         let p = DxfParams::new(0.009, 0.011, BODY, 0.0001);
@@ -795,11 +921,29 @@ mod tests {
             let i = p.iter().position(|(_, v)| v == "$HANDSEED").unwrap();
             hex(&p[i + 1].1)
         };
+        let is = |x: &(String, String), code: &str, value: &str| x.0.trim() == code && x.1 == value;
+        // the sections: the crate writes no CLASSES section when it has no classes
+        let sections = |p: &[(String, String)]| -> Vec<String> {
+            p.windows(2)
+                .filter(|w| is(&w[0], "0", "SECTION"))
+                .map(|w| w[1].1.clone())
+                .collect()
+        };
+        assert_eq!(
+            sections(&raw),
+            ["HEADER", "TABLES", "BLOCKS", "ENTITIES", "OBJECTS"]
+        );
+        assert_eq!(
+            sections(&fixed),
+            [
+                "HEADER", "CLASSES", "TABLES", "BLOCKS", "ENTITIES", "OBJECTS"
+            ]
+        );
         // the tables as the repair leaves them: name, handle, owner, count, entry owners
         let mut tables = Vec::new();
         let mut i = 0;
         while i < fixed.len() {
-            if fixed[i].1 != "TABLE" || fixed[i].0.trim() != "0" {
+            if !is(&fixed[i], "0", "TABLE") {
                 i += 1;
                 continue;
             }
@@ -831,9 +975,25 @@ mod tests {
             ));
             i = j;
         }
-        assert_eq!(tables.len(), 7);
+        let names: Vec<&str> = tables.iter().map(|t| t.0.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "APPID",
+                "BLOCK_RECORD",
+                "DIMSTYLE",
+                "LTYPE",
+                "LAYER",
+                "STYLE",
+                "UCS",
+                "VIEW",
+                "VPORT"
+            ],
+            "the crate's order, UCS and VIEW (empty) in their places"
+        );
         let (old_seed, new_seed) = (seed_of(&raw), seed_of(&fixed));
-        assert_eq!(new_seed, old_seed + 7);
+        // nine table heads and two ENDBLKs get fresh handles
+        assert_eq!(new_seed, old_seed + 11);
         for (k, (name, handle, count, owners)) in tables.iter().enumerate() {
             // fresh handles from the old $HANDSEED, in file order
             assert_eq!(hex(handle), old_seed + k as u64, "{name}");
@@ -844,22 +1004,46 @@ mod tests {
         assert_eq!(count("LAYER"), 8); // 0 and the seven of the drawing
         assert_eq!(count("BLOCK_RECORD"), 2);
         assert_eq!(count("DIMSTYLE"), 2);
-        // undoing the repair gives the crate's file, pair by pair and byte by byte
-        let mut back = Vec::new();
-        let mut head = false;
-        let mut in_tables = false;
-        for (c, v) in &fixed {
+        assert_eq!((count("UCS"), count("VIEW")), (0, 0));
+        // undoing the repair gives the crate's file, pair by pair and byte by byte: first drop
+        // what it adds whole, the CLASSES section and the empty UCS and VIEW tables
+        let mut kept = Vec::new();
+        let mut k = 0;
+        while k < fixed.len() {
+            let end = match &fixed[k..] {
+                [a, b, ..] if is(a, "0", "SECTION") && b.1 == "CLASSES" => "ENDSEC",
+                [a, b, ..] if is(a, "0", "TABLE") && (b.1 == "UCS" || b.1 == "VIEW") => "ENDTAB",
+                _ => {
+                    kept.push(fixed[k].clone());
+                    k += 1;
+                    continue;
+                }
+            };
+            k += 1 + fixed[k..].iter().position(|x| is(x, "0", end)).unwrap();
+        }
+        let mut back: Vec<(String, String)> = Vec::new();
+        let (mut head, mut in_tables, mut root_owner) = (false, false, false);
+        let mut block = String::new();
+        for (k, (c, v)) in kept.iter().enumerate() {
+            let after = |value: &str| k > 0 && is(&kept[k - 1], "0", value);
             if c.trim() == "0" {
                 head = v == "TABLE";
             }
             in_tables |= c.trim() == "2" && v == "TABLES";
             in_tables &= !(c.trim() == "0" && v == "ENDSEC");
+            root_owner |= c.trim() == "2" && v == "OBJECTS";
             match c.trim() {
                 "330" if in_tables => {}
+                "330" if root_owner && v == "0" => root_owner = false,
                 "5" if head => {}
                 "70" if head => back.push((c.clone(), "     0".to_string())),
                 "105" => back.push(("  5".to_string(), v.clone())),
                 "5" if hex(v) == new_seed => back.push((c.clone(), format!("{old_seed:X}"))),
+                "5" if after("BLOCK") => {
+                    block = v.clone();
+                    back.push((c.clone(), v.clone()));
+                }
+                "5" if after("ENDBLK") => back.push((c.clone(), block.clone())),
                 _ => back.push((c.clone(), v.clone())),
             }
         }

@@ -3,10 +3,38 @@
 use camdesign::LawError;
 use thiserror::Error;
 
+/// What kind of quantity an [`ExportError::InvalidInput`] value is: the value is SI, the
+/// message shows it in the designer's unit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Quantity {
+    /// A length in metres, shown in millimetres.
+    Length,
+    /// An angle in radians, shown in degrees.
+    Angle,
+}
+
+impl Quantity {
+    /// `value` (SI) written in the designer's unit, rounded by
+    /// [`LawError::format_number`]: `0.0001` m → `0.1 mm`, `π/360` rad → `0.5°`.
+    pub fn show(self, value: f64) -> String {
+        match self {
+            Quantity::Length => format!("{} mm", LawError::format_mm(value)),
+            Quantity::Angle => format!("{}°", LawError::format_number(value.to_degrees())),
+        }
+    }
+}
+
+/// A number computed in mm, rounded for a message.
+fn n(v: f64) -> String {
+    LawError::format_number(v)
+}
+
 /// Why an export was refused or failed.
 ///
 /// Fields are SI (metres, radians) unless their name carries a unit; messages are written in
-/// millimetres and degrees, the units a designer reads.
+/// millimetres and degrees, the units a designer reads, with numbers rounded by
+/// [`LawError::format_number`] and cam angles reduced to `[0°, 360°)` by
+/// [`LawError::format_theta`].
 #[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum ExportError {
@@ -14,18 +42,22 @@ pub enum ExportError {
     #[error("cam geometry: {0}")]
     Law(#[from] LawError),
     /// A scalar input is outside its valid range.
-    #[error("{name} = {value}: {rule}")]
+    #[error("{name} = {}: {rule}", quantity.show(*value))]
     InvalidInput {
         /// Name of the offending input.
         name: &'static str,
         /// The value given (SI).
         value: f64,
+        /// Its kind, which sets the unit of the message.
+        quantity: Quantity,
         /// The rule it breaks, in words.
         rule: String,
     },
     /// The pitch law and the surface given together do not share one pitch radius.
     #[error(
-        "the pitch law has r_p = {law_mm} mm but the surface was built on r_p = {surface_mm} mm: pass the surface of this law (law.surface(tip_radius))"
+        "the pitch law has r_p = {} mm but the surface was built on r_p = {} mm: pass the surface of this law (law.surface(tip_radius))",
+        n(*law_mm),
+        n(*surface_mm)
     )]
     PitchMismatch {
         /// Pitch radius of the law, mm.
@@ -35,7 +67,12 @@ pub enum ExportError {
     },
     /// The cam body's base is so low that the top face reaches the bottom face `z = 0`.
     #[error(
-        "base height {base_mm} mm is too low: the top face z = base + surface(θ) comes down to {lowest_mm:.6} mm at θ = {theta_deg:.4}°, and the body must be at least {min_wall_mm} mm thick everywhere; use a base height above {needed_mm:.6} mm"
+        "base height {} mm is too low: the top face z = base + surface(θ) comes down to {} mm at θ = {}°, and the body must be at least {} mm thick everywhere; use a base height of at least {} mm",
+        n(*base_mm),
+        n(*lowest_mm),
+        LawError::format_theta(*theta_deg),
+        n(*min_wall_mm),
+        n(*needed_mm)
     )]
     BaseTooLow {
         /// The base height given, mm.
@@ -51,7 +88,8 @@ pub enum ExportError {
     },
     /// The tessellation would exceed the triangle limit.
     #[error(
-        "tessellating to a tolerance of {tolerance_mm} mm needs about {triangles} triangles, more than the limit of {limit}; use a coarser tolerance"
+        "tessellating to a tolerance of {} mm needs about {triangles} triangles, more than the limit of {limit}; use a coarser tolerance",
+        n(*tolerance_mm)
     )]
     MeshTooLarge {
         /// Chordal tolerance asked for, mm.
@@ -69,7 +107,10 @@ pub enum ExportError {
     },
     /// The tool would cut into the surface away from where it is meant to touch it.
     #[error(
-        "gouge at θ = {theta_deg:.4}°: the centre of the tool of radius {tool_mm} mm comes within {clearance_mm:.6} mm of the surface (it must stay at least its radius away); the law has a slot or valley narrower than the tool: use a smaller tool or widen the valley"
+        "gouge at θ = {}°: the centre of the tool of radius {} mm comes within {} mm of the surface (it must stay at least its radius away); the law has a slot or valley narrower than the tool: use a smaller tool or widen the valley",
+        LawError::format_theta(*theta_deg),
+        n(*tool_mm),
+        n(*clearance_mm)
     )]
     Gouge {
         /// Where it happens, degrees.

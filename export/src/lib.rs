@@ -46,7 +46,7 @@ pub mod stl;
 pub mod toolpath;
 
 pub use crate::body::{CamBody, MIN_WALL};
-pub use crate::error::ExportError;
+pub use crate::error::{ExportError, Quantity};
 
 /// Default chordal tolerance of the STL tessellation, m (2 µm).
 pub const DEFAULT_TOLERANCE: f64 = 2e-6;

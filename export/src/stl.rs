@@ -58,7 +58,7 @@ use std::io::Write;
 use camdesign::{Arc, CamLaw, LiftCurve, Segment};
 
 use crate::body::CamBody;
-use crate::error::ExportError;
+use crate::error::{ExportError, Quantity};
 use crate::plane::{arc_angle, chord_gap, overlapping};
 
 /// Most triangles a tessellation may produce.
@@ -227,9 +227,10 @@ pub fn tessellate(surface: &CamLaw, body: &CamBody, tolerance: f64) -> Result<Me
         return Err(ExportError::InvalidInput {
             name: "tessellation tolerance",
             value: tolerance,
+            quantity: Quantity::Length,
             rule: format!(
-                "must be a finite length of at least {:.1} µm (STL stores f32 millimetres)",
-                MIN_TOLERANCE * 1e6
+                "must be a finite length of at least {} mm (STL stores f32 millimetres)",
+                camdesign::LawError::format_mm(MIN_TOLERANCE)
             ),
         });
     }
@@ -894,7 +895,10 @@ mod tests {
             Err(ExportError::BaseTooLow { .. })
         ));
         let e = tessellate(&surface, &BODY, 1e-9).unwrap_err();
-        assert!(e.to_string().contains("at least 0.1 µm"), "{e}");
+        assert_eq!(
+            e.to_string(),
+            "tessellation tolerance = 0.000001 mm: must be a finite length of at least 0.0001 mm (STL stores f32 millimetres)"
+        );
         assert!(tessellate(&surface, &BODY, f64::NAN).is_err());
         let thin = CamBody {
             inner_radius: 0.012,

@@ -51,7 +51,7 @@ use std::io::Write;
 
 use camdesign::{CamLaw, LiftCurve};
 
-use crate::error::ExportError;
+use crate::error::{ExportError, Quantity};
 use crate::plane::{chord_gap, distance_to_law};
 
 /// Smallest row step of a table, rad (0.001°).
@@ -137,7 +137,11 @@ pub fn machining_table(
         return Err(ExportError::InvalidInput {
             name: "table step",
             value: step,
-            rule: format!("must be an angle from {}° to 360°", MIN_STEP.to_degrees()),
+            quantity: Quantity::Angle,
+            rule: format!(
+                "must be an angle from {}° to 360°",
+                camdesign::LawError::format_number(MIN_STEP.to_degrees())
+            ),
         });
     }
     let path = surface.offset_up(tool_radius)?;
@@ -224,6 +228,7 @@ pub fn offset_deviation(
         return Err(ExportError::InvalidInput {
             name: "radius",
             value: radius,
+            quantity: Quantity::Length,
             rule: "must be a finite radius above 0".into(),
         });
     }
@@ -356,6 +361,12 @@ mod tests {
         assert!(e.to_string().contains("does not fit the valley"), "{e}");
         assert!(machining_table(&surface, 0.0001, 0.0).is_err());
         assert!(machining_table(&surface, 0.0001, f64::NAN).is_err());
+        // the step is shown in degrees, not radians
+        let e = machining_table(&surface, 0.0001, 0.0005f64.to_radians()).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "table step = 0.0005°: must be an angle from 0.001° to 360°"
+        );
         // a slot narrower than the tool: the local offset is fine, the clearance check is not
         let slot = polyline(
             RP,

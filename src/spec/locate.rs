@@ -104,6 +104,111 @@ pub fn span_of_nearest(src: &str, path: &[Step]) -> Option<Range<usize>> {
         .find_map(|n| span_of(src, &path[..n]))
 }
 
+/// The 1-based line and column to report for the dotted `key`: the key itself, else its
+/// nearest ancestor in the file, else the end of the file (where a missing section would be
+/// added; line 1 of an empty file).
+pub fn locate(src: &str, key: &str) -> (usize, usize) {
+    match span_of_nearest(src, &parse_path(key)) {
+        Some(span) => line_col(src, span.start),
+        None => line_col(src, src.len()),
+    }
+}
+
+/// A key or a section given twice, found from the span of a TOML "duplicate key" error.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Duplicate {
+    /// Dotted path of the duplicated key (`capsule.sliders`) or section (`capsule`).
+    pub key: String,
+    /// Whether it is a `[section]` header rather than a `key = value` line.
+    pub section: bool,
+    /// 1-based line of its first occurrence, when found.
+    pub first_line: Option<usize>,
+}
+
+/// Reads the duplicated key or section at byte offset `at` (the start of the span of a TOML
+/// "duplicate key" error, which points at the second occurrence) from the text: the name on
+/// that line and the `[section]` header above it. The document does not parse, so this is
+/// textual: it understands bare and quoted keys, dotted keys and headers, and comments.
+pub fn duplicate_at(src: &str, at: usize) -> Option<Duplicate> {
+    let at = at.min(src.len());
+    let line_start = src[..at].rfind('\n').map_or(0, |i| i + 1);
+    let line_no = src[..line_start].matches('\n').count() + 1;
+    let line = src[line_start..].lines().next().unwrap_or("");
+    let lines: Vec<&str> = src.lines().collect();
+    if let Some(name) = header_name(line) {
+        let first_line = lines[..line_no - 1]
+            .iter()
+            .position(|l| header_name(l).as_deref() == Some(name.as_str()))
+            .map(|i| i + 1);
+        return Some(Duplicate {
+            key: name,
+            section: true,
+            first_line,
+        });
+    }
+    let (name, _) = line.split_once('=')?;
+    let name = dotted(name)?;
+    // the section the key is in: the nearest header above it
+    let head = lines[..line_no - 1]
+        .iter()
+        .rposition(|l| header_name(l).is_some());
+    let table = head.and_then(|i| header_name(lines[i]));
+    let from = head.map_or(0, |i| i + 1);
+    let first_line = lines[from..line_no - 1]
+        .iter()
+        .position(|l| {
+            !l.trim_start().starts_with('#')
+                && l.split_once('=').and_then(|(k, _)| dotted(k)).as_deref() == Some(name.as_str())
+        })
+        .map(|i| from + i + 1);
+    Some(Duplicate {
+        key: match table {
+            Some(t) => format!("{t}.{name}"),
+            None => name,
+        },
+        section: false,
+        first_line,
+    })
+}
+
+/// The dotted name of a `[header]` line (not `[[array]]`), normalised: `[ "a" . b ]` → `a.b`.
+fn header_name(line: &str) -> Option<String> {
+    let t = line.trim_start();
+    let rest = t.strip_prefix('[')?;
+    if rest.starts_with('[') {
+        return None;
+    }
+    let end = rest.find(']')?;
+    let after = rest[end + 1..].trim_start();
+    if !(after.is_empty() || after.starts_with('#')) {
+        return None; // e.g. `[1.0, 2.0],` inside a multi-line array
+    }
+    dotted(&rest[..end])
+}
+
+/// Normalises a dotted key: parts trimmed, quotes removed; `None` unless every part is a
+/// bare key (`A-Za-z0-9_-`) or a quoted one.
+fn dotted(text: &str) -> Option<String> {
+    let bare = |p: &str| {
+        !p.is_empty()
+            && p.chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+    };
+    let mut parts = Vec::new();
+    for p in text.split('.') {
+        let p = p.trim();
+        let quoted = ['"', '\'']
+            .iter()
+            .find_map(|q| p.strip_prefix(*q).and_then(|r| r.strip_suffix(*q)));
+        match quoted {
+            Some(q) if !q.is_empty() => parts.push(q.to_string()),
+            _ if bare(p) => parts.push(p.to_string()),
+            _ => return None,
+        }
+    }
+    Some(parts.join("."))
+}
+
 /// The key path at byte offset `span.start`: the key whose name spans it, else the deepest
 /// key or array element whose value spans it. Tables opened by a `[header]` do not span
 /// their body, so every table is searched.
@@ -198,6 +303,46 @@ mod tests {
         assert_eq!(
             path_string(&path_at(DOC, &(at..at + 3))),
             "law.points[1][1]"
+        );
+    }
+
+    #[test]
+    fn locate_falls_back_to_ancestor_then_end() {
+        assert_eq!(locate(DOC, "capsule.sliders"), (3, 1));
+        assert_eq!(locate(DOC, "capsule.pitch_radius_mm"), (2, 2));
+        assert_eq!(locate(DOC, "spring"), (6, 1));
+        assert_eq!(locate("", "capsule"), (1, 1));
+    }
+
+    #[test]
+    fn duplicates_are_named_from_the_text() {
+        let src = "name = \"x\"\n[capsule]\nsliders = 12\n# sliders = 3\n sliders = 13\n[law]\n[ \"capsule\" ]\n";
+        let at = src.find(" sliders = 13").unwrap() + 1;
+        assert_eq!(
+            duplicate_at(src, at),
+            Some(Duplicate {
+                key: "capsule.sliders".into(),
+                section: false,
+                first_line: Some(3)
+            })
+        );
+        let at = src.rfind("capsule").unwrap();
+        assert_eq!(
+            duplicate_at(src, at),
+            Some(Duplicate {
+                key: "capsule".into(),
+                section: true,
+                first_line: Some(2)
+            })
+        );
+        let src = "name = 1\nname = 2\n";
+        assert_eq!(
+            duplicate_at(src, 9),
+            Some(Duplicate {
+                key: "name".into(),
+                section: false,
+                first_line: Some(1)
+            })
         );
     }
 

@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use camdesign::{CamLaw, LawError, OscarParams};
 use serde::Deserialize;
 
-use self::locate::{line_col, parse_path, path_at, path_string, span_of_nearest};
+use self::locate::{duplicate_at, line_col, locate, path_at, path_string};
 
 /// Largest slider count accepted (guards memory in later analyses).
 pub const MAX_SLIDERS: usize = 1000;
@@ -49,6 +49,23 @@ impl fmt::Display for SpecError {
 }
 
 impl std::error::Error for SpecError {}
+
+impl SpecError {
+    /// An error about the dotted `key` of the spec file `path`, found after loading (by a
+    /// command or an export): reads the file again to give the line and column of the key,
+    /// else of its nearest section, else of the end of the file, where a missing section
+    /// would be added (see [`locate::locate`]). Without a readable file, no position.
+    pub fn at_key(path: &Path, key: &str, message: impl Into<String>) -> SpecError {
+        SpecError {
+            file: path.to_path_buf(),
+            at: std::fs::read_to_string(path)
+                .ok()
+                .map(|src| locate(&src, key)),
+            key: Some(key.to_string()),
+            message: message.into(),
+        }
+    }
+}
 
 /// A validation failure before it is located in the file.
 #[derive(Debug, Clone, PartialEq)]
@@ -274,8 +291,9 @@ pub struct LawSection {
     pub blend_mm: Option<f64>,
     /// polyline: one fillet radius per corner, mm.
     pub blends_mm: Option<Vec<f64>>,
-    /// polyline: corners `[theta_deg, h_mm]`.
-    pub points: Option<Vec<[f64; 2]>>,
+    /// polyline: corners `[theta_deg, h_mm]` (read as lists of any length so that a corner
+    /// of one or three numbers gets a message naming it).
+    pub points: Option<Vec<Vec<f64>>>,
 }
 
 /// `[wall]`: friction limits per slider.
@@ -457,12 +475,20 @@ pub const MAX_VALUE: f64 = 1e6;
 pub const MAX_LENGTH_MM: f64 = 1000.0;
 /// Smallest radius of the capsule and the cam body, mm.
 pub const MIN_RADIUS_MM: f64 = 0.01;
+/// Finest STL chordal tolerance, mm: the export's [`export::stl::MIN_TOLERANCE`] (0.1 µm).
+pub const MIN_CHORDAL_TOLERANCE_MM: f64 = 0.0001;
+/// Coarsest STL chordal tolerance, mm.
+pub const MAX_CHORDAL_TOLERANCE_MM: f64 = 1.0;
+/// Finest machining-table step, degrees: the export's [`export::toolpath::MIN_STEP`].
+pub const MIN_TABLE_STEP_DEG: f64 = 0.001;
+/// Coarsest machining-table step, degrees.
+pub const MAX_TABLE_STEP_DEG: f64 = 10.0;
 
 fn finite_at_least(key: &str, v: f64, min: f64, unit: &str) -> Result<f64, Invalid> {
     if !v.is_finite() || v < min {
         return Err(invalid(
             key,
-            format!("{v} {unit} must be a finite number ≥ {min}"),
+            format!("{} {unit} must be a finite number ≥ {min}", show(v)),
         ));
     }
     let cap = if unit == "mm" {
@@ -473,10 +499,23 @@ fn finite_at_least(key: &str, v: f64, min: f64, unit: &str) -> Result<f64, Inval
     if v > cap {
         return Err(invalid(
             key,
-            format!("{v} {unit} is beyond the sanity limit of {cap} {unit}"),
+            format!(
+                "{} {unit} is beyond the sanity limit of {cap} {unit}",
+                show(v)
+            ),
         ));
     }
     Ok(v)
+}
+
+/// A number as the spec gives it, for a message: as written (shortest round trip), in
+/// scientific notation when tiny or huge (`1e-9`, `1e308`, not 309 digits).
+fn show(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-6..1e9).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }
 
 /// A radius in mm: from `MIN_RADIUS_MM` to `MAX_LENGTH_MM`.
@@ -485,7 +524,10 @@ fn radius_mm(key: &str, v: f64) -> Result<f64, Invalid> {
     if v < MIN_RADIUS_MM {
         return Err(invalid(
             key,
-            format!("{v} mm is below the smallest radius camforge takes, {MIN_RADIUS_MM} mm"),
+            format!(
+                "{} mm is below the smallest radius camforge takes, {MIN_RADIUS_MM} mm",
+                show(v)
+            ),
         ));
     }
     Ok(v)
@@ -495,7 +537,7 @@ fn positive(key: &str, v: f64, unit: &str) -> Result<f64, Invalid> {
     if !v.is_finite() || v <= 0.0 {
         return Err(invalid(
             key,
-            format!("{v} {unit} must be a finite number above 0"),
+            format!("{} {unit} must be a finite number above 0", show(v)),
         ));
     }
     finite_at_least(key, v, 0.0, unit)
@@ -529,13 +571,21 @@ impl SpecFile {
         if r_in > rp {
             return Err(invalid(
                 "capsule.contact_inner_radius_mm",
-                format!("{r_in} mm must not exceed the pitch radius {rp} mm"),
+                format!(
+                    "{} mm must not exceed the pitch radius {} mm",
+                    show(r_in),
+                    show(rp)
+                ),
             ));
         }
         if r_out < rp {
             return Err(invalid(
                 "capsule.contact_outer_radius_mm",
-                format!("{r_out} mm must not be below the pitch radius {rp} mm"),
+                format!(
+                    "{} mm must not be below the pitch radius {} mm",
+                    show(r_out),
+                    show(rp)
+                ),
             ));
         }
         let w = &self.wall;
@@ -547,7 +597,7 @@ impl SpecFile {
         if !(0.0..=1.0).contains(&smoothing) {
             return Err(invalid(
                 "wall.smoothing_lambda",
-                format!("{smoothing} must lie in [0, 1]"),
+                format!("{} must lie in [0, 1]", show(smoothing)),
             ));
         }
         let tip = m(finite_at_least(
@@ -599,7 +649,7 @@ impl SpecFile {
                         if !(e > 0.0 && e <= 1.0) {
                             return Err(invalid(
                                 "motor.gear_efficiency",
-                                format!("{e} must lie in (0, 1]"),
+                                format!("{} must lie in (0, 1]", show(e)),
                             ));
                         }
                         e
@@ -620,7 +670,7 @@ impl SpecFile {
         if !(speed.is_finite() && speed > 0.0 && speed <= 100_000.0) {
             return Err(invalid(
                 "drive.speed_rpm",
-                format!("{speed} rpm must lie in (0, 100000]"),
+                format!("{} rpm must lie in (0, 100000]", show(speed)),
             ));
         }
         let pitch_radius = m(rp);
@@ -680,12 +730,11 @@ impl Design {
     pub fn require_starting_surface(&self, path: &Path) -> Result<(), SpecError> {
         match &self.starting_undercut {
             None => Ok(()),
-            Some(why) => Err(SpecError {
-                file: path.to_path_buf(),
-                at: None,
-                key: Some("follower.tip_radius_mm".into()),
-                message: format!("the [law] as given: {why} (`optimize` and `design` replace it)"),
-            }),
+            Some(why) => Err(SpecError::at_key(
+                path,
+                "follower.tip_radius_mm",
+                format!("the [law] as given: {why} (`optimize` and `design` replace it)"),
+            )),
         }
     }
 
@@ -704,20 +753,33 @@ impl Design {
 impl SpecFile {
     fn export_settings(&self, d: &Design) -> Result<Option<ExportSettings>, Invalid> {
         let e = &self.export;
-        let tol = positive("export.chordal_tolerance_mm", e.chordal_tolerance_mm, "mm")?;
-        if tol > 1.0 {
+        let tol = e.chordal_tolerance_mm;
+        if !(tol.is_finite()
+            && (MIN_CHORDAL_TOLERANCE_MM..=MAX_CHORDAL_TOLERANCE_MM).contains(&tol))
+        {
             return Err(invalid(
                 "export.chordal_tolerance_mm",
-                format!("{tol} mm is too coarse: at most 1 mm"),
+                format!(
+                    "{} mm must lie from {MIN_CHORDAL_TOLERANCE_MM} mm to {MAX_CHORDAL_TOLERANCE_MM} mm{}",
+                    show(tol),
+                    if tol < MIN_CHORDAL_TOLERANCE_MM {
+                        " (an STL stores f32 millimetres: a finer tolerance is noise)"
+                    } else {
+                        ""
+                    }
+                ),
             ));
         }
         let wire = finite_at_least("export.wire_radius_mm", e.wire_radius_mm, 0.0, "mm")?;
         let gap = finite_at_least("export.spark_gap_mm", e.spark_gap_mm, 0.0, "mm")?;
-        let step = positive("export.table_step_deg", e.table_step_deg, "°")?;
-        if step > 10.0 {
+        let step = e.table_step_deg;
+        if !(step.is_finite() && (MIN_TABLE_STEP_DEG..=MAX_TABLE_STEP_DEG).contains(&step)) {
             return Err(invalid(
                 "export.table_step_deg",
-                format!("{step}° is too coarse: at most 10°"),
+                format!(
+                    "{}° must lie from {MIN_TABLE_STEP_DEG}° to {MAX_TABLE_STEP_DEG}°",
+                    show(step)
+                ),
             ));
         }
         let Some(b) = &self.cam_body else {
@@ -728,27 +790,76 @@ impl SpecFile {
         if ro <= ri {
             return Err(invalid(
                 "cam_body.outer_radius_mm",
-                format!("{ro} mm must exceed the bore radius {ri} mm"),
-            ));
-        }
-        let (cin, cout) = (d.inner_radius * 1000.0, d.outer_radius * 1000.0);
-        if ri > cin + 1e-9 || ro < cout - 1e-9 {
-            return Err(invalid(
-                "cam_body",
                 format!(
-                    "the ring {ri}–{ro} mm must cover the sliders' contact footprint {cin}–{cout} mm"
+                    "{} mm must exceed the bore radius {} mm",
+                    show(ro),
+                    show(ri)
                 ),
             ));
         }
+        let (cin, cout) = (d.inner_radius * 1000.0, d.outer_radius * 1000.0);
+        let footprint = format!(
+            "the sliders' contact footprint {}–{} mm",
+            LawError::format_number(cin),
+            LawError::format_number(cout)
+        );
+        if ri > cin + 1e-9 {
+            return Err(invalid(
+                "cam_body.inner_radius_mm",
+                format!("{} mm: the bore must not cut into {footprint}", show(ri)),
+            ));
+        }
+        if ro < cout - 1e-9 {
+            return Err(invalid(
+                "cam_body.outer_radius_mm",
+                format!("{} mm: the ring must reach beyond {footprint}", show(ro)),
+            ));
+        }
         let base = positive("cam_body.base_height_mm", b.base_height_mm, "mm")?;
+        // The STL export's check, here, so that `analyze` already refuses it: the top face
+        // `base + surface(θ)` must stay `MIN_WALL` above the bottom. With [optimize] and a
+        // starting law the tip cannot follow, the surface is not known: the law lowered by
+        // the tip radius stands for it.
+        let lowered = if d.starting_undercut.is_some() {
+            d.tip_radius
+        } else {
+            0.0
+        };
+        let body = export::CamBody {
+            inner_radius: m(ri),
+            outer_radius: m(ro),
+            base_height: m(base) - lowered,
+        };
+        if let Err(export::ExportError::BaseTooLow {
+            lowest_mm,
+            theta_deg,
+            min_wall_mm,
+            needed_mm,
+            ..
+        }) = body.check_surface(&d.surface)
+        {
+            let f = LawError::format_number;
+            return Err(invalid(
+                "cam_body.base_height_mm",
+                format!(
+                    "{} mm is too low: the cam face comes down to {} mm above the bottom of the ring at θ = {}°, and the ring must be at least {} mm thick everywhere; use a base height of at least {} mm",
+                    show(base),
+                    f(lowest_mm),
+                    LawError::format_theta(theta_deg),
+                    f(min_wall_mm),
+                    f(needed_mm + lowered * 1000.0)
+                ),
+            ));
+        }
         Ok(Some(ExportSettings {
             inner_radius: m(ri),
             outer_radius: m(ro),
             base_height: m(base),
-            chordal_tolerance: m(tol),
+            // the bounds agree with the export's up to the last bit of the conversion
+            chordal_tolerance: m(tol).max(export::stl::MIN_TOLERANCE),
             wire_radius: m(wire),
             spark_gap: m(gap),
-            table_step: step.to_radians(),
+            table_step: step.to_radians().max(export::toolpath::MIN_STEP),
         }))
     }
 
@@ -815,7 +926,11 @@ impl SpecFile {
                 if b < a {
                     return Err(invalid(
                         "limits.stroke_max_mm",
-                        format!("{b} mm must not be below stroke_min_mm = {a} mm"),
+                        format!(
+                            "{} mm must not be below stroke_min_mm = {} mm",
+                            show(b),
+                            show(a)
+                        ),
                     ));
                 }
                 (a, b)
@@ -833,7 +948,7 @@ impl SpecFile {
             } else {
                 Err(invalid(
                     key,
-                    format!("{v}° must lie strictly between 0 and 90"),
+                    format!("{}° must lie strictly between 0 and 90", show(v)),
                 ))
             }
         };
@@ -849,7 +964,7 @@ impl SpecFile {
         if w >= 1.0 {
             return Err(invalid(
                 "limits.min_dwell_fraction",
-                format!("{w} must be below 1"),
+                format!("{} must be below 1", show(w)),
             ));
         }
         let preload0 = d.loads.map_or(0.0, |x| x.preload);
@@ -868,14 +983,18 @@ impl SpecFile {
         if pmax < pmin {
             return Err(invalid(
                 "limits.preload_max_n",
-                format!("{pmax} N must not be below preload_min_n = {pmin} N"),
+                format!(
+                    "{} N must not be below preload_min_n = {} N",
+                    show(pmax),
+                    show(pmin)
+                ),
             ));
         }
         let rpm = l.speed_rpm.unwrap_or(d.speed_rpm);
         if !(rpm.is_finite() && rpm > 0.0 && rpm <= 100_000.0) {
             return Err(invalid(
                 "limits.speed_rpm",
-                format!("{rpm} rpm must lie in (0, 100000]"),
+                format!("{} rpm must lie in (0, 100000]", show(rpm)),
             ));
         }
         let omega = rpm * std::f64::consts::TAU / 60.0;
@@ -892,7 +1011,7 @@ impl SpecFile {
             Some(v) => {
                 return Err(invalid(
                     "limits.min_separation_margin_n",
-                    format!("{v} N must be finite"),
+                    format!("{} N must be finite", show(v)),
                 ));
             }
             None => None,
@@ -994,7 +1113,10 @@ impl LawSection {
         if !(a.is_finite() && a > 0.0 && a < per) {
             return Err(invalid(
                 "law.advance_fraction",
-                format!("{a} must lie strictly between 0 and 1/jumps = {per:.6} of a revolution"),
+                format!(
+                    "{} must lie strictly between 0 and 1/jumps = {per:.6} of a revolution",
+                    show(a)
+                ),
             ));
         }
         let w = finite_at_least(
@@ -1007,8 +1129,9 @@ impl LawSection {
             return Err(invalid(
                 "law.dwell_fraction",
                 format!(
-                    "{w}: advance + dwell = {} leaves no rise in a jump of 1/jumps = {per:.6} revolution",
-                    a + w
+                    "{}: advance + dwell = {} leaves no rise in a jump of 1/jumps = {per:.6} revolution",
+                    show(w),
+                    LawError::format_number(a + w)
                 ),
             ));
         }
@@ -1074,6 +1197,16 @@ impl LawSection {
             }
             (None, None) => vec![0.0; pts.len()],
         };
+        if let Some(i) = pts.iter().position(|p| p.len() != 2) {
+            return Err(invalid(
+                format!("law.points[{i}]"),
+                format!(
+                    "corner {i} has {} number{}: a corner is two numbers, [θ in degrees, h in mm]",
+                    pts[i].len(),
+                    if pts[i].len() == 1 { "" } else { "s" }
+                ),
+            ));
+        }
         if let Some(i) = pts.iter().position(|p| p[1] > MAX_LENGTH_MM) {
             return Err(invalid(
                 format!("law.points[{i}]"),
@@ -1083,7 +1216,7 @@ impl LawSection {
                 ),
             ));
         }
-        let corners: Vec<(f64, f64)> = pts.iter().map(|[t, h]| (t.to_radians(), m(*h))).collect();
+        let corners: Vec<(f64, f64)> = pts.iter().map(|p| (p[0].to_radians(), m(p[1]))).collect();
         let fillets: Vec<f64> = blends.iter().map(|&b| m(b)).collect();
         let blend_key = if self.blends_mm.is_some() {
             "law.blends_mm"
@@ -1143,35 +1276,74 @@ pub fn load(path: &Path) -> Result<Design, SpecError> {
 
 /// Parses and validates spec text (`path` only names it in messages).
 pub fn parse(path: &Path, src: &str, stem: &str) -> Result<Design, SpecError> {
-    let spec: SpecFile = toml::from_str(src).map_err(|e| {
-        let span = e.span();
-        let key = span
-            .as_ref()
-            .map(|s| path_at(src, s))
-            .filter(|p| !p.is_empty())
-            .map(|p| path_string(&p));
-        let message = e.message().trim();
-        SpecError {
-            file: path.to_path_buf(),
-            at: span.map(|s| line_col(src, s.start)),
-            message: if key.is_some() {
-                message.to_string()
-            } else {
-                format!("invalid TOML: {message}")
-            },
-            key,
-        }
-    })?;
-    spec.validate(stem).map_err(|inv| {
-        let steps = parse_path(&inv.key);
-        let at = span_of_nearest(src, &steps).map(|s| line_col(src, s.start));
-        SpecError {
-            file: path.to_path_buf(),
-            at,
-            key: Some(inv.key),
-            message: inv.rule,
-        }
+    let spec: SpecFile = toml::from_str(src).map_err(|e| toml_error(path, src, &e))?;
+    spec.validate(stem).map_err(|inv| SpecError {
+        file: path.to_path_buf(),
+        at: Some(locate(src, &inv.key)),
+        key: Some(inv.key),
+        message: inv.rule,
     })
+}
+
+/// A TOML or serde error of the spec, with its position and, wherever the span or the
+/// message tells it, the key: a duplicated key or section is read from the text at the span
+/// (the document does not parse, so no key path is known), and a missing field is named as
+/// the key it is (`capsule.pitch_radius_mm`, or the section `capsule`).
+fn toml_error(path: &Path, src: &str, e: &toml::de::Error) -> SpecError {
+    let span = e.span();
+    let message = e.message().trim();
+    let mut at = span.as_ref().map(|s| line_col(src, s.start));
+    let parent = span
+        .as_ref()
+        .map(|s| path_at(src, s))
+        .filter(|p| !p.is_empty())
+        .map(|p| path_string(&p));
+    let (key, message) = if message == "duplicate key"
+        && let Some(dup) = span.as_ref().and_then(|s| duplicate_at(src, s.start))
+    {
+        let first = dup
+            .first_line
+            .map_or(String::new(), |l| format!(" (first at line {l})"));
+        let message = if dup.section {
+            format!(
+                "duplicate section: [{}] is given a second time here{first}; give each section once",
+                dup.key
+            )
+        } else {
+            format!("duplicate key: it is given a second time here{first}; give each key once")
+        };
+        (Some(dup.key), message)
+    } else if let Some(field) = message
+        .strip_prefix("missing field `")
+        .and_then(|m| m.strip_suffix('`'))
+    {
+        // a field missing from the document itself comes with the empty span 0..0; one
+        // missing from a table, with the span of the table's header
+        let root = span.as_ref().is_none_or(|s| s.is_empty());
+        match parent.filter(|_| !root) {
+            Some(p) => (
+                Some(format!("{p}.{field}")),
+                format!("is required in [{p}] but missing"),
+            ),
+            None => {
+                at = Some(locate(src, field));
+                (
+                    Some(field.to_string()),
+                    format!("the [{field}] section is required but missing: add it"),
+                )
+            }
+        }
+    } else if parent.is_some() {
+        (parent, message.to_string())
+    } else {
+        (None, format!("invalid TOML: {message}"))
+    };
+    SpecError {
+        file: path.to_path_buf(),
+        at: at.or_else(|| Some(line_col(src, src.len()))),
+        key,
+        message,
+    }
 }
 
 #[cfg(test)]
@@ -1260,6 +1432,137 @@ dwell_fraction = 0.005714
                 }
             }
         }
+    }
+
+    const BODY: &str =
+        "[cam_body]\ninner_radius_mm = 6.0\nouter_radius_mm = 12.0\nbase_height_mm = 4.0\n";
+
+    #[test]
+    fn spec_export_settings_are_checked_at_load_in_spec_units() {
+        let with = |extra: &str| format!("{K1}{BODY}{extra}");
+        let d = parse(Path::new("s.toml"), &with(""), "s").unwrap();
+        let ex = d.export.unwrap();
+        assert_eq!(ex.table_step, 0.5f64.to_radians());
+        // the bounds pass the export's own checks
+        let src = with("[export]\ntable_step_deg = 0.001\nchordal_tolerance_mm = 0.0001\n");
+        let ex = parse(Path::new("s.toml"), &src, "s")
+            .unwrap()
+            .export
+            .unwrap();
+        assert!(ex.table_step >= export::toolpath::MIN_STEP);
+        assert!(ex.chordal_tolerance >= export::stl::MIN_TOLERANCE);
+        let e = err(&with("[export]\ntable_step_deg = 0.0005\n"));
+        assert_eq!(e.key.as_deref(), Some("export.table_step_deg"));
+        assert_eq!(e.at, Some((18, 1)));
+        assert_eq!(e.message, "0.0005° must lie from 0.001° to 10°");
+        let e = err(&with("[export]\ntable_step_deg = 10.5\n"));
+        assert_eq!(e.message, "10.5° must lie from 0.001° to 10°");
+        let e = err(&with("[export]\nchordal_tolerance_mm = 1e-9\n"));
+        assert_eq!(e.key.as_deref(), Some("export.chordal_tolerance_mm"));
+        assert!(
+            e.message
+                .starts_with("1e-9 mm must lie from 0.0001 mm to 1 mm ("),
+            "{e}"
+        );
+        let e = err(&with("[export]\nchordal_tolerance_mm = 1.5\n"));
+        assert_eq!(e.message, "1.5 mm must lie from 0.0001 mm to 1 mm");
+        let e = err(&with("").replace("base_height_mm = 4.0", "base_height_mm = 1e-9"));
+        assert_eq!(e.key.as_deref(), Some("cam_body.base_height_mm"));
+        assert_eq!(e.at, Some((16, 1)));
+        assert!(e.message.starts_with("1e-9 mm is too low"), "{e}");
+        assert!(
+            e.message
+                .ends_with("use a base height of at least 0.001 mm"),
+            "{e}"
+        );
+        // a rounded tip lowers the surface below h = 0 by its radius
+        let e = err(&with("[follower]\ntip_radius_mm = 0.5\n")
+            .replace("base_height_mm = 4.0", "base_height_mm = 0.4")
+            .replace(
+                "dwell_fraction = 0.005714",
+                "dwell_fraction = 0.005714\nblend_mm = 0.5",
+            ));
+        assert!(e.message.contains("comes down to -0.1 mm"), "{e}");
+        assert!(e.message.ends_with("at least 0.501 mm"), "{e}");
+        let e = err(&with("").replace("inner_radius_mm = 6.0", "inner_radius_mm = 9.5"));
+        assert_eq!(e.key.as_deref(), Some("cam_body.inner_radius_mm"));
+        assert_eq!(
+            e.message,
+            "9.5 mm: the bore must not cut into the sliders' contact footprint 9–10 mm"
+        );
+        let e = err(&with("").replace("outer_radius_mm = 12.0", "outer_radius_mm = 9.8"));
+        assert_eq!(e.key.as_deref(), Some("cam_body.outer_radius_mm"));
+    }
+
+    #[test]
+    fn spec_toml_errors_name_the_key() {
+        let e = err(&K1.replace("sliders = 12", "sliders = 12\nsliders = 13"));
+        assert_eq!(e.key.as_deref(), Some("capsule.sliders"));
+        assert_eq!(e.at, Some((5, 1)));
+        assert_eq!(
+            e.message,
+            "duplicate key: it is given a second time here (first at line 4); give each key once"
+        );
+        let e = err(&format!("{K1}[capsule]\nsliders = 3\n"));
+        assert_eq!(e.key.as_deref(), Some("capsule"));
+        assert_eq!(e.at, Some((13, 2)));
+        assert!(e.message.starts_with("duplicate section: [capsule]"), "{e}");
+        let e = err("");
+        assert_eq!(e.key.as_deref(), Some("capsule"));
+        assert_eq!(e.at, Some((1, 1)));
+        assert_eq!(
+            e.message,
+            "the [capsule] section is required but missing: add it"
+        );
+        let e = err(&K1.replace("pitch_radius_mm = 10.0\n", ""));
+        assert_eq!(e.key.as_deref(), Some("capsule.pitch_radius_mm"));
+        assert_eq!(e.message, "is required in [capsule] but missing");
+    }
+
+    #[test]
+    fn spec_numbers_in_messages_are_readable() {
+        assert_eq!(show(1e-9), "1e-9");
+        assert_eq!(show(1e308), "1e308");
+        assert_eq!(show(0.5), "0.5");
+        assert_eq!(show(-9.0), "-9");
+        assert_eq!(show(0.0), "0");
+        let e = err(&K1.replace("stroke_mm = 10.0", "stroke_mm = 1e308"));
+        assert_eq!(e.message, "1e308 mm is beyond the sanity limit of 1000 mm");
+    }
+
+    #[test]
+    fn spec_at_key_locates_or_points_at_the_end() {
+        let dir = std::env::temp_dir().join(format!("camforge-at-key-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let f = dir.join("s.toml");
+        std::fs::write(&f, K1).unwrap();
+        let e = SpecError::at_key(&f, "law.stroke_mm", "x");
+        assert_eq!(e.at, Some((10, 1)));
+        let e = SpecError::at_key(&f, "spring", "x");
+        assert_eq!(e.at, Some((13, 1)));
+        let e = SpecError::at_key(&dir.join("missing.toml"), "spring", "x");
+        assert_eq!(e.at, None);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn spec_polyline_corners_are_two_numbers() {
+        let poly = K1
+            .replace(
+                "jumps = 1\nstroke_mm = 10.0\nadvance_fraction = 0.085\ndwell_fraction = 0.005714\n",
+                "points = [[0.0, 0.0, 1.0], [300.0, 10.0], [330.0, 0.0]]\n",
+            )
+            .replace("family = \"oscar\"", "family = \"polyline\"");
+        let e = err(&poly);
+        assert_eq!(e.key.as_deref(), Some("law.points[0]"));
+        assert_eq!(e.at, Some((9, 11)));
+        assert_eq!(
+            e.message,
+            "corner 0 has 3 numbers: a corner is two numbers, [θ in degrees, h in mm]"
+        );
+        let e = err(&poly.replace("[0.0, 0.0, 1.0], [300.0, 10.0]", "[0.0, 0.0], [300.0]"));
+        assert_eq!(e.key.as_deref(), Some("law.points[1]"));
+        assert!(e.message.starts_with("corner 1 has 1 number:"), "{e}");
     }
 
     #[test]

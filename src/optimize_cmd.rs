@@ -25,11 +25,11 @@ pub struct OptimizeArgs {
     /// (`max_motor_torque_mnm`).
     #[arg(long)]
     pub pareto: Option<String>,
-    /// Points of the Pareto front.
-    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(2..=200))]
+    /// Points of the Pareto front (with `--pareto`).
+    #[arg(long, default_value_t = 8, requires = "pareto", value_parser = clap::value_parser!(u32).range(2..=200))]
     pub points: u32,
-    /// Write the Pareto CSV here (atomically) instead of standard output.
-    #[arg(long)]
+    /// Write the Pareto CSV here (atomically) instead of standard output (with `--pareto`).
+    #[arg(long, requires = "pareto")]
     pub out: Option<PathBuf>,
 }
 

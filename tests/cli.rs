@@ -194,6 +194,14 @@ fn cli_usage_error_exits_2() {
     assert_eq!(out.status.code(), Some(2));
     let out = camforge(&["frobnicate"]);
     assert_eq!(out.status.code(), Some(2));
+    // options of the Pareto sweep are refused without it, not silently ignored
+    for extra in [&["--out", "p.csv"][..], &["--points", "5"][..]] {
+        let mut args = vec!["optimize", "examples/oscar-optimize.toml"];
+        args.extend_from_slice(extra);
+        let out = camforge(&args);
+        assert_eq!(out.status.code(), Some(2), "{extra:?}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("--pareto"));
+    }
 }
 
 /// Runs camforge with its standard output on `stdout` (stderr captured).

@@ -5,30 +5,9 @@
 //! `CAMFORGE_BLESS=1 cargo test --test cli`.
 
 use std::path::Path;
-use std::process::{Command, Output};
 
-fn camforge(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_camforge"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run camforge")
-}
-
-/// Runs camforge and requires success (printing its stderr otherwise).
-fn camforge_ok(args: &[&str]) -> Output {
-    let out = camforge(args);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    serde_json::from_slice(&camforge_ok(args).stdout).expect("valid JSON")
-}
+mod common;
+use common::*;
 
 #[test]
 fn analyze_json_has_contract_keys_and_paper_values() {
@@ -202,17 +181,6 @@ fn cli_usage_error_exits_2() {
         assert_eq!(out.status.code(), Some(2), "{extra:?}");
         assert!(String::from_utf8_lossy(&out.stderr).contains("--pareto"));
     }
-}
-
-/// Runs camforge with its standard output on `stdout` (stderr captured).
-fn camforge_to(args: &[&str], stdout: std::process::Stdio) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_camforge"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .stdout(stdout)
-        .stderr(std::process::Stdio::piped())
-        .output()
-        .expect("run camforge")
 }
 
 #[test]

@@ -4,30 +4,10 @@
 
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 
-fn camforge(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_camforge"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run camforge")
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-/// Runs camforge and requires success (printing its stderr otherwise).
-fn camforge_ok(args: &[&str]) -> Output {
-    let out = camforge(args);
-    assert!(out.status.success(), "{}", stderr(&out));
-    out
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    serde_json::from_slice(&camforge_ok(args).stdout).expect("valid JSON")
-}
+mod common;
+use common::*;
 
 /// A fresh scratch directory for one test.
 fn scratch(name: &str) -> PathBuf {
@@ -318,12 +298,7 @@ fn sweep_to_a_full_stdout_exits_2() {
     let Ok(full) = std::fs::File::create("/dev/full") else {
         return; // not Linux
     };
-    let out = Command::new(env!("CARGO_BIN_EXE_camforge"))
-        .args(["sweep", "ripple", "--grid", "5"])
-        .stdout(full)
-        .stderr(Stdio::piped())
-        .output()
-        .unwrap();
+    let out = camforge_to(&["sweep", "ripple", "--grid", "5"], full.into());
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).starts_with("error: cannot write to standard output:"));
 }

@@ -7,7 +7,9 @@
 //! file.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+
+mod common;
+use common::*;
 
 /// A scratch directory, removed when dropped.
 struct Scratch(PathBuf);
@@ -38,14 +40,6 @@ impl Drop for Scratch {
     fn drop(&mut self) {
         let _ = std::fs::remove_dir_all(&self.0);
     }
-}
-
-fn camforge(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_camforge"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run camforge")
 }
 
 /// Runs camforge, requires exit code 2 without a panic, and returns standard error.

@@ -149,8 +149,9 @@ impl Sink {
         let Some(name) = path.file_name() else {
             return Err(OutputError(format!("{} is not a file path", path.display())).into());
         };
+        // not `write_atomic`'s temporary name: the two must never meet
         let tmp = dir.join(format!(
-            ".{}.tmp-{}",
+            ".{}.sweep-{}",
             name.to_string_lossy(),
             std::process::id()
         ));
@@ -338,6 +339,15 @@ pub fn run(kind: &SweepKind) -> anyhow::Result<()> {
         Lattice::DwellFree
     };
     let cells = check_cells(lattice, g, jumps.len(), sliders.len())?;
+    if let (Some(out), Some(svg)) = (&common.out, &common.svg)
+        && same_file(out, svg)
+    {
+        return Err(BadArgument(format!(
+            "--out and --svg are the same file {}: give each its own",
+            out.display()
+        ))
+        .into());
+    }
     let mut sink = Sink::open(common.out.as_deref())?;
     let bar = std::io::stderr().is_terminal().then(|| {
         let b = ProgressBar::new(cells);
@@ -373,7 +383,8 @@ pub fn run(kind: &SweepKind) -> anyhow::Result<()> {
             for t in &csv_rows_parallel(points) {
                 sink.write_all(t.as_bytes())?;
             }
-            if sink.reader_gone() {
+            // with `--svg` the map still needs every point: go on, the CSV rows are dropped
+            if sink.reader_gone() && common.svg.is_none() {
                 return Err(ReaderGone.into());
             }
             Ok(())
@@ -386,6 +397,7 @@ pub fn run(kind: &SweepKind) -> anyhow::Result<()> {
         Err(e) if e.is::<ReaderGone>() => return Ok(()),
         other => other?,
     }
+    // the SVG first: a bad --svg path then leaves no CSV behind
     if let Some(path) = &common.svg {
         let svg = if ripple && !full {
             crate::plots::ripple_map_svg(&kept, None)?
@@ -395,6 +407,19 @@ pub fn run(kind: &SweepKind) -> anyhow::Result<()> {
         output::write_atomic(path, svg.as_bytes())?;
     }
     sink.finish()
+}
+
+/// Whether two output paths name the same file: equal as given, or the same file name in
+/// the same (existing) directory.
+fn same_file(a: &Path, b: &Path) -> bool {
+    let dir = |p: &Path| {
+        let d = match p.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        d.canonicalize().ok()
+    };
+    a == b || (a.file_name() == b.file_name() && dir(a).is_some() && dir(a) == dir(b))
 }
 
 #[cfg(test)]

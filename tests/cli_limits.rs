@@ -330,3 +330,43 @@ fn sweep_stops_quietly_when_the_reader_goes() {
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     assert!(out.stderr.is_empty(), "{}", stderr(&out));
 }
+
+#[test]
+fn sweep_svg_is_written_although_the_reader_goes() {
+    // the map needs every point: a closed standard output drops the CSV rows, not the SVG
+    let dir = scratch("svg-reader-gone");
+    let svg = dir.join("map.svg");
+    let (reader, writer) = std::io::pipe().expect("pipe");
+    drop(reader);
+    let args = [
+        "sweep",
+        "ripple",
+        "--grid",
+        "201",
+        "--jumps",
+        "1..3",
+        "--svg",
+        svg.to_str().unwrap(),
+    ];
+    let out = camforge_to(&args, writer.into());
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let text = std::fs::read_to_string(&svg).expect("the SVG was written");
+    assert!(text.starts_with("<svg") && text.trim_end().ends_with("</svg>"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn sweep_refuses_one_file_for_csv_and_svg() {
+    let dir = scratch("same-file");
+    let csv = dir.join("same.csv");
+    let csv = csv.to_str().unwrap();
+    let out = camforge(&["sweep", "ripple", "--grid", "5", "--out", csv, "--svg", csv]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("--out and --svg are the same file"));
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        0,
+        "nothing written"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -1171,6 +1171,16 @@ impl LawSection {
                 ),
             ));
         }
+        if let Some(i) = pts.iter().position(|p| p.len() != 2) {
+            return Err(invalid(
+                format!("law.points[{i}]"),
+                format!(
+                    "corner {i} has {} number{}: a corner is two numbers, [θ in degrees, h in mm]",
+                    pts[i].len(),
+                    if pts[i].len() == 1 { "" } else { "s" }
+                ),
+            ));
+        }
         let blends: Vec<f64> = match (&self.blend_mm, &self.blends_mm) {
             (Some(_), Some(_)) => {
                 return Err(invalid(
@@ -1197,16 +1207,6 @@ impl LawSection {
             }
             (None, None) => vec![0.0; pts.len()],
         };
-        if let Some(i) = pts.iter().position(|p| p.len() != 2) {
-            return Err(invalid(
-                format!("law.points[{i}]"),
-                format!(
-                    "corner {i} has {} number{}: a corner is two numbers, [θ in degrees, h in mm]",
-                    pts[i].len(),
-                    if pts[i].len() == 1 { "" } else { "s" }
-                ),
-            ));
-        }
         if let Some(i) = pts.iter().position(|p| p[1] > MAX_LENGTH_MM) {
             return Err(invalid(
                 format!("law.points[{i}]"),

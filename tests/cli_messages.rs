@@ -77,27 +77,27 @@ outer_radius_mm = 12.0
 base_height_mm = 4.0
 ";
 
+/// Exports a spec with `law` (the lines after `[law]`) and an EDM wire of `wire_mm` mm, which
+/// must fail; returns the spec's path and the message.
+fn export_with_wire(s: &Scratch, law: &str, wire_mm: &str) -> (PathBuf, String) {
+    let spec = s.spec(
+        "s.toml",
+        &format!(
+            "{CAPSULE}\n[law]\n{law}\n{BODY}\n[export]\nwire_radius_mm = {wire_mm}\nspark_gap_mm = 0.02\n"
+        ),
+    );
+    let err = export_fails(s, &spec);
+    (spec, err)
+}
+
 #[test]
 fn undercut_angle_is_reduced_to_one_revolution() {
     let s = Scratch::new("theta-363");
     // the last corner 1e-8° before the closure: the tool's flanks cross past θ = 360°
-    let spec = s.spec(
-        "s.toml",
-        &format!(
-            "{CAPSULE}
-[law]
-family = \"polyline\"
-points = [[0.0, 0.0], [300.0, 5.0], [359.99999999, 0.0]]
-
-{BODY}
-[export]
-wire_radius_mm = 0.1
-spark_gap_mm = 0.02
-"
-        ),
-    );
+    let law = "family = \"polyline\"\npoints = [[0.0, 0.0], [300.0, 5.0], [359.99999999, 0.0]]\n";
+    let (spec, err) = export_with_wire(&s, law, "0.1");
     assert_eq!(
-        export_fails(&s, &spec),
+        err,
         format!(
             "error: {}:17:1: key `export.wire_radius_mm`: 0.1 mm (with the spark gap of 0.02 mm, a tool of radius 0.12 mm): cam geometry: undercut at θ = 3.0357°: the tool of radius 0.12 mm does not fit in the valley here: the offsets of its flanks cross beyond their ends\n",
             spec.display()
@@ -108,26 +108,10 @@ spark_gap_mm = 0.02
 #[test]
 fn undercut_of_a_huge_tool_has_a_positive_angle_and_rounded_radius() {
     let s = Scratch::new("theta-negative");
-    let spec = s.spec(
-        "s.toml",
-        &format!(
-            "{CAPSULE}
-[law]
-family = \"oscar\"
-jumps = 3
-stroke_mm = 10.0
-advance_fraction = 0.085
-dwell_fraction = 0.005714
-
-{BODY}
-[export]
-wire_radius_mm = 100
-spark_gap_mm = 0.02
-"
-        ),
-    );
+    let law = "family = \"oscar\"\njumps = 3\nstroke_mm = 10.0\nadvance_fraction = 0.085\ndwell_fraction = 0.005714\n";
+    let (spec, err) = export_with_wire(&s, law, "100");
     assert_eq!(
-        export_fails(&s, &spec),
+        err,
         format!(
             "error: {}:20:1: key `export.wire_radius_mm`: 100 mm (with the spark gap of 0.02 mm, a tool of radius 100.02 mm): cam geometry: undercut at θ = 188.8094°: the tool of radius 100.02 mm does not fit in the valley here: the offsets of its flanks cross beyond their ends\n",
             spec.display()

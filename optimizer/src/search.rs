@@ -170,10 +170,23 @@ impl<'a> Search<'a> {
         l.preload_min + u.clamp(0.0, 1.0) * (l.preload_max - l.preload_min)
     }
 
-    /// The LP for a point of the outer space: fall shape and preload.
-    fn lp_for(&self, shape: f64, preload: f64) -> JumpLp {
+    /// Whether the outer space has a third coordinate, the dwell: for the objectives that are
+    /// not served by the LP's longest rise (min-ripple, min-peak-torque), more dwell than the
+    /// least can be better, so the outer search chooses it.
+    fn searches_dwell(&self) -> bool {
+        matches!(
+            self.problem.objective,
+            Objective::MinRipple | Objective::MinPeakTorque
+        )
+    }
+
+    /// The LP for a point of the outer space: fall shape, preload and dwell (`0` = the least
+    /// dwell the limits allow, `1` = half the jump period).
+    fn lp_for(&self, shape: f64, preload: f64, dwell: f64) -> JumpLp {
         let mut lp = self.base.clone();
         let shape = shape.clamp(0.0, 1.0);
+        let extra = (0.5 * lp.period - lp.min_dwell).max(0.0);
+        lp.min_dwell += dwell.clamp(0.0, 1.0) * extra;
         match self.problem.family {
             Family::Oscar => lp.fall_ratio = vec![0.15 + 0.85 * shape],
             Family::FallChain { segments } => {
@@ -365,8 +378,8 @@ impl<'a> Search<'a> {
     }
 
     /// Solves the LP for an outer point and builds its law.
-    fn design(&self, shape: f64, preload: f64) -> Result<Built, Box<LpOutcome>> {
-        let mut lp = self.lp_for(shape, preload);
+    fn design(&self, shape: f64, preload: f64, dwell: f64) -> Result<Built, Box<LpOutcome>> {
+        let mut lp = self.lp_for(shape, preload, dwell);
         let start = Angles {
             rise: (lp.stroke.0 / (0.8 * lp.period)).atan(),
             falls: lp
@@ -398,15 +411,16 @@ impl<'a> Search<'a> {
 
     fn evaluate(&self, u: &[f64]) -> f64 {
         *self.evaluations.borrow_mut() += 1;
+        let outside: f64 = u.iter().map(|&x| (x - x.clamp(0.0, 1.0)).abs()).sum();
         let (shape, pu) = (u[0], u[1]);
-        let outside = (shape - shape.clamp(0.0, 1.0)).abs() + (pu - pu.clamp(0.0, 1.0)).abs();
+        let dwell = u.get(2).copied().unwrap_or(0.0);
         let preload = self.preload_of(pu);
         let Ok(Built {
             solution: sol,
             corners,
             fillets,
             law,
-        }) = self.design(shape, preload)
+        }) = self.design(shape, preload, dwell)
         else {
             return 1e3 + outside;
         };
@@ -708,7 +722,7 @@ fn optimize_jumps(problem: &Problem, jumps: u32) -> JumpResult {
         termination,
     };
     // the most permissive point first: if its LP is infeasible, the limits conflict
-    if let Err(out) = search.design(1.0, problem.limits.preload_max)
+    if let Err(out) = search.design(1.0, problem.limits.preload_max, 0.0)
         && let LpOutcome::Infeasible(rows) = *out
     {
         return empty(
@@ -721,10 +735,22 @@ fn optimize_jumps(problem: &Problem, jumps: u32) -> JumpResult {
     // Two deterministic starts: the straight, steepest fall at the smallest preload (the
     // optimum when nothing nonlinear binds) and the middle of the space (where torque-limited
     // shapes live); the best point meeting every limit over both runs wins.
-    let starts = [
+    // Where the dwell is searched too, each simplex gains that coordinate (from the least
+    // dwell, and from a quarter of the room) and a vertex that moves it.
+    let mut starts = [
         vec![vec![1.0, 0.0], vec![0.8, 0.0], vec![1.0, 0.25]],
         vec![vec![0.5, 0.5], vec![0.3, 0.5], vec![0.5, 0.75]],
     ];
+    if search.searches_dwell() {
+        for (simplex, dwell) in starts.iter_mut().zip([0.0, 0.25]) {
+            for v in simplex.iter_mut() {
+                v.push(dwell);
+            }
+            let mut moved = simplex[0].clone();
+            moved[2] = dwell + 0.2;
+            simplex.push(moved);
+        }
+    }
     let mut stops = Vec::new();
     for simplex in starts {
         let stop = match NelderMead::new(simplex).with_sd_tolerance(1e-10) {
@@ -1130,6 +1156,43 @@ mod tests {
                     .any(|c| c.limit == "follower.tip_radius_mm" && c.ok)
             );
         }
+    }
+
+    #[test]
+    fn min_ripple_beats_a_grid_of_advance_and_dwell() {
+        // min-ripple is not served by the LP's longest rise: the outer search also chooses the
+        // dwell, and must reach the least ripple of a grid over the oscar family's advance and
+        // dwell (sharp corners, so every grid law has exactly the stroke)
+        let mut l = limits();
+        l.min_dwell_fraction = 0.004;
+        let mut p = problem(l, vec![1]);
+        p.objective = Objective::MinRipple;
+        let j = optimize(&p).unwrap().per_jumps[0].clone();
+        assert!(j.verified, "{:?}", j.checks);
+        let v = j.value.unwrap();
+        let mut grid = f64::INFINITY;
+        for ai in 0..60 {
+            for wi in 0..40 {
+                let (a, w) = (0.02 + 0.0025 * ai as f64, 0.004 + 0.0025 * wi as f64);
+                let params = OscarParams {
+                    jumps: 1,
+                    stroke: 0.010,
+                    advance_fraction: a,
+                    dwell_fraction: w,
+                    blend: 0.0,
+                };
+                let corners = params.corners();
+                let (law, checks) = verify(&p, &corners, &vec![0.0; corners.len()], 0.5);
+                if let Some(law) = law
+                    && checks.iter().all(|c| c.ok)
+                {
+                    let cv = IdealThrust::new(&law, 12, 0.14, 0.0).ripple_cv().unwrap();
+                    grid = grid.min(cv);
+                }
+            }
+        }
+        assert!(grid.is_finite(), "the grid found nothing feasible");
+        assert!(v <= grid + 1e-9, "search cv {v} > grid {grid}");
     }
 
     #[test]

@@ -996,17 +996,7 @@ mod tests {
     use camdesign::{OscarParams, SliderLoads, oscar, polyline};
 
     fn paper_k1(blend: f64) -> CamLaw {
-        oscar(
-            0.010,
-            &OscarParams {
-                jumps: 1,
-                stroke: 0.010,
-                advance_fraction: 0.085,
-                dwell_fraction: 0.005714,
-                blend,
-            },
-        )
-        .unwrap()
+        oscar(0.010, &OscarParams::paper(1, blend)).unwrap()
     }
 
     /// Well-formed, finite SVG holding `title`; returns the number of `<polyline` elements

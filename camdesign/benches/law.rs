@@ -60,17 +60,7 @@ fn bench_eval(c: &mut Criterion) {
 fn bench_build(c: &mut Criterion) {
     c.bench_function("oscar_k3_blended_build_and_duty", |b| {
         b.iter(|| {
-            let law = oscar(
-                0.010,
-                &OscarParams {
-                    jumps: 3,
-                    stroke: 0.010,
-                    advance_fraction: 0.085,
-                    dwell_fraction: 0.005714,
-                    blend: black_box(0.0001),
-                },
-            )
-            .unwrap();
+            let law = oscar(0.010, &OscarParams::paper(3, black_box(0.0001))).unwrap();
             law.duty().asymmetry()
         })
     });

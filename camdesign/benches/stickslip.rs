@@ -13,17 +13,7 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 const STEPS: usize = 1_000_000;
 
 fn paper_cam() -> camdesign::CamLaw {
-    oscar(
-        0.010,
-        &OscarParams {
-            jumps: 1,
-            stroke: 0.010,
-            advance_fraction: 0.085,
-            dwell_fraction: 0.005714,
-            blend: 0.0,
-        },
-    )
-    .unwrap()
+    oscar(0.010, &OscarParams::paper(1, 0.0)).unwrap()
 }
 
 /// A million samples of the paper cam at 10 rpm, 3600 steps per revolution (~278

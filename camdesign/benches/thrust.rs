@@ -7,17 +7,7 @@ use camdesign::{IdealThrust, OscarParams, oscar};
 use criterion::{Criterion, criterion_group, criterion_main};
 
 fn bench_ideal(c: &mut Criterion) {
-    let law = oscar(
-        0.010,
-        &OscarParams {
-            jumps: 3,
-            stroke: 0.010,
-            advance_fraction: 0.085,
-            dwell_fraction: 0.005714,
-            blend: 0.0,
-        },
-    )
-    .unwrap();
+    let law = oscar(0.010, &OscarParams::paper(3, 0.0)).unwrap();
     c.bench_function("ideal_thrust_exact_n12_k3", |b| {
         b.iter(|| IdealThrust::new(black_box(&law), 12, 0.14, 0.0).std)
     });

@@ -6,17 +6,7 @@ use camdesign::{DriveModel, OscarParams, SliderLoads, oscar};
 use criterion::{Criterion, criterion_group, criterion_main};
 
 fn bench_torque(c: &mut Criterion) {
-    let law = oscar(
-        0.010,
-        &OscarParams {
-            jumps: 1,
-            stroke: 0.010,
-            advance_fraction: 0.085,
-            dwell_fraction: 0.005714,
-            blend: 0.00015,
-        },
-    )
-    .unwrap();
+    let law = oscar(0.010, &OscarParams::paper(1, 0.00015)).unwrap();
     let loads = SliderLoads {
         mass: 0.0015,
         spring_rate: 5000.0,

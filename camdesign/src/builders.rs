@@ -242,6 +242,20 @@ pub struct OscarParams {
 }
 
 impl OscarParams {
+    /// The paper's cam with `jumps` jumps and fillet radius `blend` (m): stroke 10 mm, advance
+    /// fraction 0.085 (the paper's measured share) and dwell 0.005714 = 4/700 per jump (the
+    /// least-squares fit to its asymmetries; see `examples/oscar-k1.toml`). The fixture of the
+    /// examples, tests and benchmarks.
+    pub fn paper(jumps: u32, blend: f64) -> OscarParams {
+        OscarParams {
+            jumps,
+            stroke: 0.010,
+            advance_fraction: 0.085,
+            dwell_fraction: 0.005714,
+            blend,
+        }
+    }
+
     /// Sharp corners `(θ, h)` of the law (rad, m): per jump `j`, `(j/k, 0)`,
     /// `(j/k + 1/k − a − w, H)` and `(j/k + 1/k − w, 0)` in revolutions, the last dropped
     /// when `w = 0`.
@@ -485,13 +499,7 @@ mod tests {
 
     #[test]
     fn oscar_blended_law_is_tangent_everywhere() {
-        let p = OscarParams {
-            jumps: 3,
-            stroke: 0.01,
-            advance_fraction: 0.085,
-            dwell_fraction: 0.005714,
-            blend: 0.0002,
-        };
+        let p = OscarParams::paper(3, 0.0002);
         let law = oscar(R, &p).unwrap();
         assert!(law.corners().is_empty());
         for w in law.segments().windows(2) {

@@ -1345,17 +1345,7 @@ mod tests {
 
     /// The paper's single-jump cam (k = 1, Δd ≈ 0.824, a short dwell after the fall).
     fn paper_cam() -> CamLaw {
-        oscar(
-            0.010,
-            &OscarParams {
-                jumps: 1,
-                stroke: 0.010,
-                advance_fraction: 0.085,
-                dwell_fraction: 0.005714,
-                blend: 0.0,
-            },
-        )
-        .unwrap()
+        oscar(0.010, &OscarParams::paper(1, 0.0)).unwrap()
     }
 
     /// The same cam without its dwell; its corners fall on the samples at 3600 steps.

@@ -293,17 +293,7 @@ mod tests {
 
     #[test]
     fn sweep_point_matches_built_law() {
-        let law = oscar(
-            0.01,
-            &OscarParams {
-                jumps: 2,
-                stroke: 0.01,
-                advance_fraction: 0.085,
-                dwell_fraction: 0.005714,
-                blend: 0.0,
-            },
-        )
-        .unwrap();
+        let law = oscar(0.01, &OscarParams::paper(2, 0.0)).unwrap();
         let d = law.duty();
         let p = evaluate(2, 12, d.retract, d.advance);
         let t = IdealThrust::new(&law, 12, 1.0, 0.0);

@@ -465,17 +465,7 @@ mod tests {
     use approx::assert_relative_eq;
 
     fn paper(k: u32, blend: f64) -> CamLaw {
-        oscar(
-            0.010,
-            &OscarParams {
-                jumps: k,
-                stroke: 0.010,
-                advance_fraction: 0.085,
-                dwell_fraction: 0.005714,
-                blend,
-            },
-        )
-        .unwrap()
+        oscar(0.010, &OscarParams::paper(k, blend)).unwrap()
     }
 
     /// Brute force: thrust at `m` midpoints by direct look-up of every slider.

@@ -639,13 +639,7 @@ proptest! {
 /// below `MIN_FILLET_RADIUS` (1 µm) are now sharp corners.
 #[test]
 fn builders_accept_tiny_fillets() {
-    let paper = OscarParams {
-        jumps: 1,
-        stroke: 0.010,
-        advance_fraction: 0.085,
-        dwell_fraction: 0.005714,
-        blend: 5e-9,
-    };
+    let paper = OscarParams::paper(1, 5e-9);
     let steep = OscarParams {
         jumps: 6,
         stroke: 0.020,

@@ -17,17 +17,7 @@ const BODY: CamBody = CamBody {
 };
 
 fn paper() -> CamLaw {
-    oscar(
-        0.010,
-        &OscarParams {
-            jumps: 1,
-            stroke: 0.010,
-            advance_fraction: 0.085,
-            dwell_fraction: 0.005714,
-            blend: 0.00015,
-        },
-    )
-    .unwrap()
+    oscar(0.010, &OscarParams::paper(1, 0.00015)).unwrap()
 }
 
 fn bench_tessellate(c: &mut Criterion) {

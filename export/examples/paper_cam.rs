@@ -15,16 +15,7 @@ use export::{CamBody, ExportError, dxf, stl, toolpath};
 
 fn main() -> Result<(), ExportError> {
     let dir = PathBuf::from(std::env::args().nth(1).unwrap_or_else(|| ".".into()));
-    let law = oscar(
-        0.010,
-        &OscarParams {
-            jumps: 1,
-            stroke: 0.010,
-            advance_fraction: 0.085,
-            dwell_fraction: 0.005714,
-            blend: 0.00015,
-        },
-    )?;
+    let law = oscar(0.010, &OscarParams::paper(1, 0.00015))?;
     let tip = 0.0001;
     let surface = law.surface(tip)?;
     let body = CamBody {

@@ -604,17 +604,7 @@ mod tests {
     };
 
     fn paper(blend: f64, jumps: u32) -> CamLaw {
-        oscar(
-            RP,
-            &OscarParams {
-                jumps,
-                stroke: 0.010,
-                advance_fraction: 0.085,
-                dwell_fraction: 0.005714,
-                blend,
-            },
-        )
-        .unwrap()
+        oscar(RP, &OscarParams::paper(jumps, blend)).unwrap()
     }
 
     fn load(bytes: &[u8]) -> Drawing {

@@ -735,17 +735,7 @@ mod tests {
     };
 
     fn paper(blend: f64, jumps: u32) -> CamLaw {
-        oscar(
-            0.010,
-            &OscarParams {
-                jumps,
-                stroke: 0.010,
-                advance_fraction: 0.085,
-                dwell_fraction: 0.005714,
-                blend,
-            },
-        )
-        .unwrap()
+        oscar(0.010, &OscarParams::paper(jumps, blend)).unwrap()
     }
 
     /// Largest gap between the mesh and the exact solid, sampled inside every face: axial on

@@ -291,17 +291,7 @@ mod tests {
     const RP: f64 = 0.010;
 
     fn blended(blend: f64) -> CamLaw {
-        oscar(
-            RP,
-            &OscarParams {
-                jumps: 1,
-                stroke: 0.010,
-                advance_fraction: 0.085,
-                dwell_fraction: 0.005714,
-                blend,
-            },
-        )
-        .unwrap()
+        oscar(RP, &OscarParams::paper(1, blend)).unwrap()
     }
 
     #[test]

@@ -71,6 +71,15 @@ contact_inner_radius_mm = 9.0
 contact_outer_radius_mm = 11.0
 ";
 
+/// The law of `examples/oscar-k1.toml`, sharp.
+const K1_LAW: &str = "[law]
+family = \"oscar\"
+jumps = 1
+stroke_mm = 10.0
+advance_fraction = 0.085
+dwell_fraction = 0.005714
+";
+
 const BODY: &str = "[cam_body]
 inner_radius_mm = 6.0
 outer_radius_mm = 12.0
@@ -126,13 +135,7 @@ fn self_locking_contact_friction_names_its_line() {
         "s.toml",
         &format!(
             "{CAPSULE}
-[law]
-family = \"oscar\"
-jumps = 1
-stroke_mm = 10.0
-advance_fraction = 0.085
-dwell_fraction = 0.005714
-blend_mm = 0.15
+{K1_LAW}blend_mm = 0.15
 
 [follower]
 mass_g = 1.5
@@ -198,13 +201,7 @@ fn design_wire_undercut_of_the_optimum_names_the_wire() {
         "s.toml",
         &format!(
             "{CAPSULE}
-[law]
-family = \"oscar\"
-jumps = 1
-stroke_mm = 10.0
-advance_fraction = 0.085
-dwell_fraction = 0.005714
-
+{K1_LAW}
 {BODY}
 [export]
 wire_radius_mm = 0.5

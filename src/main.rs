@@ -1,24 +1,18 @@
 //! camforge: design, analyse, optimise and export spring-loaded face cams driving
-//! phase-shifted sliders. The binary is glue: argument parsing, spec loading and reports.
+//! phase-shifted sliders. The binary is glue over the `camforge` library: argument parsing,
+//! terminal output, progress and exit codes.
 
-mod analyze;
-mod design_cmd;
-mod optimize_cmd;
-mod output;
-mod plots;
-mod progress;
-mod report;
-mod simulate_cmd;
-mod spec;
-mod sweep_cmd;
-mod tissue_cmd;
-mod torque_cmd;
+mod cli;
 
 use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use camforge::error::ErrorClass;
 use clap::{Parser, Subcommand};
+
+use cli::args::{DesignArgs, FitTissueArgs, OptimizeArgs, SimulateArgs, SweepKind, TorqueArgs};
+use cli::commands;
 
 /// Spring-loaded face cams for phase-shifted sliders (OSCAR capsule robots and kin).
 #[derive(Debug, Parser)]
@@ -33,9 +27,9 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// The main job: optimise (when the spec has [optimize]), analyse, export, plot, report.
-    Design(design_cmd::DesignArgs),
+    Design(DesignArgs),
     /// Export the spec's law as given: DXF, STL, machining table, plots and report.
-    Export(design_cmd::DesignArgs),
+    Export(DesignArgs),
     /// Analyse the law of a spec: duty fractions, slope angles, radii, ideal thrust.
     Analyze {
         /// The TOML spec file.
@@ -45,42 +39,37 @@ pub enum Command {
         json: bool,
     },
     /// Forces, separation, motor torque with the springs' assist, motor operating point.
-    Torque(torque_cmd::TorqueArgs),
+    Torque(TorqueArgs),
     /// Viscoelastic stick–slip thrust of the capsule (the paper's model or kv-coulomb).
-    Simulate(simulate_cmd::SimulateArgs),
+    Simulate(SimulateArgs),
     /// The best manufacturable law under the spec's limits, verified.
-    Optimize(optimize_cmd::OptimizeArgs),
+    Optimize(OptimizeArgs),
     /// Identify the wall (k, c, taus, friction limits) from a single-slider force recording.
-    FitTissue(tissue_cmd::FitTissueArgs),
+    FitTissue(FitTissueArgs),
     /// Design-space maps of the ideal model (CSV).
     #[command(subcommand)]
-    Sweep(sweep_cmd::SweepKind),
+    Sweep(SweepKind),
 }
 
 /// Exit codes: 0 success, 1 internal failure, 2 bad input, 3 infeasible design.
 fn exit_code(err: &anyhow::Error) -> u8 {
-    if err.downcast_ref::<spec::SpecError>().is_some()
-        || err.downcast_ref::<sweep_cmd::BadArgument>().is_some()
-        || err.downcast_ref::<output::OutputError>().is_some()
-    {
-        2
-    } else if err.downcast_ref::<optimize_cmd::Infeasible>().is_some() {
-        3
-    } else {
-        1
+    match ErrorClass::of(err) {
+        ErrorClass::BadInput => 2,
+        ErrorClass::Infeasible => 3,
+        _ => 1,
     }
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
-        Command::Design(args) => design_cmd::run(&args, true),
-        Command::Export(args) => design_cmd::run(&args, false),
-        Command::Analyze { spec, json } => analyze::run(&spec, json),
-        Command::Sweep(kind) => sweep_cmd::run(&kind),
-        Command::Torque(args) => torque_cmd::run(&args),
-        Command::Simulate(args) => simulate_cmd::run(&args),
-        Command::Optimize(args) => optimize_cmd::run(&args),
-        Command::FitTissue(args) => tissue_cmd::run(&args),
+        Command::Design(args) => commands::design(&args, true),
+        Command::Export(args) => commands::design(&args, false),
+        Command::Analyze { spec, json } => commands::analyze(&spec, json),
+        Command::Sweep(kind) => commands::sweep(&kind),
+        Command::Torque(args) => commands::torque(&args),
+        Command::Simulate(args) => commands::simulate(&args),
+        Command::Optimize(args) => commands::optimize(&args),
+        Command::FitTissue(args) => commands::fit_tissue(&args),
     }
 }
 

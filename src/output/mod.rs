@@ -1,22 +1,18 @@
 //! Output files written atomically: to a temporary file beside the target, then renamed, so
-//! no half-written file is ever left under the final name.
+//! no half-written file is ever left under the final name; streamed outputs ([`Sink`]); the
+//! output directory of `design` ([`write_dir`], with its marker and the `--force` rules).
 
 use std::io::Write;
 use std::path::Path;
 
 use anyhow::Context;
 
-/// An output path that cannot be written (a bad argument: exit code 2).
-#[derive(Debug)]
-pub struct OutputError(pub String);
+pub use self::dir::{MARKER, OutputFile, check_out, write_dir};
+pub use self::sink::Sink;
+use crate::error::OutputError;
 
-impl std::fmt::Display for OutputError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for OutputError {}
+mod dir;
+mod sink;
 
 /// Writes `bytes` to `path` atomically (temporary file in the same directory, then rename).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {

@@ -1,71 +1,50 @@
-//! `camforge sweep`: the paper's design-space maps of the ideal model, as CSV.
+//! `sweep`: the paper's design-space maps of the ideal model, as CSV (and an SVG heat map).
 
-use std::fs::File;
-use std::io::{BufWriter, IsTerminal, StdoutLock, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use camdesign::sweep::{self, Lattice, SweepPoint};
-use clap::{Args, Subcommand};
-use indicatif::{ProgressBar, ProgressStyle};
 
-use crate::output::{self, OutputError};
+use crate::error::BadArgument;
+use crate::output::{self, Sink};
 
 /// Most grid cells (CSV rows) one sweep evaluates: `jumps × sliders × points per (k, n)`.
 pub const MAX_SWEEP_CELLS: u64 = 10_000_000;
 
 /// Which map.
-#[derive(Debug, Subcommand)]
-pub enum SweepKind {
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SweepMap {
     /// Mean normalised thrust over the (d_ret, d_adv) triangle (paper Fig. 5a).
-    DutyMap(SweepArgs),
-    /// Ripple cv over Δd (no dwell) × k × n (paper Fig. 5b); `--full-grid` sweeps the whole
-    /// (d_ret, d_adv) triangle instead.
-    Ripple(RippleArgs),
+    DutyMap,
+    /// Ripple cv over Δd (no dwell) × k × n (paper Fig. 5b), or the whole triangle.
+    Ripple,
 }
 
-/// Common sweep options.
-#[derive(Debug, Args)]
-pub struct SweepArgs {
-    /// Grid points per axis.
-    #[arg(long, default_value_t = 101, value_parser = clap::value_parser!(u32).range(2..=2001))]
-    pub grid: u32,
-    /// Jump counts k (1 to 360): a list such as `1,2,3` or a range `1..3`.
-    #[arg(long, default_value = "1,2,3")]
-    pub jumps: String,
-    /// Slider counts n (1 to 1000): a list such as `5,12` or a range `3..24`.
-    #[arg(long, default_value = "12")]
-    pub sliders: String,
-    /// Write the CSV here (streamed to a temporary file, renamed when complete) instead of
-    /// standard output.
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Also write the heat map as SVG (the first k and n of the sweep).
-    #[arg(long)]
-    pub svg: Option<PathBuf>,
-}
-
-/// Ripple sweep options.
-#[derive(Debug, Args)]
-pub struct RippleArgs {
-    /// Common options.
-    #[command(flatten)]
-    pub common: SweepArgs,
-    /// Sweep the whole (d_ret, d_adv) triangle, not only the dwell-free line.
-    #[arg(long)]
+/// What `camforge sweep`'s flags set.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SweepOptions {
+    /// Which map.
+    pub map: SweepMap,
+    /// Grid points per axis (the command line takes 2 to 2001).
+    pub grid: usize,
+    /// Jump counts k (see [`parse_list`]).
+    pub jumps: Vec<u32>,
+    /// Slider counts n.
+    pub sliders: Vec<usize>,
+    /// The ripple map over the whole (d_ret, d_adv) triangle, not only the dwell-free line
+    /// (the duty map always covers the triangle).
     pub full_grid: bool,
 }
 
-/// A bad command-line value (exit code 2).
-#[derive(Debug)]
-pub struct BadArgument(pub String);
-
-impl std::fmt::Display for BadArgument {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
+impl SweepOptions {
+    /// The lattice the options sweep.
+    pub fn lattice(&self) -> Lattice {
+        if self.map == SweepMap::DutyMap || self.full_grid {
+            Lattice::Triangle
+        } else {
+            Lattice::DwellFree
+        }
     }
 }
-
-impl std::error::Error for BadArgument {}
 
 /// Parses `1,2,5..8` (or `5..=8`) into `[1, 2, 5, 6, 7, 8]`, each within `lo..=hi`; an empty
 /// item (`1,,2`, a trailing comma) is an error.
@@ -103,137 +82,6 @@ pub fn parse_list(flag: &str, text: &str, lo: u64, hi: u64) -> Result<Vec<u64>, 
     out.sort_unstable();
     out.dedup();
     Ok(out)
-}
-
-/// A CSV or trace output streamed a piece at a time: to a temporary file beside the target,
-/// renamed over it by [`Sink::finish`] (so no half-written file is ever left under the final
-/// name, and the temporary is removed on any failure), or to standard output.
-///
-/// On standard output a reader that has gone away (a closed pipe) ends the output quietly,
-/// as [`output::print`] does: [`Sink::reader_gone`] tells the producer to stop. Every other
-/// write failure is an [`OutputError`] (exit code 2).
-pub struct Sink {
-    inner: SinkKind,
-}
-
-enum SinkKind {
-    Stdout {
-        out: BufWriter<StdoutLock<'static>>,
-        gone: bool,
-    },
-    File {
-        out: Option<BufWriter<File>>,
-        tmp: PathBuf,
-        path: PathBuf,
-    },
-}
-
-impl Sink {
-    /// Opens `path` (its temporary file, created at once, so a bad path fails before any
-    /// work), or standard output when `path` is `None`.
-    pub fn open(path: Option<&Path>) -> anyhow::Result<Sink> {
-        let Some(path) = path else {
-            return Ok(Sink {
-                inner: SinkKind::Stdout {
-                    out: BufWriter::with_capacity(1 << 16, std::io::stdout().lock()),
-                    gone: false,
-                },
-            });
-        };
-        let cannot =
-            |e: std::io::Error| OutputError(format!("cannot write {}: {e}", path.display()));
-        let dir = match path.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
-        let Some(name) = path.file_name() else {
-            return Err(OutputError(format!("{} is not a file path", path.display())).into());
-        };
-        // not `write_atomic`'s temporary name: the two must never meet
-        let tmp = dir.join(format!(
-            ".{}.sweep-{}",
-            name.to_string_lossy(),
-            std::process::id()
-        ));
-        let file = File::create(&tmp).map_err(cannot)?;
-        Ok(Sink {
-            inner: SinkKind::File {
-                out: Some(BufWriter::with_capacity(1 << 16, file)),
-                tmp,
-                path: path.to_path_buf(),
-            },
-        })
-    }
-
-    /// Whether standard output's reader has gone away (nothing more will be written).
-    pub fn reader_gone(&self) -> bool {
-        matches!(self.inner, SinkKind::Stdout { gone: true, .. })
-    }
-
-    /// Writes `bytes` (dropped quietly once the reader of standard output has gone).
-    pub fn write_all(&mut self, bytes: &[u8]) -> anyhow::Result<()> {
-        match &mut self.inner {
-            SinkKind::Stdout { gone: true, .. } => Ok(()),
-            SinkKind::Stdout { out, gone } => match out.write_all(bytes) {
-                Ok(()) => Ok(()),
-                Err(e) => stdout_error(e, gone),
-            },
-            SinkKind::File { out, tmp, path } => {
-                let w = out.as_mut().expect("open until finished");
-                w.write_all(bytes).map_err(|e| file_error(e, tmp, path))
-            }
-        }
-    }
-
-    /// Completes the output: flushes standard output, or flushes, syncs and renames the
-    /// temporary file over the target.
-    pub fn finish(mut self) -> anyhow::Result<()> {
-        match &mut self.inner {
-            SinkKind::Stdout { gone: true, .. } => Ok(()),
-            SinkKind::Stdout { out, gone } => match out.flush() {
-                Ok(()) => Ok(()),
-                Err(e) => stdout_error(e, gone),
-            },
-            SinkKind::File { out, tmp, path } => {
-                let w = out.take().expect("open until finished");
-                let done = w
-                    .into_inner()
-                    .map_err(|e| e.into_error())
-                    .and_then(|f| f.sync_all())
-                    .and_then(|()| std::fs::rename(&tmp, &path));
-                done.map_err(|e| file_error(e, tmp, path))
-            }
-        }
-    }
-}
-
-impl Drop for Sink {
-    fn drop(&mut self) {
-        match &mut self.inner {
-            // the buffer flushes itself, ignoring errors (already reported, or moot)
-            SinkKind::Stdout { .. } => {}
-            SinkKind::File { out, tmp, .. } => {
-                if out.take().is_some() {
-                    let _ = std::fs::remove_file(tmp);
-                }
-            }
-        }
-    }
-}
-
-fn stdout_error(e: std::io::Error, gone: &mut bool) -> anyhow::Result<()> {
-    if e.kind() == std::io::ErrorKind::BrokenPipe {
-        *gone = true;
-        Ok(())
-    } else {
-        *gone = true;
-        Err(OutputError(format!("cannot write to standard output: {e}")).into())
-    }
-}
-
-fn file_error(e: std::io::Error, tmp: &Path, path: &Path) -> anyhow::Error {
-    let _ = std::fs::remove_file(tmp);
-    OutputError(format!("cannot write {}: {e}", path.display())).into()
 }
 
 /// The CSV header of a sweep.
@@ -284,7 +132,7 @@ fn csv_rows_parallel(points: &[SweepPoint]) -> Vec<String> {
 }
 
 /// Refuses a sweep of more than [`MAX_SWEEP_CELLS`] cells, naming the flags that set it.
-fn check_cells(
+pub fn check_cells(
     lattice: Lattice,
     grid: usize,
     jumps: usize,
@@ -318,28 +166,35 @@ impl std::fmt::Display for ReaderGone {
 
 impl std::error::Error for ReaderGone {}
 
-/// Runs a sweep: checks its size, streams the CSV a chunk at a time, then writes the SVG.
-pub fn run(kind: &SweepKind) -> anyhow::Result<()> {
-    let (common, full, ripple) = match kind {
-        SweepKind::DutyMap(a) => (a, true, false),
-        SweepKind::Ripple(r) => (&r.common, r.full_grid, true),
-    };
-    let jumps: Vec<u32> = parse_list("jumps", &common.jumps, 1, 360)?
-        .into_iter()
-        .map(|v| v as u32)
-        .collect();
-    let sliders: Vec<usize> = parse_list("sliders", &common.sliders, 1, 1000)?
-        .into_iter()
-        .map(|v| v as usize)
-        .collect();
-    let g = common.grid as usize;
-    let lattice = if full {
-        Lattice::Triangle
-    } else {
-        Lattice::DwellFree
-    };
-    let cells = check_cells(lattice, g, jumps.len(), sliders.len())?;
-    if let (Some(out), Some(svg)) = (&common.out, &common.svg)
+/// The size of a sweep in grid cells (CSV rows), refused beyond [`MAX_SWEEP_CELLS`].
+pub fn cells(options: &SweepOptions) -> Result<u64, BadArgument> {
+    check_cells(
+        options.lattice(),
+        options.grid,
+        options.jumps.len(),
+        options.sliders.len(),
+    )
+}
+
+/// Runs a sweep: checks its size, streams the CSV a chunk at a time to `out` (standard output
+/// when `None`), then writes the SVG heat map to `svg`. `progress(done, total)` is told the
+/// cells done.
+pub fn sweep(
+    options: &SweepOptions,
+    out: Option<&Path>,
+    svg: Option<&Path>,
+    progress: &(dyn Fn(usize, u64) + Sync),
+) -> anyhow::Result<()> {
+    let (jumps, sliders, g) = (&options.jumps, &options.sliders, options.grid);
+    if jumps.is_empty() || sliders.is_empty() {
+        return Err(BadArgument(
+            "a sweep needs at least one jump count and one slider count".into(),
+        )
+        .into());
+    }
+    let lattice = options.lattice();
+    let total = cells(options)?;
+    if let (Some(out), Some(svg)) = (out, svg)
         && same_file(out, svg)
     {
         return Err(BadArgument(format!(
@@ -348,21 +203,8 @@ pub fn run(kind: &SweepKind) -> anyhow::Result<()> {
         ))
         .into());
     }
-    let mut sink = Sink::open(common.out.as_deref())?;
-    let bar = std::io::stderr().is_terminal().then(|| {
-        let b = ProgressBar::new(cells);
-        b.set_style(
-            ProgressStyle::with_template("{msg} {bar:40} {pos}/{len} ({eta})")
-                .expect("valid template"),
-        );
-        b.set_message(if ripple { "ripple sweep" } else { "duty map" });
-        b
-    });
-    let progress = |done: usize| {
-        if let Some(b) = &bar {
-            b.set_position(done as u64);
-        }
-    };
+    let mut sink = Sink::open(out)?;
+    let progress = |done: usize| progress(done, total);
     // the points the SVG draws: the first (k, n) of a triangle; for the dwell-free map the
     // first k over every n, or every k when there is one n (see `plots::ripple_map_svg`)
     let (k0, n0) = (jumps[0], sliders[0]);
@@ -373,38 +215,35 @@ pub fn run(kind: &SweepKind) -> anyhow::Result<()> {
     let mut kept: Vec<SweepPoint> = Vec::new();
     sink.write_all(CSV_HEADER.as_bytes())?;
     let streamed = sweep::for_each_chunk(
-        sweep::cells(lattice, g, &jumps, &sliders),
+        sweep::cells(lattice, g, jumps, sliders),
         sweep::CHUNK,
         &progress,
         |points| -> anyhow::Result<()> {
-            if common.svg.is_some() {
+            if svg.is_some() {
                 kept.extend(points.iter().filter(|p| drawn(p)));
             }
             for t in &csv_rows_parallel(points) {
                 sink.write_all(t.as_bytes())?;
             }
             // with `--svg` the map still needs every point: go on, the CSV rows are dropped
-            if sink.reader_gone() && common.svg.is_none() {
+            if sink.reader_gone() && svg.is_none() {
                 return Err(ReaderGone.into());
             }
             Ok(())
         },
     );
-    if let Some(b) = bar {
-        b.finish_and_clear();
-    }
     match streamed {
         Err(e) if e.is::<ReaderGone>() => return Ok(()),
         other => other?,
     }
     // the SVG first: a bad --svg path then leaves no CSV behind
-    if let Some(path) = &common.svg {
-        let svg = if ripple && !full {
+    if let Some(path) = svg {
+        let text = if options.map == SweepMap::Ripple && !options.full_grid {
             crate::plots::ripple_map_svg(&kept, None)?
         } else {
             crate::plots::duty_map_svg(&kept, None)?
         };
-        output::write_atomic(path, svg.as_bytes())?;
+        output::write_atomic(path, text.as_bytes())?;
     }
     sink.finish()
 }

@@ -1,0 +1,27 @@
+//! The summary of `camforge design` and `camforge export`: what was written, and the verdict.
+
+use serde::Serialize;
+
+/// One file of the output directory.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct WrittenFile {
+    /// File name, relative to the output directory.
+    pub name: String,
+    /// Its size, bytes.
+    pub bytes: usize,
+}
+
+/// What `design` or `export` wrote.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct DesignSummary {
+    /// `design` or `export`.
+    pub command: String,
+    /// The output directory.
+    pub out: String,
+    /// The files written (the marker file aside), in the order they were made.
+    pub files: Vec<WrittenFile>,
+    /// One line: the verdict of the verification, or that none was run.
+    pub verdict: String,
+    /// The caveats of the report, one line each.
+    pub caveats: Vec<String>,
+}

@@ -1,0 +1,88 @@
+//! The JSON of `camforge torque` (`torque.json` of `design`): keys are a contract.
+
+use serde::Serialize;
+
+/// Torque summary.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct TorqueSummary {
+    /// Exact mean motor torque (work per revolution / 2π), N·m.
+    pub mean_nm: f64,
+    /// Smallest sampled torque, N·m.
+    pub min_nm: f64,
+    /// Largest sampled torque (peak drive with the assist), N·m.
+    pub max_nm: f64,
+    /// Root mean square, N·m.
+    pub rms_nm: f64,
+    /// Peak drive torque if the falling sliders gave nothing back, N·m.
+    pub peak_without_assist_nm: f64,
+    /// Energy returned by the falling sliders per revolution, J.
+    pub assist_energy_j: f64,
+    /// Motor work per revolution, J.
+    pub work_per_rev_j: f64,
+}
+
+/// Separation summary.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct SeparationReport {
+    /// Smallest contact force balance at the speed, N (negative: the slider leaves the cam).
+    pub min_margin_n: f64,
+    /// Where, degrees.
+    pub at_deg: f64,
+    /// Highest cam speed with contact everywhere, rpm; null = no limit.
+    pub max_safe_rpm: Option<f64>,
+    /// Why.
+    pub reason: String,
+}
+
+/// Motor summary.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct MotorReport {
+    /// Cam speed where the motor covers the peak demand (conservative), rpm; null = stalls.
+    pub operating_rpm: Option<f64>,
+    /// True when the motor cannot cover the peak demand even at standstill.
+    pub stalls: bool,
+    /// Peak demand at that speed, N·m.
+    pub peak_demand_nm: f64,
+    /// Available output torque there, N·m.
+    pub available_nm: f64,
+    /// Demand minus available at standstill when it stalls, N·m.
+    pub deficit_nm: f64,
+    /// Cam speed where the motor covers the mean demand (inertia smoothing the ripple), rpm.
+    pub operating_rpm_mean: Option<f64>,
+    /// True when even the mean demand stalls it.
+    pub stalls_mean: bool,
+    /// Available output torque at the spec's speed, N·m.
+    pub available_at_speed_nm: f64,
+}
+
+/// Rocking summary.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct RockingReport {
+    /// Largest transverse moment of the sliders' inertial forces, N·m.
+    pub amplitude_nm: f64,
+}
+
+/// The `torque --json` report.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct TorqueReport {
+    /// Design name.
+    pub name: String,
+    /// Cam speed, rpm.
+    pub rpm: f64,
+    /// Samples per revolution.
+    pub samples: usize,
+    /// Torque summary.
+    pub torque: TorqueSummary,
+    /// Sample angles, degrees.
+    pub theta_deg: Vec<f64>,
+    /// Motor torque at the samples, N·m.
+    pub torque_nm: Vec<f64>,
+    /// Follower separation.
+    pub separation: SeparationReport,
+    /// Motor operating point; null without `[motor]`.
+    pub motor: Option<MotorReport>,
+    /// Rocking moment.
+    pub rocking: RockingReport,
+    /// Sharp corners of the law, whose impulses the torque leaves out.
+    pub sharp_corners: usize,
+}

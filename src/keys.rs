@@ -1,0 +1,218 @@
+//! The spec keys that errors found after loading are blamed on, and the one table from a
+//! library's named input to the key it came from.
+//!
+//! The spec loader checks what it can; what the libraries still refuse (a drive model that
+//! self-locks, a tool that does not fit the surface, a mesh too large) names its input by a
+//! fixed name (`LawError::InvalidInput { name, .. }`, `ExportError::InvalidInput { name, ..
+//! }`). [`INPUT_KEYS`] maps each such name to its [`SpecKey`]; a name missing from it is a
+//! camforge bug (an internal error), never blamed on an unrelated key.
+
+use camdesign::LawError;
+use export::ExportError;
+
+/// A spec key (or section) an error is blamed on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum SpecKey {
+    /// `[optimize]`.
+    Optimize,
+    /// `[limits]`.
+    Limits,
+    /// `[spring]`.
+    Spring,
+    /// `[wall]`.
+    Wall,
+    /// `[law]`.
+    Law,
+    /// `[export]`.
+    Export,
+    /// `capsule.pitch_radius_mm`.
+    PitchRadius,
+    /// `capsule.contact_inner_radius_mm`.
+    ContactInnerRadius,
+    /// `capsule.contact_outer_radius_mm`.
+    ContactOuterRadius,
+    /// `follower.tip_radius_mm`.
+    TipRadius,
+    /// `follower.mass_g`.
+    Mass,
+    /// `follower.guide_friction_n`.
+    GuideFriction,
+    /// `follower.contact_friction`.
+    ContactFriction,
+    /// `spring.rate_n_per_mm`.
+    SpringRate,
+    /// `spring.preload_n`.
+    Preload,
+    /// `wall.friction_limit_n`.
+    WallFriction,
+    /// `motor.bearing_loss_mnm`.
+    BearingLoss,
+    /// `cam_body.inner_radius_mm`.
+    BodyInnerRadius,
+    /// `cam_body.outer_radius_mm`.
+    BodyOuterRadius,
+    /// `cam_body.base_height_mm`.
+    BaseHeight,
+    /// `export.table_step_deg`.
+    TableStep,
+    /// `export.chordal_tolerance_mm`.
+    ChordalTolerance,
+    /// `export.wire_radius_mm`.
+    WireRadius,
+}
+
+impl SpecKey {
+    /// The dotted key as the spec writes it.
+    pub fn as_str(self) -> &'static str {
+        use SpecKey as K;
+        match self {
+            K::Optimize => "optimize",
+            K::Limits => "limits",
+            K::Spring => "spring",
+            K::Wall => "wall",
+            K::Law => "law",
+            K::Export => "export",
+            K::PitchRadius => "capsule.pitch_radius_mm",
+            K::ContactInnerRadius => "capsule.contact_inner_radius_mm",
+            K::ContactOuterRadius => "capsule.contact_outer_radius_mm",
+            K::TipRadius => "follower.tip_radius_mm",
+            K::Mass => "follower.mass_g",
+            K::GuideFriction => "follower.guide_friction_n",
+            K::ContactFriction => "follower.contact_friction",
+            K::SpringRate => "spring.rate_n_per_mm",
+            K::Preload => "spring.preload_n",
+            K::WallFriction => "wall.friction_limit_n",
+            K::BearingLoss => "motor.bearing_loss_mnm",
+            K::BodyInnerRadius => "cam_body.inner_radius_mm",
+            K::BodyOuterRadius => "cam_body.outer_radius_mm",
+            K::BaseHeight => "cam_body.base_height_mm",
+            K::TableStep => "export.table_step_deg",
+            K::ChordalTolerance => "export.chordal_tolerance_mm",
+            K::WireRadius => "export.wire_radius_mm",
+        }
+    }
+}
+
+impl std::fmt::Display for SpecKey {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// The one table: the name a library gives an input (`InvalidInput { name, .. }` of
+/// `camdesign` and `export`) → the spec key it comes from.
+pub const INPUT_KEYS: &[(&str, SpecKey)] = &[
+    // camdesign: the drive model (`SliderLoads::validate`, `DriveModel::new`)
+    ("mass", SpecKey::Mass),
+    ("spring rate", SpecKey::SpringRate),
+    ("preload", SpecKey::Preload),
+    ("wall friction", SpecKey::WallFriction),
+    ("guide friction", SpecKey::GuideFriction),
+    ("contact friction", SpecKey::ContactFriction),
+    ("bearing loss", SpecKey::BearingLoss),
+    // camdesign: the law and its surface
+    ("pitch radius", SpecKey::PitchRadius),
+    ("tip radius", SpecKey::TipRadius),
+    // export: the cam body, the DXF, the STL and the machining table
+    ("cam body inner radius", SpecKey::BodyInnerRadius),
+    ("cam body outer radius", SpecKey::BodyOuterRadius),
+    ("cam body base height", SpecKey::BaseHeight),
+    ("inner contact radius", SpecKey::ContactInnerRadius),
+    ("outer contact radius", SpecKey::ContactOuterRadius),
+    ("table step", SpecKey::TableStep),
+    ("tessellation tolerance", SpecKey::ChordalTolerance),
+];
+
+/// The spec key of a library's named input, from [`INPUT_KEYS`]; `None` for a name the table
+/// does not hold.
+pub fn input_key(name: &str) -> Option<SpecKey> {
+    INPUT_KEYS.iter().find(|(n, _)| *n == name).map(|&(_, k)| k)
+}
+
+/// The spec key a drive-model error (`DriveModel::new`) comes from: its named input, or the
+/// law for any other error; `None` for an input name missing from [`INPUT_KEYS`].
+pub fn drive_error_key(e: &LawError) -> Option<SpecKey> {
+    match e {
+        LawError::InvalidInput { name, .. } => input_key(name),
+        _ => Some(SpecKey::Law),
+    }
+}
+
+/// The spec key an export error comes from; `None` when the export failed on input the spec
+/// checks should have refused (an internal error).
+///
+/// The spec loader checks every setting the exports check (ranges, the base height against
+/// the surface), so what is left is geometry: a tool that does not fit the cam surface
+/// (`export.wire_radius_mm`, with the spark gap it adds) and a mesh beyond the triangle limit
+/// (`export.chordal_tolerance_mm`). The named inputs are backstops.
+pub fn export_error_key(e: &ExportError) -> Option<SpecKey> {
+    use ExportError as E;
+    match e {
+        E::BaseTooLow { .. } => Some(SpecKey::BaseHeight),
+        E::MeshTooLarge { .. } => Some(SpecKey::ChordalTolerance),
+        E::Law(_) | E::Gouge { .. } => Some(SpecKey::WireRadius),
+        E::InvalidInput { name, .. } => Some(input_key(name).unwrap_or(SpecKey::Export)),
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_drive_input_has_its_own_key() {
+        let loads = camdesign::SliderLoads {
+            mass: 0.001,
+            spring_rate: 100.0,
+            preload: 0.1,
+            wall_friction: 0.14,
+            guide_friction: 0.0,
+            contact_friction: 0.0,
+        };
+        let bad = [
+            ("mass", SpecKey::Mass),
+            ("spring rate", SpecKey::SpringRate),
+            ("preload", SpecKey::Preload),
+            ("wall friction", SpecKey::WallFriction),
+            ("guide friction", SpecKey::GuideFriction),
+            ("contact friction", SpecKey::ContactFriction),
+        ];
+        for (i, (name, key)) in bad.iter().enumerate() {
+            let mut l = loads;
+            let slot = [
+                &mut l.mass,
+                &mut l.spring_rate,
+                &mut l.preload,
+                &mut l.wall_friction,
+                &mut l.guide_friction,
+                &mut l.contact_friction,
+            ];
+            *slot.into_iter().nth(i).unwrap() = -1.0;
+            let e = l.validate().unwrap_err();
+            assert!(matches!(&e, LawError::InvalidInput { name: n, .. } if n == name));
+            assert_eq!(drive_error_key(&e), Some(*key), "{name}");
+        }
+    }
+
+    #[test]
+    fn an_unknown_input_blames_no_key() {
+        let e = LawError::InvalidInput {
+            name: "flux capacitance",
+            value: 1.0,
+            rule: "must be 0".into(),
+        };
+        assert_eq!(drive_error_key(&e), None);
+    }
+
+    #[test]
+    fn table_names_and_keys_are_unique() {
+        for (i, (n, k)) in INPUT_KEYS.iter().enumerate() {
+            for (m, l) in &INPUT_KEYS[i + 1..] {
+                assert_ne!(n, m);
+                assert_ne!(k, l, "{n} and {m}");
+            }
+        }
+    }
+}

@@ -1,0 +1,119 @@
+//! `analyze`: the law's duty fractions, slope angles, radii and ideal thrust.
+
+use std::path::Path;
+
+use camdesign::{CamLaw, IdealThrust, SmoothedThrust};
+
+use crate::json::analysis::*;
+use crate::spec::{Design, LawKind, Spec};
+
+/// The analysis of a spec's law as given (refused when the tip cannot follow it).
+pub fn analyze(spec: &Spec) -> Result<AnalysisReport, crate::spec::SpecError> {
+    spec.require_starting_surface()?;
+    Ok(report(&spec.design, &spec.path))
+}
+
+/// Samples per revolution for the smoothed thrust.
+const SMOOTHED_SAMPLES: usize = 36_000;
+
+fn mm(v: f64) -> f64 {
+    v * 1e3
+}
+
+fn slope_at(law: &CamLaw, r: f64) -> SlopeAt {
+    SlopeAt {
+        radius_mm: mm(r),
+        max_rise_angle_deg: law.max_rise_angle(r).to_degrees(),
+        max_fall_angle_deg: law.max_fall_angle(r).to_degrees(),
+    }
+}
+
+/// Builds the report of a validated design.
+pub fn report(d: &Design, spec_path: &Path) -> AnalysisReport {
+    let law = &d.law;
+    let duty = law.duty();
+    let radii = law.radii();
+    let sradii = d.surface.radii();
+    let (family, jumps, nominal_stroke_mm) = match &d.law_kind {
+        LawKind::Oscar(p) => (LawFamily::Oscar, Some(p.jumps), Some(mm(p.stroke))),
+        LawKind::Polyline { .. } => (LawFamily::Polyline, None, None),
+    };
+    let ideal = IdealThrust::new(law, d.sliders, d.friction_limit, d.loss);
+    let scale = ideal.scale();
+    let smoothed = (d.smoothing > 0.0).then(|| {
+        let s = SmoothedThrust::new(
+            law,
+            d.sliders,
+            d.friction_limit,
+            d.loss,
+            d.smoothing,
+            SMOOTHED_SAMPLES,
+        );
+        SmoothedReport {
+            lambda: s.lambda,
+            mean_n: s.exact_mean,
+            std_n: s.std,
+            ripple_cv: (s.exact_mean != 0.0).then(|| s.std / s.exact_mean.abs()),
+            peak_to_peak_n: s.peak_to_peak,
+            samples: SMOOTHED_SAMPLES,
+        }
+    });
+    AnalysisReport {
+        name: d.name.clone(),
+        spec: spec_path.display().to_string(),
+        sliders: d.sliders,
+        law: LawReport {
+            family,
+            jumps,
+            stroke_mm: mm(law.stroke()),
+            mean_lift_mm: mm(law.mean_lift()),
+            pitch_radius_mm: mm(d.pitch_radius),
+            segments: law.segments().len(),
+            sharp_corners: law.corners().len(),
+            nominal_stroke_mm,
+            sharp_crest_corners: radii.sharp_convex,
+        },
+        duty: DutyReport {
+            retract: duty.retract,
+            advance: duty.advance,
+            dwell: duty.dwell,
+            asymmetry: duty.asymmetry(),
+        },
+        geometry: GeometryReport {
+            max_rise_angle_deg: law.max_rise_angle(d.inner_radius).to_degrees(),
+            max_fall_angle_deg: law.max_fall_angle(d.inner_radius).to_degrees(),
+            min_concave_radius_mm: radii.min_concave.map(mm),
+            min_convex_radius_mm: radii.min_convex.map(mm),
+            slope_angles: [
+                slope_at(law, d.inner_radius),
+                slope_at(law, d.pitch_radius),
+                slope_at(law, d.outer_radius),
+            ],
+        },
+        surface: SurfaceReport {
+            tip_radius_mm: mm(d.tip_radius),
+            min_concave_radius_mm: sradii.min_concave.map(mm),
+            min_convex_radius_mm: sradii.min_convex.map(mm),
+        },
+        wall: WallReport {
+            friction_limit_n: d.friction_limit,
+            static_limit_n: d.static_limit,
+            loss_n: d.loss,
+        },
+        ideal: IdealReport {
+            mean_n: ideal.mean,
+            mean_normalized: (scale > 0.0).then(|| ideal.mean / scale),
+            std_n: ideal.std,
+            ripple_cv: ideal.ripple_cv(),
+            peak_to_peak_n: ideal.peak_to_peak(),
+            min_n: ideal.min,
+            max_n: ideal.max,
+            peaks_per_rev: ideal.peaks_per_rev,
+            retracting_min: ideal.retracting_range.0,
+            retracting_max: ideal.retracting_range.1,
+            advancing_min: ideal.advancing_range.0,
+            advancing_max: ideal.advancing_range.1,
+            smoothed,
+        },
+    }
+}

@@ -1,0 +1,386 @@
+//! `design` (the main job) and `export`: optimise when the spec asks, analyse, export DXF,
+//! STL and the machining table, plot, and write the report — all in memory; then
+//! [`write_design`] writes them into a fresh directory that appears only when all is written.
+
+use std::path::Path;
+
+use camdesign::stickslip::{TargetSign, WallModel};
+use camdesign::{DriveModel, IdealThrust, Motion, SliderLoads};
+use export::{CamBody, ExportError, dxf, stl, toolpath};
+
+use crate::json::{DesignSummary, WrittenFile};
+use crate::keys::{self, SpecKey};
+use crate::output::{self, OutputFile};
+use crate::pipeline::torque::TorqueOptions;
+use crate::pipeline::{analyze, optimize, simulate, torque};
+use crate::plots::{self, Trace};
+use crate::report::{FileLink, Plot, PlotKind, ReportData, Verification};
+use crate::spec::{Design, ExportSettings, LawKind, Spec};
+
+/// Everything `design` or `export` writes, in memory, with the report's data.
+#[derive(Debug, Clone)]
+pub struct DesignOutput {
+    /// The files, in the order they were made (`design.toml`, …, `report.md`).
+    pub files: Vec<OutputFile>,
+    /// The data `report.md` was rendered from.
+    pub report: ReportData,
+    /// One line: the verdict of the verification, or that none was run.
+    pub verdict: String,
+    /// The caveats of the report, one line each.
+    pub caveats: Vec<String>,
+}
+
+/// What `camforge design` writes: optimised when the spec has `[optimize]`. `progress` is told
+/// each step (`optimising`, `analysing`, …).
+pub fn design(spec: &Spec, progress: &dyn Fn(&str)) -> anyhow::Result<DesignOutput> {
+    build(spec, true, progress)
+}
+
+/// What `camforge export` writes: the spec's law as given.
+pub fn export(spec: &Spec, progress: &dyn Fn(&str)) -> anyhow::Result<DesignOutput> {
+    build(spec, false, progress)
+}
+
+/// Builds (`design` when `optimise`, else `export`) and writes the output directory `out`
+/// (see [`output::write_dir`]; an existing `out` is replaced only with `force` and only when
+/// camforge wrote it), and returns the summary.
+pub fn write_design(
+    spec: &Spec,
+    out: &Path,
+    force: bool,
+    optimise: bool,
+    progress: &dyn Fn(&str),
+) -> anyhow::Result<DesignSummary> {
+    output::check_out(out, force)?;
+    let built = build(spec, optimise, progress)?;
+    output::write_dir(out, &built.files, force)?;
+    Ok(summary(&built, out, optimise))
+}
+
+/// The summary of a written output directory.
+pub fn summary(built: &DesignOutput, out: &Path, optimise: bool) -> DesignSummary {
+    DesignSummary {
+        command: if optimise { "design" } else { "export" }.into(),
+        out: out.display().to_string(),
+        files: built
+            .files
+            .iter()
+            .map(|f| WrittenFile {
+                name: f.name.clone(),
+                bytes: f.bytes.len(),
+            })
+            .collect(),
+        verdict: built.verdict.clone(),
+        caveats: built.caveats.clone(),
+    }
+}
+
+fn file(name: &str, bytes: Vec<u8>) -> OutputFile {
+    OutputFile {
+        name: name.into(),
+        bytes,
+    }
+}
+
+fn jumps_of(d: &Design) -> u32 {
+    match &d.law_kind {
+        LawKind::Oscar(p) => p.jumps,
+        LawKind::Polyline { .. } => {
+            let phases = d.law.motion_phases();
+            phases
+                .iter()
+                .filter(|p| p.motion == Motion::Advance)
+                .count()
+                .max(1) as u32
+        }
+    }
+}
+
+/// The manufacturing files of a design: DXF, STL, machining table, and what they leave.
+fn export_files(
+    spec: &Spec,
+    d: &Design,
+    files: &mut Vec<OutputFile>,
+    data: &mut ReportData,
+) -> anyhow::Result<()> {
+    let Some(ex) = d.export else {
+        data.notes
+            .push("No [cam_body] section: no DXF, STL or machining table was written.".into());
+        return Ok(());
+    };
+    let body = CamBody {
+        inner_radius: ex.inner_radius,
+        outer_radius: ex.outer_radius,
+        base_height: ex.base_height,
+    };
+    let tool = ex.wire_radius + ex.spark_gap;
+    let table = toolpath::machining_table(&d.surface, tool, ex.table_step)
+        .map_err(|e| export_error(spec, d, &ex, e))?;
+    files.push(file("machining.csv", table.to_csv().into_bytes()));
+    let mut params = dxf::DxfParams::new(d.inner_radius, d.outer_radius, body, d.tip_radius);
+    params.title = d.name.clone();
+    let dxf_bytes =
+        dxf::dxf_bytes(&d.law, &d.surface, &params).map_err(|e| export_error(spec, d, &ex, e))?;
+    files.push(file("cam.dxf", dxf_bytes));
+    let mesh = stl::tessellate(&d.surface, &body, ex.chordal_tolerance)
+        .map_err(|e| export_error(spec, d, &ex, e))?;
+    mesh.validate().map_err(|e| export_error(spec, d, &ex, e))?;
+    let exact = body.exact_volume(&d.surface);
+    data.notes.push(format!(
+        "STL: {} triangles at a chordal tolerance of {} mm; volume {:.6} mm³ against the exact {:.6} mm³ (difference {:.2e} mm³).",
+        mesh.triangles().len(),
+        crate::format::mm(ex.chordal_tolerance),
+        mesh.volume() * 1e9,
+        exact * 1e9,
+        (mesh.volume() - exact).abs() * 1e9
+    ));
+    files.push(file("cam.stl", mesh.to_binary()));
+    if tool > 0.0 {
+        let [inner, outer] =
+            toolpath::contact_deviation(&d.surface, tool, d.inner_radius, d.outer_radius)
+                .map_err(|e| export_error(spec, d, &ex, e))?;
+        data.notes.push(format!(
+            "Machining table: the tool path of a {:.3} mm wire or cutter (radius + spark gap) is planned in the developed plane at r_p; cut on a rotary axis it departs from the intended surface at the other radii: at r_in = {:.3} mm by up to {:.4} mm into the surface (θ = {:.2}°) and {:.4} mm above it, at r_out = {:.3} mm by {:.4} mm into and {:.4} mm above it. The table's linear interpolation between rows adds at most {:.2e} mm.",
+            tool * 1e3,
+            inner.radius * 1e3,
+            inner.gouge * 1e3,
+            inner.gouge_theta.to_degrees(),
+            inner.excess * 1e3,
+            outer.radius * 1e3,
+            outer.gouge * 1e3,
+            outer.excess * 1e3,
+            table.interpolation_error() * 1e3
+        ));
+    }
+    data.files.push(FileLink { label: "DXF: developed pitch curve and cam surface (exact lines and arcs), end view, parameters".into(), path: "cam.dxf".into() });
+    data.files.push(FileLink {
+        label: "STL: the cam ring as a closed solid (mm)".into(),
+        path: "cam.stl".into(),
+    });
+    data.files.push(FileLink {
+        label: "Machining table: θ (deg) against the wire or cutter centre (mm)".into(),
+        path: "machining.csv".into(),
+    });
+    Ok(())
+}
+
+/// An export error as bad input naming the spec key it comes from
+/// ([`keys::export_error_key`]), at its line, or — for a mesh or a file that could not be
+/// made from valid input — an internal error.
+fn export_error(spec: &Spec, d: &Design, ex: &ExportSettings, e: ExportError) -> anyhow::Error {
+    use ExportError as E;
+    let Some(key) = keys::export_error_key(&e) else {
+        return anyhow::anyhow!(
+            "internal error: the export of {} failed on input that passed the spec's checks: {e}",
+            spec.path.display()
+        );
+    };
+    let mm = crate::format::mm;
+    let message = if key == SpecKey::WireRadius {
+        format!(
+            "{} mm (with the spark gap of {} mm, a tool of radius {} mm): {e}",
+            mm(ex.wire_radius),
+            mm(ex.spark_gap),
+            mm(ex.wire_radius + ex.spark_gap)
+        )
+    } else if let E::MeshTooLarge { .. } = e {
+        // the triangle count grows with the steepest flank too: name it, since no
+        // tolerance helps a nearly vertical one
+        let steep = d
+            .surface
+            .max_fall_angle(ex.inner_radius)
+            .max(d.surface.max_rise_angle(ex.inner_radius))
+            .to_degrees();
+        format!(
+            "{e}, or a law with less steep flanks (the steepest is {steep:.4}° at the bore radius {} mm)",
+            mm(ex.inner_radius)
+        )
+    } else {
+        e.to_string()
+    };
+    spec.error_at(key.as_str(), message).into()
+}
+
+/// Everything `design` (`optimise`) or `export` writes, in memory.
+pub fn build(spec: &Spec, optimise: bool, progress: &dyn Fn(&str)) -> anyhow::Result<DesignOutput> {
+    let mut d = spec.design.clone();
+    let mut verification: Option<Verification> = None;
+    let mut files: Vec<OutputFile> = Vec::new();
+    if let (true, Some(problem)) = (optimise, d.problem.clone()) {
+        progress("optimising");
+        let result = optimize::solve(spec, &problem)?;
+        let rep = optimize::report(&problem, &result);
+        let Some(i) = result.best else {
+            return Err(optimize::infeasible(spec, &result).into());
+        };
+        let best = &result.per_jumps[i];
+        d.law = best.law.clone().expect("a verified optimum has its law");
+        d.law_kind = LawKind::Polyline {
+            corners: best.corners.len(),
+        };
+        d.surface = d.law.surface(d.tip_radius).map_err(|e| {
+            spec.error_at(
+                SpecKey::TipRadius.as_str(),
+                format!("the optimum cannot be followed by the tip: {e}"),
+            )
+        })?;
+        if let Some(l) = d.loads.as_mut() {
+            l.preload = best.preload;
+        }
+        verification = Some(Verification::from_optimize(&rep));
+        files.push(file(
+            "design.toml",
+            optimize::emitted_spec(&spec.source, best)?.into_bytes(),
+        ));
+        files.push(file(
+            "optimize.json",
+            serde_json::to_string_pretty(&rep)?.into_bytes(),
+        ));
+    } else {
+        spec.require_starting_surface()?;
+        files.push(file("design.toml", spec.source.as_bytes().to_vec()));
+    }
+    progress("analysing");
+    let analysis = analyze::report(&d, &spec.path);
+    files.push(file(
+        "analysis.json",
+        serde_json::to_string_pretty(&analysis)?.into_bytes(),
+    ));
+    let mut data = ReportData {
+        analysis,
+        verification,
+        ..ReportData::default()
+    };
+    // viscoelastic runs at the operating speed
+    let rpm = d.speed_rpm;
+    let omega = rpm * std::f64::consts::TAU / 60.0;
+    let (kv, kv_run) = simulate::run(
+        spec,
+        &d,
+        WallModel::KvCoulomb,
+        rpm,
+        3600,
+        TargetSign::SliderVelocity,
+    )?;
+    let (paper, paper_run) = simulate::run(
+        spec,
+        &d,
+        WallModel::Paper,
+        rpm,
+        3600,
+        TargetSign::SliderVelocity,
+    )?;
+    // torque
+    match d.loads {
+        Some(_) => {
+            let (t, _) = torque::analyse(
+                spec,
+                &d,
+                &TorqueOptions {
+                    rpm: None,
+                    samples: 3600,
+                },
+                false,
+            )?;
+            files.push(file(
+                "torque.json",
+                serde_json::to_string_pretty(&t)?.into_bytes(),
+            ));
+            data.torque = Some(t);
+        }
+        None => {
+            data.notes
+                .push("No [spring] section: no torque, separation or motor analysis.".into());
+        }
+    }
+    progress("plotting");
+    let mut plot = |kind: PlotKind, svg: String, files: &mut Vec<OutputFile>| {
+        files.push(file(kind.file_name(), svg.into_bytes()));
+        data.plots.push(Plot {
+            kind,
+            path: kind.file_name().into(),
+        });
+    };
+    plot(
+        PlotKind::Kinematics,
+        plots::kinematics_svg(&d.law, omega)?,
+        &mut files,
+    );
+    let limits = d.problem.as_ref().map(|p| {
+        (
+            p.limits.max_rise_angle.to_degrees(),
+            p.limits.max_fall_angle.to_degrees(),
+        )
+    });
+    plot(
+        PlotKind::Slope,
+        plots::slope_svg(
+            &d.law,
+            [d.inner_radius, d.pitch_radius, d.outer_radius],
+            limits,
+        )?,
+        &mut files,
+    );
+    let ideal = IdealThrust::new(&d.law, d.sliders, d.friction_limit, d.loss);
+    let mut traces = Vec::new();
+    for (rep, run, label) in [
+        (&kv, &kv_run, "kv-coulomb Σ F_wall"),
+        (&paper, &paper_run, "paper Σ F_wall"),
+    ] {
+        if rep.converged {
+            traces.push(Trace {
+                theta: run.trace.theta(),
+                values: run.trace.wall_sum(),
+                label,
+            });
+        }
+    }
+    plot(
+        PlotKind::Thrust,
+        plots::thrust_svg(&ideal, &traces)?,
+        &mut files,
+    );
+    if let Some(loads) = d.loads {
+        let model = DriveModel::new(
+            &d.law,
+            d.sliders,
+            SliderLoads { ..loads },
+            d.bearing_loss,
+            d.inner_radius,
+        )
+        .map_err(|e| torque::drive_error(spec, &e))?;
+        let mt = model.motor_torque(omega, 3600);
+        let without = plots::torque_without_assist(&model, omega, &mt.theta, d.bearing_loss);
+        plot(
+            PlotKind::Torque,
+            plots::torque_svg(&mt, Some(&without))?,
+            &mut files,
+        );
+    }
+    let k = jumps_of(&d);
+    let duty = d.law.duty();
+    let map = camdesign::sweep::duty_map(51, &[k], &[d.sliders], &|_| {});
+    plot(
+        PlotKind::DutyMap,
+        plots::duty_map_svg(&map, Some((duty.retract, duty.advance)))?,
+        &mut files,
+    );
+    let sliders: Vec<usize> = (3..=24).collect();
+    let ripple = camdesign::sweep::ripple_map(101, &[k], &sliders, &|_| {});
+    plot(
+        PlotKind::RippleMap,
+        plots::ripple_map_svg(&ripple, Some(duty.asymmetry()))?,
+        &mut files,
+    );
+    data.viscoelastic = vec![kv, paper];
+    progress("exporting DXF, STL and the machining table");
+    export_files(spec, &d, &mut files, &mut data)?;
+    let report = crate::report::render(&data);
+    files.push(file("report.md", report.into_bytes()));
+    Ok(DesignOutput {
+        verdict: data.verdict(),
+        caveats: data.caveats(),
+        files,
+        report: data,
+    })
+}

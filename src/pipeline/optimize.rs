@@ -1,0 +1,240 @@
+//! `optimize`: the best law under the spec's `[limits]`, verified, with the binding limits and
+//! what relaxing each would buy; the optimum as a polyline spec; the Pareto front of a limit.
+
+use optimizer::{JumpResult, OptimizeResult, Problem};
+
+use crate::error::Infeasible;
+use crate::json::optimize::*;
+use crate::keys::SpecKey;
+use crate::spec::Spec;
+
+/// The spec's optimisation problem, or a clear error when it has no `[optimize]`.
+pub fn problem(spec: &Spec) -> Result<Problem, crate::spec::SpecError> {
+    spec.design.problem.clone().ok_or_else(|| {
+        spec.error_at(
+            SpecKey::Optimize.as_str(),
+            "the optimisation needs an [optimize] section and its [limits]: add them, e.g. at the end of the file",
+        )
+    })
+}
+
+/// Runs the optimiser on a problem, mapping bad data to a spec error at `[limits]`.
+pub fn solve(spec: &Spec, p: &Problem) -> anyhow::Result<OptimizeResult> {
+    optimizer::optimize(p).map_err(|e| {
+        spec.error_at(SpecKey::Limits.as_str(), e.to_string())
+            .into()
+    })
+}
+
+/// The optimisation of a spec: the report (`status` tells whether a design was found; an
+/// infeasible problem is a report, not an error).
+pub fn optimize(spec: &Spec) -> anyhow::Result<OptimizeReport> {
+    Ok(optimize_run(spec)?.0)
+}
+
+/// [`optimize`] with the optimiser's result (the laws, for [`emitted_spec`]).
+pub fn optimize_run(spec: &Spec) -> anyhow::Result<(OptimizeReport, OptimizeResult)> {
+    let p = problem(spec)?;
+    let result = solve(spec, &p)?;
+    Ok((report(&p, &result), result))
+}
+
+/// The error of a result without a verified optimum: why each jump count failed.
+pub fn infeasible(spec: &Spec, result: &OptimizeResult) -> Infeasible {
+    let why: Vec<String> = result
+        .per_jumps
+        .iter()
+        .map(|j| format!("k = {}: {}", j.jumps, j.message.clone().unwrap_or_default()))
+        .collect();
+    Infeasible(format!(
+        "no design meets the limits of {}: {}",
+        spec.path.display(),
+        why.join("; ")
+    ))
+}
+
+/// The Pareto front of a spec as CSV (see [`pareto_csv`]); a torque front needs `[spring]`.
+pub fn pareto(spec: &Spec, which: ParetoLimit, points: usize) -> anyhow::Result<String> {
+    let p = problem(spec)?;
+    if which == ParetoLimit::Torque && spec.design.loads.is_none() {
+        return Err(spec
+            .error_at(
+                SpecKey::Spring.as_str(),
+                "a torque front needs a [spring] section (rate_n_per_mm, preload_n): add one, e.g. at the end of the file",
+            )
+            .into());
+    }
+    pareto_csv(&p, which, points)
+}
+
+/// Which limit a Pareto front sweeps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ParetoLimit {
+    /// `max_ripple_cv`.
+    Ripple,
+    /// `max_motor_torque_mnm`.
+    Torque,
+}
+
+/// The value of the swept quantity for a verified optimum (cv, or peak torque in N·m).
+fn pareto_metric(p: &Problem, j: &JumpResult, which: ParetoLimit) -> Option<f64> {
+    let law = j.law.as_ref()?;
+    let c = &p.capsule;
+    match which {
+        ParetoLimit::Ripple => {
+            camdesign::IdealThrust::new(law, c.sliders, c.loads.wall_friction, c.wall_loss)
+                .ripple_cv()
+        }
+        ParetoLimit::Torque => {
+            let loads = camdesign::SliderLoads {
+                preload: j.preload,
+                ..c.loads
+            };
+            camdesign::DriveModel::new(law, c.sliders, loads, c.bearing_loss, c.inner_radius)
+                .ok()
+                .map(|m| m.motor_torque(c.omega, 3600).max)
+        }
+    }
+}
+
+/// The Pareto front as CSV: the limit from the value of the optimum without it (where it does
+/// not bind) down to 30 % of that value (torque) or 10 % (ripple), in `points` steps.
+pub fn pareto_csv(p: &Problem, which: ParetoLimit, points: usize) -> anyhow::Result<String> {
+    let mut free = p.clone();
+    match which {
+        ParetoLimit::Ripple => free.limits.max_ripple_cv = None,
+        ParetoLimit::Torque => free.limits.max_motor_torque = None,
+    }
+    let r0 = optimizer::optimize(&free)?;
+    let Some(b0) = r0.best else {
+        return Err(Infeasible(
+            "the problem is infeasible even without the swept limit: no Pareto front".into(),
+        )
+        .into());
+    };
+    let m0 = pareto_metric(&free, &r0.per_jumps[b0], which)
+        .ok_or_else(|| Infeasible("the free optimum has no value of the swept quantity".into()))?;
+    let (key, scale, low) = match which {
+        ParetoLimit::Ripple => ("max_ripple_cv", 1.0, 0.1),
+        ParetoLimit::Torque => ("max_motor_torque_mnm", 1e3, 0.3),
+    };
+    let mut csv = format!("{key},status,value,jumps,asymmetry\n");
+    for i in 0..points {
+        let limit = m0 * (1.0 - (1.0 - low) * i as f64 / (points - 1) as f64);
+        let mut q = p.clone();
+        match which {
+            ParetoLimit::Ripple => q.limits.max_ripple_cv = Some(limit),
+            ParetoLimit::Torque => q.limits.max_motor_torque = Some(limit),
+        }
+        let r = optimizer::optimize(&q)?;
+        match r.best.map(|b| &r.per_jumps[b]) {
+            Some(j) => {
+                csv += &format!(
+                    "{:.9},optimal,{:.9},{},{:.9}\n",
+                    limit * scale,
+                    j.value.unwrap_or(f64::NAN),
+                    j.jumps,
+                    j.asymmetry.unwrap_or(f64::NAN)
+                )
+            }
+            None => csv += &format!("{:.9},infeasible,,,\n", limit * scale),
+        }
+    }
+    Ok(csv)
+}
+
+fn law_out(j: &JumpResult) -> LawOut {
+    LawOut {
+        family: "polyline",
+        points: j
+            .corners
+            .iter()
+            .map(|&(t, h)| [t.to_degrees(), h * 1e3])
+            .collect(),
+        blends_mm: j.fillets.iter().map(|r| r * 1e3).collect(),
+    }
+}
+
+/// Builds the report of a result.
+pub fn report(problem: &Problem, r: &OptimizeResult) -> OptimizeReport {
+    let best = r.best.map(|i| &r.per_jumps[i]);
+    OptimizeReport {
+        status: if best.is_some() {
+            OptimizeStatus::Optimal
+        } else {
+            OptimizeStatus::Infeasible
+        },
+        objective: problem.objective.as_str(),
+        value: best.and_then(|b| b.value),
+        jumps: best.map(|b| b.jumps),
+        asymmetry: best.and_then(|b| b.asymmetry),
+        law: best.map(law_out),
+        preload_n: best.map(|b| b.preload),
+        binding: best
+            .map(|b| {
+                b.binding
+                    .iter()
+                    .map(|x| BindingOut {
+                        limit: x.limit.clone(),
+                        gain_per_unit: x.gain_per_unit.is_finite().then_some(x.gain_per_unit),
+                        source: x.source,
+                    })
+                    .collect()
+            })
+            .unwrap_or_default(),
+        verified: best.is_some_and(|b| b.verified),
+        checks: best
+            .map(|b| {
+                b.checks
+                    .iter()
+                    .map(|c| CheckOut {
+                        limit: c.limit.clone(),
+                        value: c.value,
+                        bound: c.bound,
+                        tolerance: c.tolerance,
+                        ok: c.ok,
+                    })
+                    .collect()
+            })
+            .unwrap_or_default(),
+        per_jumps: r
+            .per_jumps
+            .iter()
+            .map(|j| PerJumps {
+                jumps: j.jumps,
+                status: j.status,
+                value: j.value,
+                asymmetry: j.asymmetry,
+                message: j.message.clone(),
+                evaluations: j.evaluations,
+                termination: j.termination.clone(),
+                search_converged: !j.termination.contains("Maximum number of iterations"),
+            })
+            .collect(),
+    }
+}
+
+/// The optimum as a complete spec: the original with `[law]` replaced by the polyline, the
+/// chosen preload, and `[optimize]` removed (so `analyze` and `design` take the law as given).
+pub fn emitted_spec(src: &str, best: &JumpResult) -> anyhow::Result<String> {
+    let mut doc: toml::Table = src.parse()?;
+    let mut law = toml::Table::new();
+    law.insert("family".into(), "polyline".into());
+    let points: Vec<toml::Value> = best
+        .corners
+        .iter()
+        .map(|&(t, h)| toml::Value::Array(vec![t.to_degrees().into(), (h * 1e3).into()]))
+        .collect();
+    law.insert("points".into(), toml::Value::Array(points));
+    law.insert(
+        "blends_mm".into(),
+        toml::Value::Array(best.fillets.iter().map(|r| (r * 1e3).into()).collect()),
+    );
+    doc.insert("law".into(), toml::Value::Table(law));
+    doc.remove("optimize");
+    if let Some(toml::Value::Table(spring)) = doc.get_mut("spring") {
+        spring.insert("preload_n".into(), best.preload.into());
+    }
+    let head = "# Written by `camforge optimize`: the verified optimum as a polyline law.\n";
+    Ok(format!("{head}{}", toml::to_string(&doc)?))
+}

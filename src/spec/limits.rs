@@ -1,0 +1,82 @@
+//! The spec's ranges and sanity limits, and the checks of one number against them.
+
+use super::error::{Invalid, invalid};
+use crate::format::show;
+
+/// Largest slider count accepted (guards memory in later analyses).
+pub const MAX_SLIDERS: usize = 1000;
+/// Largest jump count accepted.
+pub const MAX_JUMPS: u32 = 360;
+/// Largest number of polyline corners accepted.
+pub const MAX_CORNERS: usize = 10_000;
+
+/// Sanity limit of every number in the spec, in its key's unit.
+pub const MAX_VALUE: f64 = 1e6;
+/// Largest length in the spec, mm (a cam of a metre is already beyond this tool's purpose).
+pub const MAX_LENGTH_MM: f64 = 1000.0;
+/// Smallest radius of the capsule and the cam body, mm.
+pub const MIN_RADIUS_MM: f64 = 0.01;
+/// Finest STL chordal tolerance, mm: the export's [`export::stl::MIN_TOLERANCE`] (0.1 µm).
+pub const MIN_CHORDAL_TOLERANCE_MM: f64 = 0.0001;
+/// Coarsest STL chordal tolerance, mm.
+pub const MAX_CHORDAL_TOLERANCE_MM: f64 = 1.0;
+/// Finest machining-table step, degrees: the export's [`export::toolpath::MIN_STEP`].
+pub const MIN_TABLE_STEP_DEG: f64 = 0.001;
+/// Coarsest machining-table step, degrees.
+pub const MAX_TABLE_STEP_DEG: f64 = 10.0;
+
+pub(crate) fn finite_at_least(key: &str, v: f64, min: f64, unit: &str) -> Result<f64, Invalid> {
+    if !v.is_finite() || v < min {
+        return Err(invalid(
+            key,
+            format!("{} {unit} must be a finite number ≥ {min}", show(v)),
+        ));
+    }
+    let cap = if unit == "mm" {
+        MAX_LENGTH_MM
+    } else {
+        MAX_VALUE
+    };
+    if v > cap {
+        return Err(invalid(
+            key,
+            format!(
+                "{} {unit} is beyond the sanity limit of {cap} {unit}",
+                show(v)
+            ),
+        ));
+    }
+    Ok(v)
+}
+
+/// A number as the spec gives it, for a message: as written (shortest round trip), in
+/// A radius in mm: from `MIN_RADIUS_MM` to `MAX_LENGTH_MM`.
+pub(crate) fn radius_mm(key: &str, v: f64) -> Result<f64, Invalid> {
+    let v = positive(key, v, "mm")?;
+    if v < MIN_RADIUS_MM {
+        return Err(invalid(
+            key,
+            format!(
+                "{} mm is below the smallest radius camforge takes, {MIN_RADIUS_MM} mm",
+                show(v)
+            ),
+        ));
+    }
+    Ok(v)
+}
+
+pub(crate) fn positive(key: &str, v: f64, unit: &str) -> Result<f64, Invalid> {
+    if !v.is_finite() || v <= 0.0 {
+        return Err(invalid(
+            key,
+            format!("{} {unit} must be a finite number above 0", show(v)),
+        ));
+    }
+    finite_at_least(key, v, 0.0, unit)
+}
+
+/// mm → m. Division by 1000 (not multiplication by 1e-3) keeps decimal inputs such as 9.0
+/// mm correctly rounded (0.009 m, not 0.009000000000000001).
+pub(crate) fn m(mm: f64) -> f64 {
+    mm / 1000.0
+}

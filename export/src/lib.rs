@@ -43,6 +43,7 @@ mod dxf_tables;
 mod error;
 mod plane;
 pub mod stl;
+mod tool;
 pub mod toolpath;
 
 pub use crate::body::{CamBody, MIN_WALL};

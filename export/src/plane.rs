@@ -50,36 +50,57 @@ pub(crate) fn distance_to_segment(g: &Segment, x: f64, y: f64) -> f64 {
 /// Distance from `(x, y)` to the curve of a law in the developed plane of radius `k r_p`
 /// (`k = 1`: the pitch plane, exact; otherwise lines are exact and the elliptical arcs are
 /// minimised numerically to ~1e-12 of their size), over the periodic copies of the law.
+///
+/// O(log n + m) for a law of n segments, m of which lie within the answer of `x` along the
+/// abscissa: a binary search finds the segment above `x`, and the walk outwards in both
+/// directions (across the seam onto the periodic copies) stops at the first segment whose span
+/// along x is already farther than the nearest distance found, since the spans are sorted.
 pub(crate) fn distance_to_law(law: &CamLaw, k: f64, x: f64, y: f64) -> f64 {
+    let segs = law.segments();
+    let n = segs.len() as i64;
     let period = k * law.period();
+    let turns = (x / period).floor();
+    let xr = x - turns * period;
+    let i0 = segs.partition_point(|g| k * g.end() <= xr).min(segs.len() - 1) as i64;
     let mut best = f64::INFINITY;
-    for wrap in [0.0, -period, period] {
-        for g in law.segments() {
-            // nothing of the segment is nearer than its span along x
-            let (x0, x1) = (k * g.start() + wrap, k * g.end() + wrap);
-            let gap = if x < x0 {
-                x0 - x
-            } else if x > x1 {
-                x - x1
-            } else {
-                0.0
-            };
-            if gap >= best {
-                continue;
-            }
-            let d = if k == 1.0 {
-                distance_to_segment(&g.shifted(wrap), x, y)
-            } else {
-                match g {
-                    Segment::Line(l) => {
-                        let scaled =
-                            camdesign::Line::new(k * l.s0 + wrap, l.h0, k * l.s1 + wrap, l.h1);
-                        distance_to_segment(&Segment::Line(scaled), x, y)
-                    }
-                    Segment::Arc(a) => distance_to_ellipse_arc(a, k, x - wrap, y),
+    // returns false once the segment's span along x is farther than `best`
+    let mut visit = |idx: i64| -> bool {
+        let copy = idx.div_euclid(n);
+        let g = &segs[idx.rem_euclid(n) as usize];
+        let wrap = (turns + copy as f64) * period;
+        let (x0, x1) = (k * g.start() + wrap, k * g.end() + wrap);
+        let gap = if x < x0 {
+            x0 - x
+        } else if x > x1 {
+            x - x1
+        } else {
+            0.0
+        };
+        if gap >= best {
+            return false;
+        }
+        let d = if k == 1.0 {
+            distance_to_segment(&g.shifted(wrap), x, y)
+        } else {
+            match g {
+                Segment::Line(l) => {
+                    let scaled = camdesign::Line::new(k * l.s0 + wrap, l.h0, k * l.s1 + wrap, l.h1);
+                    distance_to_segment(&Segment::Line(scaled), x, y)
                 }
-            };
-            best = best.min(d);
+                Segment::Arc(a) => distance_to_ellipse_arc(a, k, x - wrap, y),
+            }
+        };
+        best = best.min(d);
+        true
+    };
+    for j in 0..=n {
+        if !visit(i0 + j) {
+            break;
+        }
+    }
+    for j in 1..=n {
+        if !visit(i0 - j) {
+            break;
         }
     }
     best
@@ -194,6 +215,40 @@ mod tests {
             epsilon = 1e-15
         );
         assert_relative_eq!(distance_to_segment(&l, 2.0, 1.0), 1.0, epsilon = 1e-15);
+    }
+
+    /// The walk from the located segment against every segment of three periods.
+    #[test]
+    fn distance_to_law_matches_brute_force() {
+        let law = camdesign::oscar(0.010, &camdesign::OscarParams::paper(2, 0.0002)).unwrap();
+        let p = law.period();
+        for k in [1.0, 0.9, 1.1] {
+            for i in 0..400 {
+                let x = -0.3 * p + 1.6 * p * (i as f64 / 400.0) * k;
+                let y = 0.012 * ((i * 7919) % 400) as f64 / 400.0 - 0.001;
+                let mut brute = f64::INFINITY;
+                for wrap in [-2.0 * p, -p, 0.0, p, 2.0 * p] {
+                    for g in law.segments() {
+                        let d = match g {
+                            Segment::Line(l) => distance_to_segment(
+                                &Segment::Line(camdesign::Line::new(
+                                    k * l.s0 + k * wrap,
+                                    l.h0,
+                                    k * l.s1 + k * wrap,
+                                    l.h1,
+                                )),
+                                x,
+                                y,
+                            ),
+                            Segment::Arc(a) => distance_to_ellipse_arc(a, k, x - k * wrap, y),
+                        };
+                        brute = brute.min(d);
+                    }
+                }
+                let got = distance_to_law(&law, k, x, y);
+                assert!((got - brute).abs() < 1e-12, "k {k}, ({x}, {y}): {got} vs {brute}");
+            }
+        }
     }
 
     #[test]

@@ -53,6 +53,7 @@ use camdesign::{CamLaw, LiftCurve};
 
 use crate::error::{ExportError, Quantity};
 use crate::plane::{chord_gap, distance_to_law};
+use crate::tool::tool_path;
 
 /// Smallest row step of a table, rad (0.001°).
 pub const MIN_STEP: f64 = 1e-3 * std::f64::consts::PI / 180.0;
@@ -144,7 +145,7 @@ pub fn machining_table(
             ),
         });
     }
-    let path = surface.offset_up(tool_radius)?;
+    let path = tool_path(surface, tool_radius)?;
     let rp = path.pitch_radius();
     let ends: Vec<f64> = path.segments().iter().map(|g| g.start() / rp).collect();
     let mut theta: Vec<f64> = Vec::with_capacity(ends.len() + (TAU / step) as usize + 2);
@@ -232,7 +233,7 @@ pub fn offset_deviation(
             rule: "must be a finite radius above 0".into(),
         });
     }
-    let path = surface.offset_up(tool_radius)?;
+    let path = tool_path(surface, tool_radius)?;
     let mut dev = OffsetDeviation {
         radius,
         gouge: 0.0,

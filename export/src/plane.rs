@@ -61,7 +61,9 @@ pub(crate) fn distance_to_law(law: &CamLaw, k: f64, x: f64, y: f64) -> f64 {
     let period = k * law.period();
     let turns = (x / period).floor();
     let xr = x - turns * period;
-    let i0 = segs.partition_point(|g| k * g.end() <= xr).min(segs.len() - 1) as i64;
+    let i0 = segs
+        .partition_point(|g| k * g.end() <= xr)
+        .min(segs.len() - 1) as i64;
     let mut best = f64::INFINITY;
     // returns false once the segment's span along x is farther than `best`
     let mut visit = |idx: i64| -> bool {
@@ -246,7 +248,10 @@ mod tests {
                     }
                 }
                 let got = distance_to_law(&law, k, x, y);
-                assert!((got - brute).abs() < 1e-12, "k {k}, ({x}, {y}): {got} vs {brute}");
+                assert!(
+                    (got - brute).abs() < 1e-12,
+                    "k {k}, ({x}, {y}): {got} vs {brute}"
+                );
             }
         }
     }

@@ -1,0 +1,378 @@
+//! The `camforge` Python module (`camforge._camforge`, re-exported by the package's
+//! `__init__.py`): a [`Spec`] loaded from a file or a string, with one method per command of
+//! the command line, each returning the command's `--json` report as a `dict`.
+//!
+//! Reports cross to Python as the JSON text the command line prints (`serde_json`, then
+//! Python's `json.loads`), so a dict equals `json.loads` of the command's output exactly —
+//! the same keys, the same `None` for JSON's `null` and the same floats (shortest round-trip
+//! digits both ways). Every run releases the GIL ([`Python::detach`]).
+//!
+//! Errors: [`SpecError`] (a `ValueError` with `.path`, `.line`, `.column`, `.key`, `.rule`)
+//! for a spec that is wrong, `ValueError` for a bad keyword argument, [`InfeasibleError`]
+//! when no design meets the limits, `OSError` when a file cannot be read or written, and
+//! `RuntimeError` for a failure of camforge itself.
+
+use std::path::{Path, PathBuf};
+
+use camdesign::stickslip::{TargetSign, WallModel};
+use camforge::error::{BadArgument, Infeasible, OutputError};
+use camforge::pipeline::{self, ParetoLimit, SimulateOptions, TorqueOptions};
+use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+
+pyo3::create_exception!(
+    camforge,
+    SpecError,
+    PyValueError,
+    "A spec that cannot be read, parsed or validated, or that a command refuses.\n\n\
+     Attributes: path (str, the spec's path or the name given to `loads`), line and column \
+     (1-based ints, or None when unknown), key (the dotted spec key, or None) and rule (what \
+     is wrong, without the location). str() of the error is the command line's message."
+);
+
+pyo3::create_exception!(
+    camforge,
+    InfeasibleError,
+    pyo3::exceptions::PyException,
+    "No design meets the spec's limits (the command line's exit code 3): raised by \
+     `Spec.design` and by `Spec.optimize(emit_spec=...)`; `Spec.optimize()` returns the \
+     report with status 'infeasible' instead. The message says why each jump count failed."
+);
+
+/// The range of `samples` and `steps_per_rev`, as the command line takes them.
+const MIN_SAMPLES: i64 = 12;
+const MAX_SAMPLES: i64 = 1_000_000;
+
+/// The Python error of a pipeline error (see the module's documentation).
+fn to_py_err(py: Python<'_>, e: &anyhow::Error) -> PyErr {
+    if let Some(se) = e.downcast_ref::<camforge::SpecError>() {
+        return spec_error(py, se);
+    }
+    let message = format!("{e:#}");
+    if e.downcast_ref::<BadArgument>().is_some() {
+        PyValueError::new_err(message)
+    } else if e.downcast_ref::<OutputError>().is_some() || e.downcast_ref::<std::io::Error>().is_some()
+    {
+        PyOSError::new_err(message)
+    } else if e.downcast_ref::<Infeasible>().is_some() {
+        InfeasibleError::new_err(message)
+    } else {
+        PyRuntimeError::new_err(message)
+    }
+}
+
+/// A [`SpecError`] with its attributes set from the library's error.
+fn spec_error(py: Python<'_>, se: &camforge::SpecError) -> PyErr {
+    let err = SpecError::new_err(se.to_string());
+    let value = err.value(py);
+    let (line, column) = se.at.unzip();
+    let set = || -> PyResult<()> {
+        value.setattr("path", se.file.display().to_string())?;
+        value.setattr("line", line)?;
+        value.setattr("column", column)?;
+        value.setattr("key", se.key.clone())?;
+        value.setattr("rule", se.message.clone())?;
+        Ok(())
+    };
+    match set() {
+        Ok(()) => err,
+        Err(e) => e,
+    }
+}
+
+/// The JSON text of a report, as `dict` (through Python's `json.loads`).
+fn json_to_py<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
+    py.import("json")?.call_method1("loads", (text,))
+}
+
+/// Serialises a report to JSON text (inside the GIL-free part of a call).
+fn json_text(report: &impl serde::Serialize) -> anyhow::Result<String> {
+    Ok(serde_json::to_string(report)?)
+}
+
+/// Runs `f` without the GIL and turns its JSON text into a `dict`, or its error into the
+/// Python error.
+fn run_json<'py, F>(py: Python<'py>, f: F) -> PyResult<Bound<'py, PyAny>>
+where
+    F: FnOnce() -> anyhow::Result<String> + Send,
+{
+    match py.detach(f) {
+        Ok(text) => json_to_py(py, &text),
+        Err(e) => Err(to_py_err(py, &e)),
+    }
+}
+
+/// Checks a per-revolution count keyword (`samples`, `steps_per_rev`) as the command line
+/// checks its flag.
+fn count_arg(name: &str, value: i64) -> PyResult<usize> {
+    if (MIN_SAMPLES..=MAX_SAMPLES).contains(&value) {
+        Ok(value as usize)
+    } else {
+        Err(PyValueError::new_err(format!(
+            "{name}={value}: must lie in {MIN_SAMPLES}..={MAX_SAMPLES}"
+        )))
+    }
+}
+
+/// `model=`: the command line's `--model` values.
+fn wall_model(name: &str) -> PyResult<WallModel> {
+    match name {
+        "paper" => Ok(WallModel::Paper),
+        "kv-coulomb" => Ok(WallModel::KvCoulomb),
+        _ => Err(PyValueError::new_err(format!(
+            "model={name:?}: must be 'paper' or 'kv-coulomb'"
+        ))),
+    }
+}
+
+/// `target_sign=`: the command line's `--target-sign` values.
+fn target_sign(name: &str) -> PyResult<TargetSign> {
+    match name {
+        "slider-velocity" => Ok(TargetSign::SliderVelocity),
+        "previous-wall-velocity" => Ok(TargetSign::PreviousWallVelocity),
+        "relative-velocity" => Ok(TargetSign::RelativeVelocity),
+        _ => Err(PyValueError::new_err(format!(
+            "target_sign={name:?}: must be 'slider-velocity', 'previous-wall-velocity' or \
+             'relative-velocity'"
+        ))),
+    }
+}
+
+/// `limit=` of `pareto`: the command line's `--pareto` values.
+fn pareto_limit(name: &str) -> PyResult<ParetoLimit> {
+    match name {
+        "ripple" => Ok(ParetoLimit::Ripple),
+        "torque" => Ok(ParetoLimit::Torque),
+        _ => Err(PyValueError::new_err(format!(
+            "limit={name:?}: must be 'ripple' or 'torque'"
+        ))),
+    }
+}
+
+/// A validated camforge spec. Make one with `camforge.load(path)` or
+/// `camforge.loads(text)`; each method runs one command of the command line on it.
+#[pyclass(frozen, module = "camforge", name = "Spec")]
+pub struct Spec {
+    spec: camforge::Spec,
+}
+
+#[pymethods]
+impl Spec {
+    /// The path that names the spec in messages (the file, or the name given to `loads`).
+    #[getter]
+    fn path(&self) -> String {
+        self.spec.path.display().to_string()
+    }
+
+    /// The spec's TOML text.
+    #[getter]
+    fn source(&self) -> &str {
+        &self.spec.source
+    }
+
+    /// The design's name (`name`, else the stem of the path).
+    #[getter]
+    fn name(&self) -> &str {
+        &self.spec.design.name
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "<camforge.Spec {:?} from {:?}>",
+            self.spec.design.name,
+            self.spec.path.display().to_string()
+        )
+    }
+
+    /// The analysis of the law as given: `camforge analyze --json`.
+    fn analyze<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        run_json(py, || json_text(&pipeline::analyze(&self.spec)?))
+    }
+
+    /// Forces, separation, motor torque and rocking: `camforge torque --json`.
+    ///
+    /// rpm: cam speed (None: the spec's `[drive] speed_rpm`); samples: samples per
+    /// revolution (12 to 1 000 000); trace: a path to write the trace CSV to (`--trace`).
+    #[pyo3(signature = (*, rpm = None, samples = 3600, trace = None))]
+    fn torque<'py>(
+        &self,
+        py: Python<'py>,
+        rpm: Option<f64>,
+        samples: i64,
+        trace: Option<PathBuf>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let options = TorqueOptions {
+            rpm,
+            samples: count_arg("samples", samples)?,
+        };
+        run_json(py, || {
+            let report = match &trace {
+                Some(path) => {
+                    let (report, csv) = pipeline::torque_with_trace(&self.spec, &options)?;
+                    camforge::output::write_atomic(path, csv.as_bytes())?;
+                    report
+                }
+                None => pipeline::torque(&self.spec, &options)?,
+            };
+            json_text(&report)
+        })
+    }
+
+    /// The viscoelastic stick–slip thrust: `camforge simulate --json`.
+    ///
+    /// model: 'paper' or 'kv-coulomb'; rpm: cam speed (None: the spec's); steps_per_rev:
+    /// time steps per revolution (12 to 1 000 000, sliders × steps at most 4 000 000);
+    /// target_sign: 'slider-velocity', 'previous-wall-velocity' or 'relative-velocity';
+    /// trace: a path to write the last revolution as CSV to (`--trace`).
+    #[pyo3(signature = (*, model = "paper", rpm = None, steps_per_rev = 3600,
+                        target_sign = "slider-velocity", trace = None))]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        model: &str,
+        rpm: Option<f64>,
+        steps_per_rev: i64,
+        target_sign: &str,
+        trace: Option<PathBuf>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let options = SimulateOptions {
+            model: wall_model(model)?,
+            rpm,
+            steps_per_rev: count_arg("steps_per_rev", steps_per_rev)?,
+            target_sign: self::target_sign(target_sign)?,
+        };
+        run_json(py, || {
+            let (report, run) = pipeline::simulate_run(&self.spec, &options)?;
+            if let Some(path) = &trace {
+                let mut sink = camforge::output::Sink::open(Some(path))?;
+                pipeline::write_trace(&run, &mut sink)?;
+                sink.finish()?;
+            }
+            json_text(&report)
+        })
+    }
+
+    /// The best law under the spec's `[limits]`, verified: `camforge optimize --json`.
+    ///
+    /// An infeasible problem is a report (status 'infeasible'), not an error — unless
+    /// emit_spec is given: then the optimum is written there as a complete spec
+    /// (`--emit-spec`), and InfeasibleError says why there is none.
+    #[pyo3(signature = (*, emit_spec = None))]
+    fn optimize<'py>(
+        &self,
+        py: Python<'py>,
+        emit_spec: Option<PathBuf>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        run_json(py, || {
+            let (report, result) = pipeline::optimize_run(&self.spec)?;
+            if let Some(path) = &emit_spec {
+                let Some(i) = result.best else {
+                    return Err(pipeline::optimize::infeasible(&self.spec, &result).into());
+                };
+                let text = pipeline::emitted_spec(&self.spec.source, &result.per_jumps[i])?;
+                camforge::output::write_atomic(path, text.as_bytes())?;
+            }
+            json_text(&report)
+        })
+    }
+
+    /// The Pareto front of one limit as CSV text: `camforge optimize --pareto LIMIT`.
+    ///
+    /// limit: 'ripple' (`max_ripple_cv`) or 'torque' (`max_motor_torque_mnm`); points: 2 to
+    /// 200.
+    #[pyo3(signature = (limit, *, points = 8))]
+    fn pareto(&self, py: Python<'_>, limit: &str, points: i64) -> PyResult<String> {
+        let which = pareto_limit(limit)?;
+        if !(2..=200).contains(&points) {
+            return Err(PyValueError::new_err(format!(
+                "points={points}: must lie in 2..=200"
+            )));
+        }
+        py.detach(|| pipeline::pareto(&self.spec, which, points as usize))
+            .map_err(|e| to_py_err(py, &e))
+    }
+
+    /// Writes what `camforge design SPEC --out OUT` writes (optimised when the spec has
+    /// `[optimize]`) and returns the summary: the command, the directory, the files and
+    /// their sizes, the verdict and the caveats. An existing `out` is replaced only with
+    /// force=True, and only when camforge wrote it.
+    #[pyo3(signature = (out, *, force = false))]
+    fn design<'py>(
+        &self,
+        py: Python<'py>,
+        out: PathBuf,
+        force: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.write(py, &out, force, true)
+    }
+
+    /// Writes what `camforge export SPEC --out OUT` writes (the law as given) and returns
+    /// the summary, as `design` does.
+    #[pyo3(signature = (out, *, force = false))]
+    fn export<'py>(
+        &self,
+        py: Python<'py>,
+        out: PathBuf,
+        force: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.write(py, &out, force, false)
+    }
+}
+
+impl Spec {
+    fn write<'py>(
+        &self,
+        py: Python<'py>,
+        out: &Path,
+        force: bool,
+        optimise: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        run_json(py, || {
+            json_text(&pipeline::write_design(
+                &self.spec,
+                out,
+                force,
+                optimise,
+                &|_| {},
+            )?)
+        })
+    }
+}
+
+/// Reads, parses and validates the spec file at `path` (a str or os.PathLike). A file that
+/// cannot be read raises OSError; a spec that is wrong, SpecError.
+#[pyfunction]
+fn load(py: Python<'_>, path: PathBuf) -> PyResult<Spec> {
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        PyOSError::new_err(format!("{}: cannot read the spec: {e}", path.display()))
+    })?;
+    parse(py, &path, text)
+}
+
+/// Parses and validates spec text. `path` names the spec in messages and, when the spec has
+/// no `name`, names the design by its stem.
+#[pyfunction]
+#[pyo3(signature = (text, path = PathBuf::from("<string>")), text_signature = "(text, path='<string>')")]
+fn loads(py: Python<'_>, text: String, path: PathBuf) -> PyResult<Spec> {
+    parse(py, &path, text)
+}
+
+fn parse(py: Python<'_>, path: &Path, text: String) -> PyResult<Spec> {
+    match py.detach(|| camforge::Spec::parse(path, text)) {
+        Ok(spec) => Ok(Spec { spec }),
+        Err(e) => Err(spec_error(py, &e)),
+    }
+}
+
+/// The compiled part of the `camforge` package.
+#[pymodule]
+fn _camforge(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<Spec>()?;
+    m.add_function(wrap_pyfunction!(load, m)?)?;
+    m.add_function(wrap_pyfunction!(loads, m)?)?;
+    m.add("SpecError", py.get_type::<SpecError>())?;
+    m.add("InfeasibleError", py.get_type::<InfeasibleError>())?;
+    Ok(())
+}

@@ -51,7 +51,8 @@ fn to_py_err(py: Python<'_>, e: &anyhow::Error) -> PyErr {
     let message = format!("{e:#}");
     if e.downcast_ref::<BadArgument>().is_some() {
         PyValueError::new_err(message)
-    } else if e.downcast_ref::<OutputError>().is_some() || e.downcast_ref::<std::io::Error>().is_some()
+    } else if e.downcast_ref::<OutputError>().is_some()
+        || e.downcast_ref::<std::io::Error>().is_some()
     {
         PyOSError::new_err(message)
     } else if e.downcast_ref::<Infeasible>().is_some() {
@@ -120,7 +121,7 @@ fn wall_model(name: &str) -> PyResult<WallModel> {
         "paper" => Ok(WallModel::Paper),
         "kv-coulomb" => Ok(WallModel::KvCoulomb),
         _ => Err(PyValueError::new_err(format!(
-            "model={name:?}: must be 'paper' or 'kv-coulomb'"
+            "model='{name}': must be 'paper' or 'kv-coulomb'"
         ))),
     }
 }
@@ -132,7 +133,7 @@ fn target_sign(name: &str) -> PyResult<TargetSign> {
         "previous-wall-velocity" => Ok(TargetSign::PreviousWallVelocity),
         "relative-velocity" => Ok(TargetSign::RelativeVelocity),
         _ => Err(PyValueError::new_err(format!(
-            "target_sign={name:?}: must be 'slider-velocity', 'previous-wall-velocity' or \
+            "target_sign='{name}': must be 'slider-velocity', 'previous-wall-velocity' or \
              'relative-velocity'"
         ))),
     }
@@ -144,7 +145,7 @@ fn pareto_limit(name: &str) -> PyResult<ParetoLimit> {
         "ripple" => Ok(ParetoLimit::Ripple),
         "torque" => Ok(ParetoLimit::Torque),
         _ => Err(PyValueError::new_err(format!(
-            "limit={name:?}: must be 'ripple' or 'torque'"
+            "limit='{name}': must be 'ripple' or 'torque'"
         ))),
     }
 }
@@ -340,13 +341,36 @@ impl Spec {
 }
 
 /// Reads, parses and validates the spec file at `path` (a str or os.PathLike). A file that
-/// cannot be read raises OSError; a spec that is wrong, SpecError.
+/// cannot be read raises OSError; one that is not UTF-8, or a spec that is wrong, SpecError.
 #[pyfunction]
 fn load(py: Python<'_>, path: PathBuf) -> PyResult<Spec> {
-    let text = std::fs::read_to_string(&path).map_err(|e| {
-        PyOSError::new_err(format!("{}: cannot read the spec: {e}", path.display()))
-    })?;
+    let bytes = std::fs::read(&path).map_err(|e| read_error(&path, &e))?;
+    let Ok(text) = String::from_utf8(bytes) else {
+        // not text: the library's own error (it reads the file again), as the command line
+        return match py.detach(|| camforge::Spec::load(&path)) {
+            Ok(spec) => Ok(Spec { spec }),
+            Err(e) => Err(spec_error(py, &e)),
+        };
+    };
     parse(py, &path, text)
+}
+
+/// The OSError of a spec file that cannot be read: `OSError(errno, strerror, filename)`, so
+/// Python picks the subclass (`FileNotFoundError`, `PermissionError`, …).
+fn read_error(path: &Path, e: &std::io::Error) -> PyErr {
+    let file = path.display().to_string();
+    match e.raw_os_error() {
+        Some(code) => {
+            let strerror = std::io::Error::from_raw_os_error(code).to_string();
+            // the Rust text ends with " (os error N)"; Python's strerror has no such tail
+            let strerror = match strerror.rfind(" (os error") {
+                Some(i) => strerror[..i].to_string(),
+                None => strerror,
+            };
+            PyOSError::new_err((code, strerror, file))
+        }
+        None => PyOSError::new_err(format!("{file}: cannot read the spec: {e}")),
+    }
 }
 
 /// Parses and validates spec text. `path` names the spec in messages and, when the spec has

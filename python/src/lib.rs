@@ -177,12 +177,10 @@ impl Spec {
         &self.spec.design.name
     }
 
-    fn __repr__(&self) -> String {
-        format!(
-            "<camforge.Spec {:?} from {:?}>",
-            self.spec.design.name,
-            self.spec.path.display().to_string()
-        )
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        let name = self.spec.design.name.as_str().into_pyobject(py)?.repr()?;
+        let path = self.path().into_pyobject(py)?.repr()?;
+        Ok(format!("<camforge.Spec {name} from {path}>"))
     }
 
     /// The analysis of the law as given: `camforge analyze --json`.

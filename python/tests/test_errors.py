@@ -59,7 +59,8 @@ def test_invalid_toml(cli, tmp_path):
 
 
 def test_loads_locates_in_the_text():
-    text = K1.read_text(encoding="utf-8").replace("friction_limit_n = 0.14", "friction_limit_n = -1.0")
+    text = K1.read_text(encoding="utf-8")
+    text = text.replace("friction_limit_n = 0.14", "friction_limit_n = -1.0")
     with pytest.raises(camforge.SpecError) as info:
         camforge.loads(text, "mine.toml")
     e = info.value
@@ -124,7 +125,8 @@ def test_infeasible_limits(cli, tmp_path):
     assert not (tmp_path / "best.toml").exists()
     with pytest.raises(camforge.InfeasibleError) as info:
         spec.design(tmp_path / "out")
-    assert str(info.value) == cli.error("design", path, "--out", tmp_path / "cli", expect_rc=3)
+    cli_out = tmp_path / "cli"
+    assert str(info.value) == cli.error("design", path, "--out", cli_out, expect_rc=3)
     assert not (tmp_path / "out").exists()
 
 

@@ -35,6 +35,11 @@ def test_loads_is_load(spec_path):
     assert from_text.analyze() == camforge.load(spec_path).analyze()
 
 
+def test_repr(spec_path):
+    spec = camforge.load(spec_path)
+    assert repr(spec) == f"<camforge.Spec {spec.name!r} from {spec_path!r}>"
+
+
 def test_loads_names_a_string(spec_path):
     spec = camforge.loads(open(spec_path, encoding="utf-8").read())
     assert spec.path == "<string>"
@@ -67,7 +72,10 @@ def test_torque_trace(cli, spec_path, tmp_path):
     "kwargs, flags",
     [
         ({"model": "paper"}, []),
-        ({"model": "kv-coulomb", "steps_per_rev": 720}, ["--model", "kv-coulomb", "--steps-per-rev", 720]),
+        (
+            {"model": "kv-coulomb", "steps_per_rev": 720},
+            ["--model", "kv-coulomb", "--steps-per-rev", 720],
+        ),
         (
             {"rpm": 30, "target_sign": "relative-velocity"},
             ["--rpm", 30, "--target-sign", "relative-velocity"],
@@ -82,8 +90,10 @@ def test_simulate(cli, spec_path, kwargs, flags):
 
 def test_simulate_trace(cli, tmp_path):
     path = str(EXAMPLES / "oscar-k1.toml")
-    camforge.load(path).simulate(model="kv-coulomb", steps_per_rev=120, trace=tmp_path / "py.csv")
-    cli.json("simulate", path, "--model", "kv-coulomb", "--steps-per-rev", 120, "--trace", tmp_path / "cli.csv")
+    spec = camforge.load(path)
+    spec.simulate(model="kv-coulomb", steps_per_rev=120, trace=tmp_path / "py.csv")
+    flags = ["--model", "kv-coulomb", "--steps-per-rev", 120]
+    cli.json("simulate", path, *flags, "--trace", tmp_path / "cli.csv")
     assert (tmp_path / "py.csv").read_bytes() == (tmp_path / "cli.csv").read_bytes()
 
 
@@ -125,7 +135,7 @@ def test_design_writes_what_the_command_line_writes(cli, spec_path, tmp_path, co
     assert {f["name"] for f in summary["files"]} == set(py_files) - {".camforge-output"}
     for f in summary["files"]:
         assert f["bytes"] == len(py_files[f["name"]])
-        assert f"{f['name']}" in done.stdout
+        assert f["name"] in done.stdout
     assert summary["verdict"] in done.stdout
     for caveat in summary["caveats"]:
         assert caveat in done.stdout

@@ -75,6 +75,9 @@ fn run(cli: Cli) -> anyhow::Result<()> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // SIGINT and SIGTERM remove the temporaries of outputs being written; without the handler
+    // (a system that refuses it) a stale temporary is still removed by the next run
+    let _ = camforge::output::cleanup::remove_on_signals();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

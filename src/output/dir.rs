@@ -69,18 +69,16 @@ pub fn write_dir(out: &Path, files: &[OutputFile], force: bool) -> anyhow::Resul
     let name = out
         .file_name()
         .ok_or_else(|| OutputError(format!("--out {}: not a directory name", out.display())))?;
-    let tmp = parent.join(format!(
-        ".{}.tmp-{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
+    let name = name.to_string_lossy();
+    let tmp = super::cleanup::temp_path(&parent, &name, "tmp");
     let result = (|| -> std::io::Result<()> {
         // missing parents are made, like `mkdir -p` (the README's `--out out/NAME` needs it)
         std::fs::create_dir_all(&parent)?;
+        super::cleanup::remove_stale(&parent, &name);
         if tmp.exists() {
             std::fs::remove_dir_all(&tmp)?;
         }
-        std::fs::create_dir(&tmp)?;
+        super::cleanup::create(&tmp, |p| std::fs::create_dir(p))?;
         std::fs::write(
             tmp.join(MARKER),
             b"written by camforge; `--force` may replace this directory\n",
@@ -93,6 +91,7 @@ pub fn write_dir(out: &Path, files: &[OutputFile], force: bool) -> anyhow::Resul
         }
         std::fs::rename(&tmp, out)
     })();
+    super::cleanup::release(&tmp);
     if let Err(e) = result {
         let _ = std::fs::remove_dir_all(&tmp);
         return Err(OutputError(format!("cannot write {}: {e}", out.display())).into());

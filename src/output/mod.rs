@@ -11,6 +11,7 @@ pub use self::dir::{MARKER, OutputFile, check_out, write_dir};
 pub use self::sink::Sink;
 use crate::error::OutputError;
 
+pub mod cleanup;
 mod dir;
 mod sink;
 
@@ -23,17 +24,16 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     let name = path
         .file_name()
         .with_context(|| format!("{} is not a file path", path.display()))?;
-    let tmp = dir.join(format!(
-        ".{}.tmp-{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
+    let name = name.to_string_lossy();
+    cleanup::remove_stale(&dir, &name);
+    let tmp = cleanup::temp_path(&dir, &name, "tmp");
     let result = (|| -> std::io::Result<()> {
-        let mut f = std::fs::File::create(&tmp)?;
+        let mut f = cleanup::create(&tmp, |p| std::fs::File::create(p))?;
         f.write_all(bytes)?;
         f.sync_all()?;
         std::fs::rename(&tmp, path)
     })();
+    cleanup::release(&tmp);
     if let Err(e) = result {
         let _ = std::fs::remove_file(&tmp);
         return Err(OutputError(format!("cannot write {}: {e}", path.display())).into());

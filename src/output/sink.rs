@@ -51,12 +51,10 @@ impl Sink {
             return Err(OutputError(format!("{} is not a file path", path.display())).into());
         };
         // not `write_atomic`'s temporary name: the two must never meet
-        let tmp = dir.join(format!(
-            ".{}.sweep-{}",
-            name.to_string_lossy(),
-            std::process::id()
-        ));
-        let file = File::create(&tmp).map_err(cannot)?;
+        let name = name.to_string_lossy();
+        super::cleanup::remove_stale(&dir, &name);
+        let tmp = super::cleanup::temp_path(&dir, &name, "sweep");
+        let file = super::cleanup::create(&tmp, |p| File::create(p)).map_err(cannot)?;
         Ok(Sink {
             inner: SinkKind::File {
                 out: Some(BufWriter::with_capacity(1 << 16, file)),
@@ -102,6 +100,7 @@ impl Sink {
                     .map_err(|e| e.into_error())
                     .and_then(|f| f.sync_all())
                     .and_then(|()| std::fs::rename(&tmp, &path));
+                super::cleanup::release(tmp);
                 done.map_err(|e| file_error(e, tmp, path))
             }
         }
@@ -115,7 +114,8 @@ impl Drop for Sink {
             SinkKind::Stdout { .. } => {}
             SinkKind::File { out, tmp, .. } => {
                 if out.take().is_some() {
-                    let _ = std::fs::remove_file(tmp);
+                    let _ = std::fs::remove_file(&*tmp);
+                    super::cleanup::release(tmp);
                 }
             }
         }
@@ -134,5 +134,6 @@ fn stdout_error(e: std::io::Error, gone: &mut bool) -> anyhow::Result<()> {
 
 fn file_error(e: std::io::Error, tmp: &Path, path: &Path) -> anyhow::Error {
     let _ = std::fs::remove_file(tmp);
+    super::cleanup::release(tmp);
     OutputError(format!("cannot write {}: {e}", path.display())).into()
 }

@@ -134,6 +134,51 @@ pub enum LawError {
         /// What makes the surface impossible.
         reason: String,
     },
+    /// A named builder or model parameter is outside the range where its physics has meaning;
+    /// `parameter` says which, so a caller can name the input it came from.
+    #[error("{parameter} = {}: {rule}", LawError::format_number(*value))]
+    BadParameter {
+        /// Which parameter.
+        parameter: Parameter,
+        /// The value given (SI).
+        value: f64,
+        /// The rule it breaks, in words, with the bound the caller can act on.
+        rule: String,
+    },
+}
+
+/// The parameters [`LawError::BadParameter`] names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Parameter {
+    /// [`crate::Motor::stall_torque`].
+    StallTorque,
+    /// [`crate::Motor::no_load_speed`].
+    NoLoadSpeed,
+    /// [`crate::Motor::gear_ratio`].
+    GearRatio,
+    /// [`crate::Motor::gear_efficiency`].
+    GearEfficiency,
+    /// [`crate::Motor::max_output_torque`].
+    MaxOutputTorque,
+    /// [`crate::OscarParams::advance_fraction`].
+    AdvanceFraction,
+    /// [`crate::OscarParams::dwell_fraction`].
+    DwellFraction,
+}
+
+impl std::fmt::Display for Parameter {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Parameter::StallTorque => "stall torque",
+            Parameter::NoLoadSpeed => "no-load speed",
+            Parameter::GearRatio => "gear ratio",
+            Parameter::GearEfficiency => "gear efficiency",
+            Parameter::MaxOutputTorque => "max output torque",
+            Parameter::AdvanceFraction => "advance fraction",
+            Parameter::DwellFraction => "dwell fraction",
+        })
+    }
 }
 
 /// Significant digits of [`LawError::format_number`].

@@ -39,7 +39,7 @@ mod torque;
 pub use crate::arc::{Arc, Bend};
 pub use crate::builders::{MIN_FILLET_RADIUS, OscarParams, oscar, polyline};
 pub use crate::duty::DutyFractions;
-pub use crate::error::LawError;
+pub use crate::error::{LawError, Parameter};
 pub use crate::geometry::RadiusSummary;
 pub use crate::kinematics::{Kinematics, slider_phase};
 pub use crate::law::{CamLaw, Corner, LiftState};

@@ -1,7 +1,7 @@
 //! A DC motor with a gearhead driving the cam: its output torque–speed line and the cam speed
 //! at which it covers a torque demand.
 
-use crate::error::LawError;
+use crate::error::{LawError, Parameter};
 
 /// A DC motor with gearhead (SI: N·m, rad/s).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,36 +34,105 @@ pub struct OperatingPoint {
 }
 
 impl Motor {
-    /// Checks the values.
+    /// A motor from its data, checked by [`Motor::validate`].
+    pub fn new(
+        stall_torque: f64,
+        no_load_speed: f64,
+        gear_ratio: f64,
+        gear_efficiency: f64,
+        max_output_torque: f64,
+    ) -> Result<Motor, LawError> {
+        let m = Motor {
+            stall_torque,
+            no_load_speed,
+            gear_ratio,
+            gear_efficiency,
+            max_output_torque,
+        };
+        m.validate()?;
+        Ok(m)
+    }
+
+    /// Checks the values: each finite and in range, and the derived figures of the output line
+    /// — the output stall torque `η G T_s`, the cam's no-load speed `ω_0 / G` and the line's
+    /// slope `η G² T_s / ω_0` — finite normal numbers, so that every figure of
+    /// [`Motor::operating_point`] is finite. A [`LawError::BadParameter`] names the parameter
+    /// and the bound it must meet given the others.
     pub fn validate(&self) -> Result<(), LawError> {
-        let bad = |name, value: f64, rule: &str| {
-            Err(LawError::InvalidInput {
-                name,
+        let bad = |parameter, value: f64, rule: String| {
+            Err(LawError::BadParameter {
+                parameter,
                 value,
-                rule: rule.into(),
+                rule,
             })
         };
-        if !(self.stall_torque.is_finite() && self.stall_torque > 0.0) {
-            return bad("stall torque", self.stall_torque, "must be above 0");
+        let positive = |v: f64| v.is_finite() && v > 0.0;
+        if !positive(self.stall_torque) {
+            return bad(
+                Parameter::StallTorque,
+                self.stall_torque,
+                "must be a finite torque above 0 N·m".into(),
+            );
         }
-        if !(self.no_load_speed.is_finite() && self.no_load_speed > 0.0) {
-            return bad("no-load speed", self.no_load_speed, "must be above 0");
-        }
-        if !(self.gear_ratio.is_finite() && self.gear_ratio > 0.0) {
-            return bad("gear ratio", self.gear_ratio, "must be above 0");
+        if !positive(self.gear_ratio) {
+            return bad(
+                Parameter::GearRatio,
+                self.gear_ratio,
+                "must be a finite ratio above 0".into(),
+            );
         }
         if !(self.gear_efficiency > 0.0 && self.gear_efficiency <= 1.0) {
             return bad(
-                "gear efficiency",
+                Parameter::GearEfficiency,
                 self.gear_efficiency,
-                "must lie in (0, 1]",
+                "must lie in (0, 1]".into(),
             );
         }
-        if !(self.max_output_torque.is_finite() && self.max_output_torque > 0.0) {
+        if !positive(self.max_output_torque) {
             return bad(
-                "max output torque",
+                Parameter::MaxOutputTorque,
                 self.max_output_torque,
-                "must be above 0",
+                "must be a finite torque above 0 N·m".into(),
+            );
+        }
+        let (g, eta) = (self.gear_ratio, self.gear_efficiency);
+        let tau0 = eta * g * self.stall_torque;
+        if !(tau0.is_finite() && tau0 >= f64::MIN_POSITIVE) {
+            let (lo, hi) = (f64::MIN_POSITIVE / (eta * g), f64::MAX / (eta * g));
+            return bad(
+                Parameter::StallTorque,
+                self.stall_torque,
+                format!(
+                    "the output stall torque η G T_s = {} N·m is not a normal finite number: with gear ratio {} and efficiency {}, the stall torque must lie in [{}, {}] N·m",
+                    LawError::format_number(tau0),
+                    LawError::format_number(g),
+                    LawError::format_number(eta),
+                    LawError::format_number(lo),
+                    LawError::format_number(hi)
+                ),
+            );
+        }
+        // ω_0 / G ≥ MIN_POSITIVE and η G² T_s / ω_0 = τ0 G / ω_0 ≤ MAX
+        let least = (g * f64::MIN_POSITIVE).max(tau0 / f64::MAX * g);
+        let w = self.no_load_speed;
+        let w0c = w / g;
+        let most = f64::MAX * g.min(1.0);
+        if !(w >= least
+            && w <= most
+            && w0c >= f64::MIN_POSITIVE
+            && w0c.is_finite()
+            && (tau0 / w0c).is_finite())
+        {
+            return bad(
+                Parameter::NoLoadSpeed,
+                w,
+                format!(
+                    "must lie in [{}, {}] rad/s: outside it the cam's no-load speed ω_0/G or the slope η G² T_s/ω_0 of the torque–speed line is not a normal finite number (gear ratio {}, output stall torque {} N·m)",
+                    LawError::format_number(least),
+                    LawError::format_number(most),
+                    LawError::format_number(g),
+                    LawError::format_number(tau0)
+                ),
             );
         }
         Ok(())
@@ -75,17 +144,26 @@ impl Motor {
     }
 
     /// Output torque available at cam speed `omega`: the line from `η G T_stall` at standstill to
-    /// 0 at the no-load speed, capped by the gearhead limit, N·m.
+    /// 0 at the no-load speed, capped by the gearhead limit, N·m. Finite for every motor and
+    /// speed: 0 from the no-load speed on (and for a NaN speed), the line's value clamped to
+    /// `[0, max_output_torque]` below it.
     pub fn available(&self, omega: f64) -> f64 {
-        let line = self.gear_efficiency
-            * self.gear_ratio
-            * self.stall_torque
-            * (1.0 - omega / self.no_load_cam_speed());
-        line.clamp(0.0, self.max_output_torque)
+        let w0 = self.no_load_cam_speed();
+        // `!(a < b)` is also true for NaN
+        if !(omega < w0) {
+            return 0.0;
+        }
+        let tau0 = self.gear_efficiency * self.gear_ratio * self.stall_torque;
+        let line = tau0 * (1.0 - (omega / w0).max(0.0));
+        if line.is_nan() {
+            return 0.0;
+        }
+        line.clamp(0.0, self.max_output_torque.max(0.0))
     }
 
     /// The cam speed where the available torque equals `demand(speed)` (bisection, 80 steps),
-    /// or a stall with its deficit.
+    /// or a stall with its deficit. Every figure is finite for a motor that passes
+    /// [`Motor::validate`] and a finite demand.
     pub fn operating_point(&self, demand: impl Fn(f64) -> f64) -> OperatingPoint {
         let d0 = demand(0.0);
         let a0 = self.available(0.0);
@@ -165,5 +243,41 @@ mod tests {
             .validate()
             .is_err()
         );
+    }
+
+    /// Issue 10.5: `no_load_rpm = 5e-324` gave `available: NaN`, `stalls: false` against a
+    /// 488 mN·m demand. The constructor refuses it naming the no-load speed, and the
+    /// operating point of the unchecked motor is finite (a stall).
+    #[test]
+    fn subnormal_no_load_speed_is_refused_and_finite() {
+        for w in [5e-324, 0.0, 1e-310, f64::MIN_POSITIVE] {
+            let m = Motor {
+                no_load_speed: w,
+                ..motor()
+            };
+            match Motor::new(2.9e-3, w, 256.0, 0.6, 0.1) {
+                Err(LawError::BadParameter {
+                    parameter: Parameter::NoLoadSpeed,
+                    ..
+                }) => {}
+                other => panic!("ω0 = {w:e}: {other:?}"),
+            }
+            let op = m.operating_point(|_| 0.488);
+            assert!(op.available.is_finite() && op.demand.is_finite() && op.deficit.is_finite());
+            assert!(op.stalls, "ω0 = {w:e}: {op:?}");
+        }
+        // a line whose slope overflows: η G² T_s / ω0 > MAX
+        let e = Motor::new(1e300, 1e-5, 1e3, 1.0, f64::MAX).unwrap_err();
+        assert!(
+            matches!(e, LawError::BadParameter { parameter: Parameter::NoLoadSpeed, .. }),
+            "{e}"
+        );
+        // an output stall torque that overflows names the stall torque
+        let e = Motor::new(1e306, 1.0, 1e3, 1.0, f64::MAX).unwrap_err();
+        assert!(
+            matches!(e, LawError::BadParameter { parameter: Parameter::StallTorque, .. }),
+            "{e}"
+        );
+        assert!(e.to_string().starts_with("stall torque = 1e306: "), "{e}");
     }
 }

@@ -2,7 +2,7 @@
 
 use std::f64::consts::TAU;
 
-use crate::error::LawError;
+use crate::error::{LawError, Parameter};
 use crate::law::CamLaw;
 use crate::{Arc, Bend, Line, Segment};
 
@@ -26,6 +26,16 @@ struct Fillet {
     centre: P,
     radius: f64,
     bend: Bend,
+}
+
+/// Every digit of `v` (the shortest text that reads back as `v`), in scientific notation
+/// outside `[1e-4, 1e9)`.
+fn all_digits(v: f64) -> String {
+    if v == 0.0 || (1e-4..1e9).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
 }
 
 /// A closed polyline law with a tangent circular fillet at each corner.
@@ -75,11 +85,22 @@ pub fn polyline(
             ));
         }
         if i > 0 && t <= corners[i - 1].0 {
-            return bad(format!(
-                "θ must increase strictly: {:.6}° follows {:.6}°",
-                t.to_degrees(),
-                corners[i - 1].0.to_degrees()
-            ));
+            let prev = corners[i - 1].0;
+            return bad(if t == prev {
+                format!(
+                    "θ must increase strictly: θ = {}° coincides with corner {}'s θ (they are one number in radians)",
+                    all_digits(t.to_degrees()),
+                    i - 1
+                )
+            } else {
+                format!(
+                    "θ must increase strictly: θ = {}° follows corner {}'s θ = {}°, {:e}° before it",
+                    all_digits(t.to_degrees()),
+                    i - 1,
+                    all_digits(prev.to_degrees()),
+                    (prev - t).to_degrees()
+                )
+            });
         }
         if t >= TAU {
             return bad(format!("θ = {:.6}° must be below 360°", t.to_degrees()));
@@ -321,12 +342,101 @@ impl OscarParams {
     }
 }
 
+impl OscarParams {
+    /// The least advance, dwell (unless 0) and rise fraction at `pitch_radius` (m): the
+    /// fraction of a revolution whose arc on the pitch circle is
+    /// [`crate::GEOMETRY_TOLERANCE`] long, `GEOMETRY_TOLERANCE / (2π r_p)`.
+    pub fn min_fraction(pitch_radius: f64) -> f64 {
+        crate::GEOMETRY_TOLERANCE / (TAU * pitch_radius)
+    }
+
+    /// Refuses a rise, fall or dwell of the computed corners shorter than half the geometry
+    /// tolerance (the other half is left to the round-off of the corner angles, so that a
+    /// fraction of [`OscarParams::min_fraction`] passes).
+    fn check_runs(&self, pitch_radius: f64, corners: &[(f64, f64)]) -> Result<(), LawError> {
+        let least = OscarParams::min_fraction(pitch_radius);
+        // shown rounded up, so that the value written passes
+        let shown = LawError::format_number(least * (1.0 + 1e-5));
+        let per = 1.0 / self.jumps as f64;
+        let (a, w) = (self.advance_fraction, self.dwell_fraction);
+        let len_mm = |run: f64| LawError::format_mm(run * pitch_radius);
+        let tol_mm = LawError::format_mm(crate::GEOMETRY_TOLERANCE);
+        let r_mm = LawError::format_mm(pitch_radius);
+        let n = corners.len();
+        let per_jump = if w > 0.0 { 3 } else { 2 };
+        // the rule on the fractions as given, then on the corners as computed
+        let given = [(1, a), (2, if w > 0.0 { w } else { f64::INFINITY }), (0, per - a - w)]
+            .into_iter()
+            .find(|&(_, f)| f < least)
+            .map(|(kind, f)| (kind, TAU * f));
+        let computed = (0..n).find_map(|i| {
+            let t1 = if i + 1 < n { corners[i + 1].0 } else { TAU };
+            let run = t1 - corners[i].0;
+            (run * pitch_radius < 0.5 * crate::GEOMETRY_TOLERANCE).then_some((i % per_jump, run))
+        });
+        if let Some((kind, run)) = given.or(computed) {
+            let err = |parameter, value, rule| {
+                Err(LawError::BadParameter {
+                    parameter,
+                    value,
+                    rule,
+                })
+            };
+            return match kind {
+                1 => err(
+                    Parameter::AdvanceFraction,
+                    a,
+                    format!(
+                        "the fall of a jump spans {} mm of the pitch circle (radius {r_mm} mm), less than the geometry tolerance of {tol_mm} mm, so it cannot be told from a corner: the advance fraction must be at least {shown} at this radius",
+                        len_mm(run)
+                    ),
+                ),
+                2 => err(
+                    Parameter::DwellFraction,
+                    w,
+                    format!(
+                        "the dwell of a jump spans {} mm of the pitch circle (radius {r_mm} mm), less than the geometry tolerance of {tol_mm} mm, so it cannot be told from a corner: the dwell fraction must be 0 or at least {shown} at this radius",
+                        len_mm(run)
+                    ),
+                ),
+                _ => {
+                    let (parameter, value) = if a > per - least || w == 0.0 {
+                        (Parameter::AdvanceFraction, a)
+                    } else {
+                        (Parameter::DwellFraction, w)
+                    };
+                    err(
+                        parameter,
+                        value,
+                        format!(
+                            "the rise of a jump spans {} mm of the pitch circle (radius {r_mm} mm), less than the geometry tolerance of {tol_mm} mm: advance + dwell = {} must be at most 1/k − {shown} = {}",
+                            len_mm(run),
+                            LawError::format_number(a + w),
+                            LawError::format_number(per - least * (1.0 + 1e-5))
+                        ),
+                    )
+                }
+            };
+        }
+        Ok(())
+    }
+}
+
 /// The OSCAR family: `k` identical jumps of a linear rise (retraction) of `1/k − a − w`, a
 /// linear fall (advance) of `a` and a dwell of `w` per jump, lift 0 → H → 0, one fillet radius
 /// at every corner. θ = 0 is the corner where the dwell ends and the first rise starts.
+///
+/// Each rise, fall and dwell must span at least [`crate::GEOMETRY_TOLERANCE`] of the pitch
+/// circle: a shorter run cannot be told from a corner (and a fraction below the round-off of
+/// the corner angles drops out of them altogether). [`OscarParams::min_fraction`] is the
+/// least fraction that does at `pitch_radius`; a fraction below it is a
+/// [`LawError::BadParameter`] naming the advance or the dwell fraction.
 pub fn oscar(pitch_radius: f64, p: &OscarParams) -> Result<CamLaw, LawError> {
     p.validate()?;
     let corners = p.corners();
+    if pitch_radius.is_finite() && pitch_radius > 0.0 {
+        p.check_runs(pitch_radius, &corners)?;
+    }
     let fillets = vec![p.blend; corners.len()];
     polyline(pitch_radius, &corners, &fillets)
 }
@@ -468,6 +578,95 @@ mod tests {
             polyline(R, &[(0.0, 0.0), (1.0, 0.01)], &[0.0, -1.0]),
             Err(LawError::BadCorner { corner: 1, .. })
         ));
+    }
+
+    /// Issue 10.6: corners one ulp apart were "0.000000° follows 0.000000°".
+    #[test]
+    fn polyline_close_corners_show_their_difference() {
+        let t = 0.5_f64;
+        let next = f64::from_bits(t.to_bits() + 1);
+        let e = polyline(R, &[(0.0, 0.0), (next, 0.01), (t, 0.0)], &[0.0; 3]).unwrap_err();
+        let msg = e.to_string();
+        let (a, b) = (all_digits(next.to_degrees()), all_digits(t.to_degrees()));
+        assert_ne!(a, b);
+        assert!(msg.contains(&a) && msg.contains(&b), "{msg}");
+        let e = polyline(R, &[(0.0, 0.0), (t, 0.01), (t, 0.0)], &[0.0; 3]).unwrap_err();
+        assert!(e.to_string().contains("coincides with corner 1"), "{e}");
+    }
+
+    fn fraction_error(p: &OscarParams) -> Option<Parameter> {
+        match oscar(R, p) {
+            Err(LawError::BadParameter { parameter, .. }) => Some(parameter),
+            Ok(_) => None,
+            Err(e) => panic!("{p:?}: not a parameter error: {e}"),
+        }
+    }
+
+    /// Issue 10.6: fractions too small for distinct corners gave messages about corners
+    /// (θ = 360°) or joints (a lift jump of 10 mm) that the user never wrote.
+    #[test]
+    fn oscar_refuses_fractions_below_the_geometry_tolerance() {
+        let least = OscarParams::min_fraction(R);
+        for k in [1u32, 2, 7, 360] {
+            let per = 1.0 / k as f64;
+            let ok = OscarParams {
+                advance_fraction: 0.3 * per,
+                dwell_fraction: 0.0,
+                ..OscarParams::paper(k, 0.0)
+            };
+            for w in [1e-300, 1e-20, 1e-17, 1e-12, 0.9 * least] {
+                let p = OscarParams {
+                    dwell_fraction: w,
+                    ..ok
+                };
+                assert_eq!(fraction_error(&p), Some(Parameter::DwellFraction), "k {k}, w {w:e}");
+            }
+            for a in [1e-300, 1e-17, 1e-12, 0.9 * least, per - 1e-14, per - 0.9 * least] {
+                let p = OscarParams {
+                    advance_fraction: a,
+                    ..ok
+                };
+                assert_eq!(fraction_error(&p), Some(Parameter::AdvanceFraction), "k {k}, a {a:e}");
+            }
+            // a dwell that leaves no room for the rise names the dwell
+            let p = OscarParams {
+                dwell_fraction: per - 0.3 * per - 0.5 * least,
+                ..ok
+            };
+            assert_eq!(fraction_error(&p), Some(Parameter::DwellFraction), "k {k}");
+            // the least fraction shown in the message passes
+            let shown = least * (1.0 + 1e-5);
+            for p in [
+                OscarParams {
+                    advance_fraction: shown,
+                    ..ok
+                },
+                OscarParams {
+                    dwell_fraction: shown,
+                    ..ok
+                },
+                OscarParams {
+                    advance_fraction: per - shown,
+                    ..ok
+                },
+            ] {
+                assert_eq!(fraction_error(&p), None, "{p:?}");
+            }
+        }
+        let e = oscar(
+            R,
+            &OscarParams {
+                advance_fraction: 1e-12,
+                ..OscarParams::paper(1, 0.0)
+            },
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.starts_with("advance fraction = 1e-12: the fall of a jump spans")
+                && e.contains("must be at least 1.59157e-8"),
+            "{e}"
+        );
     }
 
     #[test]

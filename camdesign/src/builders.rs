@@ -365,10 +365,14 @@ impl OscarParams {
         let n = corners.len();
         let per_jump = if w > 0.0 { 3 } else { 2 };
         // the rule on the fractions as given, then on the corners as computed
-        let given = [(1, a), (2, if w > 0.0 { w } else { f64::INFINITY }), (0, per - a - w)]
-            .into_iter()
-            .find(|&(_, f)| f < least)
-            .map(|(kind, f)| (kind, TAU * f));
+        let given = [
+            (1, a),
+            (2, if w > 0.0 { w } else { f64::INFINITY }),
+            (0, per - a - w),
+        ]
+        .into_iter()
+        .find(|&(_, f)| f < least)
+        .map(|(kind, f)| (kind, TAU * f));
         let computed = (0..n).find_map(|i| {
             let t1 = if i + 1 < n { corners[i + 1].0 } else { TAU };
             let run = t1 - corners[i].0;
@@ -619,14 +623,29 @@ mod tests {
                     dwell_fraction: w,
                     ..ok
                 };
-                assert_eq!(fraction_error(&p), Some(Parameter::DwellFraction), "k {k}, w {w:e}");
+                assert_eq!(
+                    fraction_error(&p),
+                    Some(Parameter::DwellFraction),
+                    "k {k}, w {w:e}"
+                );
             }
-            for a in [1e-300, 1e-17, 1e-12, 0.9 * least, per - 1e-14, per - 0.9 * least] {
+            for a in [
+                1e-300,
+                1e-17,
+                1e-12,
+                0.9 * least,
+                per - 1e-14,
+                per - 0.9 * least,
+            ] {
                 let p = OscarParams {
                     advance_fraction: a,
                     ..ok
                 };
-                assert_eq!(fraction_error(&p), Some(Parameter::AdvanceFraction), "k {k}, a {a:e}");
+                assert_eq!(
+                    fraction_error(&p),
+                    Some(Parameter::AdvanceFraction),
+                    "k {k}, a {a:e}"
+                );
             }
             // a dwell that leaves no room for the rise names the dwell
             let p = OscarParams {

@@ -269,13 +269,25 @@ mod tests {
         // a line whose slope overflows: η G² T_s / ω0 > MAX
         let e = Motor::new(1e300, 1e-5, 1e3, 1.0, f64::MAX).unwrap_err();
         assert!(
-            matches!(e, LawError::BadParameter { parameter: Parameter::NoLoadSpeed, .. }),
+            matches!(
+                e,
+                LawError::BadParameter {
+                    parameter: Parameter::NoLoadSpeed,
+                    ..
+                }
+            ),
             "{e}"
         );
         // an output stall torque that overflows names the stall torque
         let e = Motor::new(1e306, 1.0, 1e3, 1.0, f64::MAX).unwrap_err();
         assert!(
-            matches!(e, LawError::BadParameter { parameter: Parameter::StallTorque, .. }),
+            matches!(
+                e,
+                LawError::BadParameter {
+                    parameter: Parameter::StallTorque,
+                    ..
+                }
+            ),
             "{e}"
         );
         assert!(e.to_string().starts_with("stall torque = 1e306: "), "{e}");

@@ -93,6 +93,17 @@ pub enum TissueError {
         /// What the recording lacks.
         reason: String,
     },
+    /// A fitted figure is too large or too small for a double in the recording's units
+    /// (the fit itself runs in units where the recording is of order one).
+    #[error(
+        "{quantity} is about 1e{log10:.0} in the recording's units, beyond the range of a double: write the recording in other units"
+    )]
+    OutOfRange {
+        /// The figure.
+        quantity: &'static str,
+        /// Its base-10 logarithm.
+        log10: f64,
+    },
     /// The relaxation-time optimisation failed.
     #[error("relaxation-time fit failed: {0}")]
     Optimizer(String),

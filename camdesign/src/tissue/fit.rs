@@ -135,6 +135,19 @@ pub fn model_force(
     target: TargetSign,
 ) -> Result<Vec<f64>, TissueError> {
     rec.validate()?;
+    let scales = Scales::of(rec);
+    let unit = scales.normalise(rec);
+    let force = model_force_unit(&unit, &scales.params_to_unit(params), convention, target)?;
+    Ok(force.into_iter().map(|f| ldexp(f, scales.f)).collect())
+}
+
+/// [`model_force`] on a checked recording in the scaled units.
+fn model_force_unit(
+    rec: &Recording,
+    params: &WallParams,
+    convention: ForceConvention,
+    target: TargetSign,
+) -> Result<Vec<f64>, TissueError> {
     let s = convention.resolve(rec).sign();
     let out = simulate_series(
         WallModel::Paper,
@@ -146,10 +159,22 @@ pub fn model_force(
     Ok(out.iter().map(|w| s * w.wall).collect())
 }
 
-/// Fits the wall parameters to `rec` (see the module docs).
+/// Fits the wall parameters to `rec` (see the module docs). The fit runs on the recording
+/// scaled by powers of two to a time step, displacement and force of order one, so it does
+/// not depend on the recording's units: scaling the force by `a`, the displacement by `b`
+/// and the time by `s` scales `k` by `a/b`, `c` by `a s/b`, the limits by `a` and the
+/// relaxation times by `s` ([`TissueError::OutOfRange`] if a figure then leaves the range of
+/// a double).
 pub fn fit(rec: &Recording, opts: &FitOptions) -> Result<TissueFit, TissueError> {
     opts.validate()?;
     rec.validate()?;
+    let scales = Scales::of(rec);
+    let unit = fit_unit(&scales.normalise(rec), opts)?;
+    scales.unscale(unit)
+}
+
+/// [`fit`] of a checked recording in the scaled units.
+fn fit_unit(rec: &Recording, opts: &FitOptions) -> Result<TissueFit, TissueError> {
     let convention = opts.convention.resolve(rec);
     let sgn = convention.sign();
     let dt = rec.dt();
@@ -192,7 +217,7 @@ pub fn fit(rec: &Recording, opts: &FitOptions) -> Result<TissueFit, TissueError>
         tau_retract: slip.tau_ret,
         tau_advance: slip.tau_adv,
     };
-    let model = model_force(rec, &params, convention, opts.target_sign)?;
+    let model = model_force_unit(rec, &params, convention, opts.target_sign)?;
     let sse: f64 = model
         .iter()
         .zip(&rec.force)

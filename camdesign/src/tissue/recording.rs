@@ -66,9 +66,11 @@ impl Recording {
 
     /// Parses CSV text: the header [`CSV_HEADER`] (fields may be padded with blanks), then
     /// one row `time_s, slider_displacement_m, force_n` per sample. Blank lines are skipped
-    /// and `\r\n` line ends accepted. Errors name the 1-based line.
+    /// and `\r\n` line ends accepted, and so is a UTF-8 byte-order mark before the header (as
+    /// spreadsheets write it). Errors name the 1-based line.
     pub fn from_csv(text: &str) -> Result<Recording, TissueError> {
         const COLUMNS: [&str; 3] = ["time_s", "slider_displacement_m", "force_n"];
+        let text = text.strip_prefix('\u{FEFF}').unwrap_or(text);
         let mut lines = text
             .lines()
             .enumerate()
@@ -207,7 +209,17 @@ impl ForceConvention {
         match self {
             ForceConvention::Auto => {
                 let v = displacement_steps(&rec.displacement);
-                let s: f64 = rec.force.iter().zip(&v).map(|(f, v)| f * sign(*v)).sum();
+                // the force over its largest magnitude: the sum cannot overflow
+                let m = rec
+                    .force
+                    .iter()
+                    .fold(f64::MIN_POSITIVE, |a, f| a.max(f.abs()));
+                let s: f64 = rec
+                    .force
+                    .iter()
+                    .zip(&v)
+                    .map(|(f, v)| f / m * sign(*v))
+                    .sum();
                 if s < 0.0 {
                     ForceConvention::Traction
                 } else {

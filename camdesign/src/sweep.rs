@@ -5,7 +5,8 @@
 //! Each grid point is the sharp `k`-jump law with per-jump rise `d_ret/k`, fall `d_adv/k` and
 //! dwell `(1 − d_ret − d_adv)/k`, whose motion phases are built directly (no geometry needed:
 //! the ideal model depends on the phases only), and is evaluated exactly by
-//! [`IdealThrust::from_phases`] with `mu_k N = 1`, no loss.
+//! [`IdealThrust::from_phases`] with `mu_k N = 1`, no loss, reduced to one jump on
+//! `n / gcd(k, n)` sliders ([`evaluate`]: the cost of a cell does not grow with `k`).
 //!
 //! The grid cells are generated lazily ([`cells`]) and evaluated a chunk at a time
 //! ([`for_each_chunk`]), so a sweep streamed to its output holds one chunk of points, not the
@@ -90,19 +91,41 @@ pub fn jump_phases(jumps: u32, retract: f64, advance: f64) -> Vec<MotionPhase> {
     out
 }
 
-/// Evaluates one grid point.
+/// Greatest common divisor (`gcd(0, b) = b`).
+fn gcd(mut a: usize, mut b: usize) -> usize {
+    while a != 0 {
+        (a, b) = (b % a, a);
+    }
+    b
+}
+
+/// Evaluates one grid point, exactly, at a cost that does not grow with `k`.
+///
+/// The `k`-jump law repeats every `2π/k`, so slider `i` of `n` sees it at the offset
+/// `i k/n` of a jump, modulo one jump. With `g = gcd(k, n)` and `n' = n/g` these offsets are
+/// the multiples of `1/n'`, each taken by `g` sliders, so the capsule thrust is
+/// `T_{k,n}(θ) = g T_{1,n'}(k θ)`: the single-jump law with the same fractions on `n'`
+/// sliders, its angle compressed `k` times. Its mean and spread per slider and its ripple are
+/// those of `(1, n')`; it has `k` times the peaks per revolution. The exact event-driven
+/// evaluation of `(1, n')` ([`IdealThrust::from_phases`]) then costs its `3` events and `n'`
+/// look-ups instead of the `3k` events of the `k`-jump law.
 pub fn evaluate(jumps: u32, sliders: usize, retract: f64, advance: f64) -> SweepPoint {
-    let t = IdealThrust::from_phases(&jump_phases(jumps, retract, advance), sliders, 1.0, 0.0);
+    let k = jumps.max(1);
+    let g = gcd(k as usize, sliders.max(1));
+    let reduced = sliders.max(1) / g;
+    let t = IdealThrust::from_phases(&jump_phases(1, retract, advance), reduced, 1.0, 0.0);
+    // per slider of the whole capsule: g T_{1,n'} over n = g n' sliders
     let n = sliders as f64;
+    let g = g as f64;
     SweepPoint {
         jumps,
         sliders,
         retract,
         advance,
-        mean_normalized: t.mean / n,
+        mean_normalized: g * t.mean / n,
         ripple_cv: t.ripple_cv().unwrap_or(f64::NAN),
-        peak_to_peak_normalized: t.peak_to_peak() / n,
-        peaks_per_rev: t.peaks_per_rev,
+        peak_to_peak_normalized: g * t.peak_to_peak() / n,
+        peaks_per_rev: t.peaks_per_rev * k as usize,
     }
 }
 

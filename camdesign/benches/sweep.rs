@@ -4,7 +4,7 @@
 use std::hint::black_box;
 
 use camdesign::sweep::{CHUNK, Lattice, cells, evaluate, for_each_chunk};
-use camdesign::{IdealThrust, OscarParams, oscar};
+use camdesign::{DriveModel, IdealThrust, OscarParams, SliderLoads, oscar};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 
 /// The cap sweep's `(k, n)` pairs on a coarser lattice: 360 × 13 × 21 = 98 280 cells (the
@@ -59,5 +59,33 @@ fn bench_many_sliders(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_cap_sweep, bench_cell, bench_many_sliders);
+/// For comparison, what `optimize` and `design` also evaluate per candidate: the motor torque
+/// at 3600 samples (the optimiser's `SEARCH_SAMPLES`), `O(n · max(3600, n))`.
+fn bench_torque_many_sliders(c: &mut Criterion) {
+    let law = oscar(0.010, &OscarParams::paper(3, 0.0)).unwrap();
+    let loads = SliderLoads {
+        mass: 0.0015,
+        spring_rate: 5000.0,
+        preload: 2.0,
+        wall_friction: 0.14,
+        guide_friction: 0.02,
+        contact_friction: 0.1,
+    };
+    let mut g = c.benchmark_group("torque_sliders");
+    for n in [12usize, 1000] {
+        let model = DriveModel::new(&law, n, loads, 0.0, 0.009).unwrap();
+        g.bench_with_input(BenchmarkId::new("k3_3600_samples", n), &n, |b, _| {
+            b.iter(|| model.motor_torque(black_box(1.047), 3600).max)
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    bench_cap_sweep,
+    bench_cell,
+    bench_many_sliders,
+    bench_torque_many_sliders
+);
 criterion_main!(benches);

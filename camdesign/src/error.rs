@@ -134,6 +134,17 @@ pub enum LawError {
         /// What makes the surface impossible.
         reason: String,
     },
+    /// A wall parameter of a stick–slip run is outside its valid range (the parameter is
+    /// named, so that a caller can point at its own key for it).
+    #[error("{parameter} = {}: {rule}", LawError::format_number(*value))]
+    InvalidWallParameter {
+        /// Which wall parameter.
+        parameter: crate::stickslip::WallParameter,
+        /// The value given, SI.
+        value: f64,
+        /// The rule it breaks, in words.
+        rule: String,
+    },
 }
 
 /// Significant digits of [`LawError::format_number`].

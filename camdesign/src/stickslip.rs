@@ -261,7 +261,8 @@ pub enum TargetSign {
 /// Wall and friction parameters of one slider's contact, SI.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct WallParams {
-    /// Elongation stiffness of the wall `k_tissue`, N/m (> 0).
+    /// Elongation stiffness of the wall `k_tissue`, N/m (≥ 0; `paper` needs > 0, at 0
+    /// `kv-coulomb` is a purely viscous wall).
     pub stiffness: f64,
     /// Viscous damping of the wall `c_tissue`, N·s/m (≥ 0).
     pub damping: f64,
@@ -288,53 +289,105 @@ impl WallParams {
         tau_advance: 0.02,
     };
 
-    /// Checks every parameter's range (the relaxation times are checked for both models).
+    /// Checks every parameter's range (the relaxation times are checked for both models);
+    /// an error names the parameter ([`LawError::InvalidWallParameter`]). A stiffness of 0
+    /// passes here (a purely viscous wall for `kv-coulomb`); `paper` refuses it when run.
     pub fn validate(&self) -> Result<(), LawError> {
-        // (name, value, must be strictly positive, rule)
+        use WallParameter as P;
+        // (parameter, value, must be strictly positive, rule)
         let checks = [
             (
-                "wall stiffness",
+                P::Stiffness,
                 self.stiffness,
-                true,
-                "must be a finite stiffness above 0 N/m",
+                false,
+                "must be a finite stiffness ≥ 0 N/m",
             ),
             (
-                "wall damping",
+                P::Damping,
                 self.damping,
                 false,
                 "must be a finite damping ≥ 0 N·s/m",
             ),
             (
-                "static friction limit",
+                P::StaticLimit,
                 self.static_limit,
                 false,
                 "must be a finite force ≥ 0 N",
             ),
             (
-                "kinetic friction limit",
+                P::FrictionLimit,
                 self.friction_limit,
                 false,
                 "must be a finite force ≥ 0 N",
             ),
             (
-                "retraction relaxation time",
+                P::TauRetract,
                 self.tau_retract,
                 true,
                 "must be a finite time above 0 s",
             ),
             (
-                "advance relaxation time",
+                P::TauAdvance,
                 self.tau_advance,
                 true,
                 "must be a finite time above 0 s",
             ),
         ];
-        check_ranges(&checks)
+        for (parameter, value, strictly, rule) in checks {
+            let ok = value.is_finite() && if strictly { value > 0.0 } else { value >= 0.0 };
+            if !ok {
+                return Err(LawError::InvalidWallParameter {
+                    parameter,
+                    value,
+                    rule: rule.into(),
+                });
+            }
+        }
+        Ok(())
     }
 
     /// Static limit of the `kv-coulomb` model, `L_s = max(mu_s N, mu_k N)`, N.
     pub fn kv_static_limit(&self) -> f64 {
         self.static_limit.max(self.friction_limit)
+    }
+}
+
+/// One field of [`WallParams`], as named in an [`LawError::InvalidWallParameter`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
+pub enum WallParameter {
+    /// [`WallParams::stiffness`].
+    Stiffness,
+    /// [`WallParams::damping`].
+    Damping,
+    /// [`WallParams::static_limit`].
+    StaticLimit,
+    /// [`WallParams::friction_limit`].
+    FrictionLimit,
+    /// [`WallParams::tau_retract`].
+    TauRetract,
+    /// [`WallParams::tau_advance`].
+    TauAdvance,
+}
+
+impl WallParameter {
+    /// The parameter in words, as messages name it (`wall stiffness`, …).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            WallParameter::Stiffness => "wall stiffness",
+            WallParameter::Damping => "wall damping",
+            WallParameter::StaticLimit => "static friction limit",
+            WallParameter::FrictionLimit => "kinetic friction limit",
+            WallParameter::TauRetract => "retraction relaxation time",
+            WallParameter::TauAdvance => "advance relaxation time",
+        }
+    }
+}
+
+impl fmt::Display for WallParameter {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
     }
 }
 
@@ -391,7 +444,9 @@ pub struct PaperWall {
 
 impl PaperWall {
     /// The documented initial state (STICK, or SLIP when `mu_s N = 0`; `x_w = v_w = F_w = 0`)
-    /// with the slider at `x_slider0` (m), for a fixed step `dt` (s).
+    /// with the slider at `x_slider0` (m), for a fixed step `dt` (s). A wall stiffness of 0
+    /// is refused ([`LawError::InvalidWallParameter`]): the slip branch relaxes `x_w`
+    /// towards `F_w / k`.
     pub fn new(
         params: &WallParams,
         dt: f64,
@@ -399,6 +454,7 @@ impl PaperWall {
         target: TargetSign,
     ) -> Result<PaperWall, LawError> {
         params.validate()?;
+        check_paper_wall(params)?;
         check_dt(dt)?;
         if !x_slider0.is_finite() {
             return Err(invalid(
@@ -542,8 +598,12 @@ impl KvCoulombWall {
             ));
         }
         let (k, c) = (params.stiffness, params.damping);
-        let t_relax = c / k;
-        let (decay, gain) = if c > 0.0 {
+        // k = 0: no spring, the wall never relaxes (T = ∞); the slip branch integrates
+        // c ẋ_w = s mu_k N directly and needs neither factor
+        let t_relax = if k > 0.0 { c / k } else { f64::INFINITY };
+        let (decay, gain) = if k == 0.0 {
+            (1.0, dt)
+        } else if c > 0.0 {
             let e = (-dt / t_relax).exp();
             (e, -t_relax * (-dt / t_relax).exp_m1())
         } else {
@@ -607,6 +667,9 @@ impl KvCoulombWall {
     fn slide(&mut self, v: f64, rem: f64, check_start: bool, sums: &mut StepSums) -> (f64, bool) {
         let (k, c, mu_k, s) = (self.k, self.c, self.mu_k, self.dir);
         let a = s * v;
+        if k == 0.0 {
+            return self.slide_viscous(v, rem, check_start, sums);
+        }
         let x_eq = s * mu_k / k;
         if c == 0.0 {
             // massless spring: relaxed at once, slips while the slider moves along s
@@ -659,6 +722,32 @@ impl KvCoulombWall {
             self.slip = false;
         }
         (t, false)
+    }
+}
+
+impl KvCoulombWall {
+    /// Slip of a wall without a spring (`k = 0`): `c ẋ_w = s mu_k N`, so
+    /// `s v_rel = s v − mu_k N / c` is constant within the step and slip ends only at a
+    /// step boundary, when `c s v_rel = s c v − mu_k N` is no longer positive (or at once
+    /// with `c = 0`, where no force can be needed: the wall then offers none).
+    #[inline]
+    fn slide_viscous(
+        &mut self,
+        v: f64,
+        rem: f64,
+        check_start: bool,
+        sums: &mut StepSums,
+    ) -> (f64, bool) {
+        let (c, mu_k, s) = (self.c, self.mu_k, self.dir);
+        let gap = s * c * v - mu_k;
+        if c == 0.0 || (check_start && (gap < 0.0 || (gap == 0.0 && s * v <= 0.0))) {
+            self.slip = false;
+            return (0.0, true);
+        }
+        sums.impulse += s * mu_k * rem;
+        sums.slip_time += rem;
+        self.x_wall += s * mu_k / c * rem;
+        (rem, false)
     }
 }
 
@@ -811,6 +900,13 @@ pub struct StickSlipSettings {
     /// Allowed change of the cycle mean in the step check, as a share of the friction
     /// capacity `n L_s`.
     pub step_tol: f64,
+    /// When the step check fails, double the steps per revolution until two successive runs
+    /// agree (within `max_slider_steps`) instead of reporting
+    /// [`SteadyState::StepSensitive`] (see [`simulate_capsule`]).
+    pub refine: bool,
+    /// Cap on `sliders × steps_per_rev` of the requested run and of every refinement run
+    /// (≥ 1, at most [`MAX_SLIDER_STEPS`]).
+    pub max_slider_steps: usize,
 }
 
 impl StickSlipSettings {
@@ -827,7 +923,7 @@ impl StickSlipSettings {
 
     /// Settings with the defaults: 3600 steps per revolution, at most 200 revolutions,
     /// tolerance `1e-6 N + 1e-6 |mean|`, `F_target` by the slider velocity, step check on
-    /// with tolerance `0.01 n L_s`.
+    /// with tolerance `0.01 n L_s` and refinement up to [`MAX_SLIDER_STEPS`] slider-steps.
     pub fn new(model: WallModel, sliders: usize, omega: f64) -> StickSlipSettings {
         StickSlipSettings {
             model,
@@ -840,6 +936,8 @@ impl StickSlipSettings {
             target_sign: TargetSign::default(),
             step_check: true,
             step_tol: Self::DEFAULT_STEP_TOL,
+            refine: true,
+            max_slider_steps: MAX_SLIDER_STEPS,
         }
     }
 
@@ -867,12 +965,20 @@ impl StickSlipSettings {
                 "must be at least 8",
             ));
         }
+        if self.max_slider_steps == 0 || self.max_slider_steps > MAX_SLIDER_STEPS {
+            return Err(invalid(
+                "slider-step cap",
+                self.max_slider_steps as f64,
+                &format!("must be at least 1 and at most {MAX_SLIDER_STEPS}"),
+            ));
+        }
+        let cap = self.max_slider_steps;
         let work = self.sliders.checked_mul(self.steps_per_rev);
-        if work.is_none_or(|w| w > MAX_SLIDER_STEPS) {
+        if work.is_none_or(|w| w > cap) {
             return Err(invalid(
                 "sliders × steps per revolution",
                 self.sliders as f64 * self.steps_per_rev as f64,
-                &format!("must be at most {MAX_SLIDER_STEPS}"),
+                &format!("must be at most {cap}"),
             ));
         }
         if self.max_revolutions < 2 {
@@ -926,13 +1032,17 @@ pub enum SteadyState {
     /// A force left `RUNAWAY_FACTOR` times the run's force scale.
     Runaway,
     /// The run settled, but the check run at half the step did not settle or gave another
-    /// cycle mean: the result is an artefact of the step.
+    /// cycle mean, and refinement was off: the result is an artefact of the step.
     StepSensitive,
+    /// The run settled, but refinement reached the cap on `sliders × steps per revolution`
+    /// before two successive runs agreed: the figures (of the finest run) still depend on
+    /// the step.
+    StepCapReached,
 }
 
 impl SteadyState {
-    /// The status's name: `converged`, `max-revolutions`, `non-finite`, `runaway` or
-    /// `step-sensitive`.
+    /// The status's name: `converged`, `max-revolutions`, `non-finite`, `runaway`,
+    /// `step-sensitive` or `step-cap-reached`.
     pub fn as_str(self) -> &'static str {
         match self {
             SteadyState::Converged => "converged",
@@ -940,6 +1050,7 @@ impl SteadyState {
             SteadyState::NonFinite => "non-finite",
             SteadyState::Runaway => "runaway",
             SteadyState::StepSensitive => "step-sensitive",
+            SteadyState::StepCapReached => "step-cap-reached",
         }
     }
 }
@@ -977,8 +1088,9 @@ pub struct StickSlipSummary {
     pub mean_slider_force_n: f64,
     /// Cycle mean of `Σ_i k x_w,i`, N.
     pub mean_elastic_n: f64,
-    /// Ripple: standard deviation over mean of the capsule thrust trace (NaN when the mean is
-    /// 0: the cv is undefined).
+    /// Ripple: standard deviation over the magnitude of the mean of the capsule thrust trace,
+    /// `std / |mean|` (≥ 0, as the ideal model's; NaN when the mean is 0: the cv is
+    /// undefined).
     pub ripple_cv: f64,
     /// Half the peak-to-peak of the capsule thrust trace, N.
     pub ripple_half_p2p_n: f64,
@@ -992,9 +1104,13 @@ pub struct StickSlipSummary {
     /// The runaway bound of the run, [`RUNAWAY_FACTOR`] `· (L_s + (c + k Δt) v_max)`, N: a
     /// `peak_force_n` above it is a [`SteadyState::Runaway`].
     pub runaway_bound_n: f64,
-    /// Cycle mean thrust of the check run at twice the steps per revolution, N (`None`
+    /// Cycle mean thrust of the run this one was compared with, N: the check run at twice
+    /// the steps per revolution, or after a refinement the run at half the steps (`None`
     /// without `step_check`, or when the run did not converge and was not checked).
     pub step_check_mean_n: Option<f64>,
+    /// Difference of the cycle mean thrusts of the last two runs compared, finer minus
+    /// coarser, N (`None` when `step_check_mean_n` is).
+    pub step_change_n: Option<f64>,
 }
 
 /// The last revolution of a capsule run, sample by sample: the capsule sums (the per-slider
@@ -1119,11 +1235,22 @@ impl StickSlip {
 /// steady state (see the module docs). `Err` only for bad input; a run that does not settle
 /// is reported by `summary.converged = false` and `summary.status`.
 ///
-/// With `settings.step_check` a converged run is repeated at twice the steps per revolution;
-/// when the two cycle means differ by more than `step_tol · n · L_s`, or the finer run does
-/// not converge, the run is reported as [`SteadyState::StepSensitive`].
+/// With `settings.step_check` a converged run is repeated at twice the steps per revolution.
+/// The two runs agree when both converged and their cycle means differ by at most
+/// `step_tol · n · L_s`; then the run at the requested steps is reported, with the check's
+/// mean in `step_check_mean_n` and the difference (check − run) in `step_change_n`.
+/// When they do not agree:
 ///
-/// `Err` also when `sliders × steps_per_rev` exceeds [`MAX_SLIDER_STEPS`].
+/// - with `settings.refine` (default) the steps are doubled again, run after run, while
+///   `sliders × steps` stays within `max_slider_steps`, until two successive runs agree; the
+///   finest run is reported (its `steps_per_rev` is the one used, `step_check_mean_n` the
+///   mean of the run before it, `step_change_n` the difference of the two). When the cap
+///   comes first the finest run made is reported as [`SteadyState::StepCapReached`];
+/// - without, the run is reported as [`SteadyState::StepSensitive`].
+///
+/// `Err` also when `sliders × steps_per_rev` exceeds `max_slider_steps`
+/// (at most [`MAX_SLIDER_STEPS`]), and for `paper` with a wall stiffness of 0
+/// ([`LawError::InvalidWallParameter`]: Algorithm 1 divides by it).
 pub fn simulate_capsule(
     law: &CamLaw,
     wall: &WallParams,
@@ -1131,25 +1258,85 @@ pub fn simulate_capsule(
 ) -> Result<StickSlip, LawError> {
     wall.validate()?;
     settings.validate()?;
+    if settings.model == WallModel::Paper {
+        check_paper_wall(wall)?;
+    }
     let mut run = run_model(law, wall, settings)?;
-    if settings.step_check && run.summary.status == SteadyState::Converged {
-        let fine_settings = StickSlipSettings {
-            steps_per_rev: 2 * settings.steps_per_rev,
+    if !(settings.step_check && run.summary.status == SteadyState::Converged) {
+        return Ok(run);
+    }
+    let allowed = settings.step_tol * settings.sliders as f64 * wall.kv_static_limit();
+    let at = |steps: usize| {
+        let s = StickSlipSettings {
+            steps_per_rev: steps,
             step_check: false,
             ..*settings
         };
-        let fine = run_model(law, wall, &fine_settings)?.summary;
+        run_model(law, wall, &s)
+    };
+    // the check run at twice the steps (it may exceed the cap, as it always has: it is only
+    // compared, and reported only when a refinement follows it within the cap)
+    let mut coarse_mean = run.summary.mean_thrust_n;
+    let mut finest = at(2 * settings.steps_per_rev)?;
+    let agree = |coarse_ok: bool, coarse: f64, fine: &StickSlip| {
+        coarse_ok
+            && fine.summary.status == SteadyState::Converged
+            && (fine.summary.mean_thrust_n - coarse).abs() <= allowed
+    };
+    if agree(true, coarse_mean, &finest) {
         let s = &mut run.summary;
-        s.step_check_mean_n = Some(fine.mean_thrust_n);
-        let allowed = settings.step_tol * settings.sliders as f64 * wall.kv_static_limit();
-        let agrees = fine.status == SteadyState::Converged
-            && (fine.mean_thrust_n - s.mean_thrust_n).abs() <= allowed;
-        if !agrees {
-            s.status = SteadyState::StepSensitive;
+        s.step_check_mean_n = Some(finest.summary.mean_thrust_n);
+        s.step_change_n = Some(finest.summary.mean_thrust_n - coarse_mean);
+        return Ok(run);
+    }
+    if !settings.refine {
+        let s = &mut run.summary;
+        s.step_check_mean_n = Some(finest.summary.mean_thrust_n);
+        s.step_change_n = Some(finest.summary.mean_thrust_n - coarse_mean);
+        s.status = SteadyState::StepSensitive;
+        s.converged = false;
+        return Ok(run);
+    }
+    // refine: double the steps until two successive runs agree, within the cap
+    let cap = settings.max_slider_steps;
+    loop {
+        let steps = finest.summary.steps_per_rev;
+        let coarse_ok = finest.summary.status == SteadyState::Converged;
+        coarse_mean = finest.summary.mean_thrust_n;
+        let next = steps
+            .checked_mul(2)
+            .filter(|&m| m.checked_mul(settings.sliders).is_some_and(|w| w <= cap));
+        let Some(next) = next else {
+            // the cap comes first: the finest run made, flagged
+            let s = &mut finest.summary;
+            s.status = SteadyState::StepCapReached;
             s.converged = false;
+            return Ok(finest);
+        };
+        let fine = at(next)?;
+        let done = agree(coarse_ok, coarse_mean, &fine);
+        finest = fine;
+        let s = &mut finest.summary;
+        s.step_check_mean_n = Some(coarse_mean);
+        s.step_change_n = Some(s.mean_thrust_n - coarse_mean);
+        if done {
+            return Ok(finest);
         }
     }
-    Ok(run)
+}
+
+/// Algorithm 1 divides by the wall stiffness (`x_target = F_w / k`): `paper` needs `k > 0`.
+fn check_paper_wall(wall: &WallParams) -> Result<(), LawError> {
+    if wall.stiffness > 0.0 {
+        return Ok(());
+    }
+    Err(LawError::InvalidWallParameter {
+        parameter: WallParameter::Stiffness,
+        value: wall.stiffness,
+        rule: "must be above 0 N/m for the `paper` model (Algorithm 1 relaxes the wall towards \
+               F_w / k); `kv-coulomb` takes 0 (a purely viscous wall)"
+            .into(),
+    })
 }
 
 fn run_model(
@@ -1307,13 +1494,18 @@ fn run_capsule<W: WallContact + Clone + Into<Wall>>(
         mean_wall_traction_n: 0.0 - mean_thrust,
         mean_slider_force_n: mean(&slider_sum),
         mean_elastic_n: mean(&elastic_sum),
-        ripple_cv: var.sqrt() / mean_thrust,
+        ripple_cv: if mean_thrust == 0.0 {
+            f64::NAN
+        } else {
+            var.sqrt() / mean_thrust.abs()
+        },
         ripple_half_p2p_n: 0.5 * (hi - lo),
         slip_fraction: slip_total / (n * steps) as f64,
         last_change_n: last_change,
         peak_force_n: peak,
         runaway_bound_n: bound,
         step_check_mean_n: None,
+        step_change_n: None,
     };
     let trace = StickSlipTrace {
         time: (0..steps).map(|j| t0 + j as f64 * dt).collect(),
@@ -1592,7 +1784,11 @@ mod tests {
             tau_advance: 1e-4,
             ..WallParams::PAPER
         };
-        let s = run(&paper_cam(), WallModel::Paper, &wall, 10.0, 3600, true).summary;
+        let mut settings = StickSlipSettings::new(WallModel::Paper, 12, rpm(10.0));
+        settings.refine = false;
+        let s = simulate_capsule(&paper_cam(), &wall, &settings)
+            .unwrap()
+            .summary;
         assert_eq!(s.status, SteadyState::StepSensitive);
         assert!(!s.converged);
         assert!(s.mean_thrust_n > 2.0 * CAPACITY, "{}", s.mean_thrust_n);
@@ -2050,14 +2246,23 @@ mod tests {
     #[test]
     fn wall_params_reject_bad_input() {
         let bad = |p: WallParams| match p.validate() {
-            Err(LawError::InvalidInput { name, .. }) => name,
+            Err(LawError::InvalidWallParameter { parameter, .. }) => parameter.as_str(),
             other => panic!("{other:?}"),
         };
         let p = WallParams::PAPER;
         assert!(p.validate().is_ok());
+        // 0 N/m is valid (≥ 0): a wall without a spring
+        assert!(
+            WallParams {
+                stiffness: 0.0,
+                ..p
+            }
+            .validate()
+            .is_ok()
+        );
         assert_eq!(
             bad(WallParams {
-                stiffness: 0.0,
+                stiffness: -1.0,
                 ..p
             }),
             "wall stiffness"

@@ -1,0 +1,244 @@
+//! The Kelvin–Voigt wall with Coulomb friction for one slider ([`KvCoulombWall`]).
+
+use crate::error::LawError;
+
+use super::{MAX_EVENTS, WallContact, WallParams, WallSample, check_dt, invalid, sign};
+
+/// Kelvin–Voigt wall with Coulomb friction for one slider, integrated exactly per step
+/// (see the module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct KvCoulombWall {
+    k: f64,
+    c: f64,
+    limit: f64,
+    mu_k: f64,
+    dt: f64,
+    inv_dt: f64,
+    /// Relaxation time `c/k`, s.
+    t_relax: f64,
+    /// `e^{−Δt k/c}` (0 when c = 0).
+    decay: f64,
+    /// `(c/k)(1 − e^{−Δt k/c})`, s.
+    gain: f64,
+    slip: bool,
+    dir: f64,
+    x_slider: f64,
+    x_wall: f64,
+}
+
+/// Integrals over one step of [`KvCoulombWall`].
+#[derive(Default)]
+struct StepSums {
+    impulse: f64,
+    elastic: f64,
+    slip_time: f64,
+}
+
+impl KvCoulombWall {
+    /// Starts in stick with the wall unstretched (`x_w = 0`) and the slider at `x_slider0`
+    /// (m), for a fixed step `dt` (s). The relaxation times of `params` are not used.
+    pub fn new(params: &WallParams, dt: f64, x_slider0: f64) -> Result<KvCoulombWall, LawError> {
+        params.validate()?;
+        check_dt(dt)?;
+        if !x_slider0.is_finite() {
+            return Err(invalid(
+                "initial slider displacement",
+                x_slider0,
+                "must be finite",
+            ));
+        }
+        let (k, c) = (params.stiffness, params.damping);
+        // k = 0: no spring, the wall never relaxes (T = ∞); the slip branch integrates
+        // c ẋ_w = s mu_k N directly and needs neither factor
+        let t_relax = if k > 0.0 { c / k } else { f64::INFINITY };
+        let (decay, gain) = if k == 0.0 {
+            (1.0, dt)
+        } else if c > 0.0 {
+            let e = (-dt / t_relax).exp();
+            (e, -t_relax * (-dt / t_relax).exp_m1())
+        } else {
+            (0.0, 0.0)
+        };
+        Ok(KvCoulombWall {
+            k,
+            c,
+            limit: params.kv_static_limit(),
+            mu_k: params.friction_limit,
+            dt,
+            inv_dt: 1.0 / dt,
+            t_relax,
+            decay,
+            gain,
+            slip: false,
+            dir: 0.0,
+            x_slider: x_slider0,
+            x_wall: 0.0,
+        })
+    }
+
+    /// Direction of the current slip (`±1`), 0 before the first slip.
+    pub fn slip_direction(&self) -> f64 {
+        self.dir
+    }
+
+    /// Stick over at most `rem` s at slider velocity `v`. Returns the time used and whether
+    /// it switched at once; switches to slip when the required force leaves `±L_s` (at once
+    /// if `check_start` and it is out already).
+    #[inline]
+    fn stick(&mut self, v: f64, rem: f64, check_start: bool, sums: &mut StepSums) -> (f64, bool) {
+        let (k, limit) = (self.k, self.limit);
+        let f0 = k * self.x_wall + self.c * v;
+        if check_start && f0.abs() > limit {
+            self.slip = true;
+            self.dir = sign(f0);
+            return (0.0, true);
+        }
+        let kv = k * v;
+        let f1 = f0 + kv * rem;
+        let t = if f1.abs() <= limit || kv == 0.0 {
+            rem
+        } else {
+            let s = sign(f1);
+            let t = ((s * limit - f0) / kv).clamp(0.0, rem);
+            self.slip = true;
+            self.dir = s;
+            t
+        };
+        sums.impulse += (f0 + 0.5 * kv * t) * t;
+        sums.elastic += (k * self.x_wall + 0.5 * kv * t) * t;
+        self.x_wall += v * t;
+        (t, false)
+    }
+
+    /// Slip over at most `rem` s at slider velocity `v`. Returns the time used and whether
+    /// it switched at once; re-sticks when `s v_rel` reaches 0 (at once if `check_start` and
+    /// it is ≤ 0 already).
+    #[inline]
+    fn slide(&mut self, v: f64, rem: f64, check_start: bool, sums: &mut StepSums) -> (f64, bool) {
+        let (k, c, mu_k, s) = (self.k, self.c, self.mu_k, self.dir);
+        let a = s * v;
+        if k == 0.0 {
+            return self.slide_viscous(v, rem, check_start, sums);
+        }
+        let x_eq = s * mu_k / k;
+        if c == 0.0 {
+            // massless spring: relaxed at once, slips while the slider moves along s
+            self.x_wall = x_eq;
+            if check_start && a <= 0.0 {
+                self.slip = false;
+                return (0.0, true);
+            }
+            sums.impulse += s * mu_k * rem;
+            sums.elastic += s * mu_k * rem;
+            sums.slip_time += rem;
+            return (rem, false);
+        }
+        // c s v_rel = s F_req − mu_k N
+        let gap = s * (k * self.x_wall + c * v) - mu_k;
+        if check_start && (gap < 0.0 || (gap == 0.0 && a <= 0.0)) {
+            self.slip = false;
+            return (0.0, true);
+        }
+        // s v_rel(t) = a − b e^{−t/T}, b = s ẋ_w(0): it falls to 0 within the step only when
+        // the slider moves against s and the wall springs back faster (b < a < 0).
+        let mut t = rem;
+        let mut restick = false;
+        if a < 0.0 {
+            let num = s * k * self.x_wall - mu_k; // −c b
+            let den = -c * a; // −c a > 0
+            if num > den {
+                let tc = self.t_relax * (num.ln() - den.ln());
+                if tc < rem {
+                    t = tc.max(0.0);
+                    restick = true;
+                }
+            } else {
+                t = 0.0;
+                restick = true;
+            }
+        }
+        let (e, g) = if t == self.dt {
+            (self.decay, self.gain)
+        } else {
+            let z = -t / self.t_relax;
+            (z.exp(), -self.t_relax * z.exp_m1())
+        };
+        let x0 = self.x_wall;
+        sums.impulse += s * mu_k * t;
+        sums.elastic += k * (x_eq * t + (x0 - x_eq) * g);
+        sums.slip_time += t;
+        self.x_wall = x_eq + (x0 - x_eq) * e;
+        if restick {
+            self.slip = false;
+        }
+        (t, false)
+    }
+}
+
+impl KvCoulombWall {
+    /// Slip of a wall without a spring (`k = 0`): `c ẋ_w = s mu_k N`, so
+    /// `s v_rel = s v − mu_k N / c` is constant within the step and slip ends only at a
+    /// step boundary, when `c s v_rel = s c v − mu_k N` is no longer positive (or at once
+    /// with `c = 0`, where no force can be needed: the wall then offers none).
+    #[inline]
+    fn slide_viscous(
+        &mut self,
+        v: f64,
+        rem: f64,
+        check_start: bool,
+        sums: &mut StepSums,
+    ) -> (f64, bool) {
+        let (c, mu_k, s) = (self.c, self.mu_k, self.dir);
+        let gap = s * c * v - mu_k;
+        if c == 0.0 || (check_start && (gap < 0.0 || (gap == 0.0 && s * v <= 0.0))) {
+            self.slip = false;
+            return (0.0, true);
+        }
+        sums.impulse += s * mu_k * rem;
+        sums.slip_time += rem;
+        self.x_wall += s * mu_k / c * rem;
+        (rem, false)
+    }
+}
+
+impl WallContact for KvCoulombWall {
+    #[inline]
+    fn step(&mut self, x_slider: f64) -> WallSample {
+        let v = (x_slider - self.x_slider) * self.inv_dt;
+        self.x_slider = x_slider;
+        let mut sums = StepSums::default();
+        let mut rem = self.dt;
+        // After a switch inside the step the new mode is consistent by construction: its
+        // switch-back test at that instant is skipped (it would only see rounding).
+        let mut check_start = true;
+        for event in 0..=MAX_EVENTS {
+            // the last pass (never reached with finite input) finishes the step unchecked
+            let check = check_start && event < MAX_EVENTS;
+            let (used, at_once) = if self.slip {
+                self.slide(v, rem, check, &mut sums)
+            } else {
+                self.stick(v, rem, check, &mut sums)
+            };
+            rem -= used;
+            if !(rem > 0.0) {
+                break;
+            }
+            check_start = at_once;
+        }
+        let wall = sums.impulse * self.inv_dt;
+        WallSample {
+            wall,
+            slider: wall,
+            elastic: sums.elastic * self.inv_dt,
+            slip: sums.slip_time * self.inv_dt,
+        }
+    }
+
+    fn wall_displacement(&self) -> f64 {
+        self.x_wall
+    }
+
+    fn is_slipping(&self) -> bool {
+        self.slip
+    }
+}

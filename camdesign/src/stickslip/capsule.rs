@@ -7,13 +7,13 @@ use crate::error::LawError;
 use crate::kinematics::slider_phase;
 use crate::law::CamLaw;
 
-use super::kv_coulomb::KvCoulombWall;
+use super::kv_coulomb::{KvConsts, KvCoulombWall, KvState};
 use super::outcome::Replay;
 use super::paper::{PaperConsts, PaperState};
 use super::samples::displacement_table;
 use super::{
     PaperWall, RUNAWAY_FACTOR, SteadyState, StickSlip, StickSlipSettings, StickSlipSummary,
-    StickSlipTrace, Wall, WallContact, WallParams, check_dt,
+    StickSlipTrace, Wall, WallParams, check_dt,
 };
 
 /// Runs the capsule's `n` sliders against the wall at constant cam speed until a periodic
@@ -131,11 +131,13 @@ fn run_model(
             })
         }
         super::WallModel::KvCoulomb => run_capsule(law, wall, settings, |x0| {
-            let walls = x0
-                .iter()
-                .map(|&x| KvCoulombWall::new(wall, dt, x))
-                .collect::<Result<Vec<_>, _>>()?;
-            Ok(KvBank { walls })
+            let (consts, state) = KvCoulombWall::new(wall, dt, x0[0])?.parts();
+            Ok(KvBank {
+                consts,
+                slip: vec![state.slip; n],
+                dir: vec![state.dir; n],
+                x_wall: vec![state.x_wall; n],
+            })
         }),
     }
 }
@@ -234,30 +236,56 @@ impl WallBank for PaperBank {
     }
 }
 
-/// The Kelvin–Voigt–Coulomb walls of every slider (each step integrates its own events).
+/// The Kelvin–Voigt–Coulomb walls of every slider: the shared constants and the state as
+/// arrays (each step integrates its own events).
 #[derive(Debug, Clone)]
 struct KvBank {
-    walls: Vec<KvCoulombWall>,
+    consts: KvConsts,
+    slip: Vec<bool>,
+    dir: Vec<f64>,
+    x_wall: Vec<f64>,
 }
 
 impl WallBank for KvBank {
     #[inline]
-    fn step_row(&mut self, _prev: &[f64], now: &[f64]) -> RowSums {
+    fn step_row(&mut self, prev: &[f64], now: &[f64]) -> RowSums {
+        let n = self.slip.len();
+        let (prev, now) = (&prev[..n], &now[..n]);
+        let (dir, x_wall) = (&mut self.dir[..n], &mut self.x_wall[..n]);
         let mut sums = RowSums::default();
-        for (w, &x) in self.walls.iter_mut().zip(now) {
-            sums.add(&w.step(x));
+        for i in 0..n {
+            let mut state = KvState {
+                slip: self.slip[i],
+                dir: dir[i],
+                x_wall: x_wall[i],
+            };
+            let v = self.consts.velocity(now[i] - prev[i]);
+            let sample = self.consts.advance(&mut state, v);
+            self.slip[i] = state.slip;
+            dir[i] = state.dir;
+            x_wall[i] = state.x_wall;
+            sums.add(&sample);
         }
         sums
     }
 
     fn peak_elastic(&self, k: f64) -> f64 {
-        self.walls
+        self.x_wall
             .iter()
-            .fold(0.0, |m: f64, w| m.max((k * w.wall_displacement()).abs()))
+            .fold(0.0, |m: f64, &x| m.max((k * x).abs()))
     }
 
-    fn walls(&self, _x: &[f64]) -> Vec<Wall> {
-        self.walls.iter().cloned().map(Wall::KvCoulomb).collect()
+    fn walls(&self, x: &[f64]) -> Vec<Wall> {
+        (0..self.slip.len())
+            .map(|i| {
+                let state = KvState {
+                    slip: self.slip[i],
+                    dir: self.dir[i],
+                    x_wall: self.x_wall[i],
+                };
+                Wall::KvCoulomb(KvCoulombWall::from_parts(self.consts, state, x[i]))
+            })
+            .collect()
     }
 }
 

@@ -4,10 +4,10 @@ use crate::error::LawError;
 
 use super::{MAX_EVENTS, WallContact, WallParams, WallSample, check_dt, invalid, sign};
 
-/// Kelvin–Voigt wall with Coulomb friction for one slider, integrated exactly per step
-/// (see the module docs).
-#[derive(Debug, Clone, PartialEq)]
-pub struct KvCoulombWall {
+/// What every slider of a `kv-coulomb` run shares: the wall, the friction limits, the step
+/// and its precomputed relaxation factors.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct KvConsts {
     k: f64,
     c: f64,
     limit: f64,
@@ -20,10 +20,26 @@ pub struct KvCoulombWall {
     decay: f64,
     /// `(c/k)(1 − e^{−Δt k/c})`, s.
     gain: f64,
-    slip: bool,
-    dir: f64,
+}
+
+/// One slider's `kv-coulomb` state.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(super) struct KvState {
+    /// Slipping at the start of the next step.
+    pub(super) slip: bool,
+    /// Sign of the current slip (`±1`), 0 before the first slip.
+    pub(super) dir: f64,
+    /// `x_w`, m.
+    pub(super) x_wall: f64,
+}
+
+/// Kelvin–Voigt wall with Coulomb friction for one slider, integrated exactly per step
+/// (see the module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct KvCoulombWall {
+    consts: KvConsts,
+    state: KvState,
     x_slider: f64,
-    x_wall: f64,
 }
 
 /// Integrals over one step of [`KvCoulombWall`].
@@ -60,37 +76,61 @@ impl KvCoulombWall {
             (0.0, 0.0)
         };
         Ok(KvCoulombWall {
-            k,
-            c,
-            limit: params.kv_static_limit(),
-            mu_k: params.friction_limit,
-            dt,
-            inv_dt: 1.0 / dt,
-            t_relax,
-            decay,
-            gain,
-            slip: false,
-            dir: 0.0,
+            consts: KvConsts {
+                k,
+                c,
+                limit: params.kv_static_limit(),
+                mu_k: params.friction_limit,
+                dt,
+                inv_dt: 1.0 / dt,
+                t_relax,
+                decay,
+                gain,
+            },
+            state: KvState::default(),
             x_slider: x_slider0,
-            x_wall: 0.0,
         })
+    }
+
+    /// The shared constants and the state (the capsule runner's arrays).
+    pub(super) fn parts(&self) -> (KvConsts, KvState) {
+        (self.consts, self.state)
+    }
+
+    /// A wall of the given constants and state with the slider at `x_slider` (the capsule
+    /// runner's replay).
+    pub(super) fn from_parts(consts: KvConsts, state: KvState, x_slider: f64) -> KvCoulombWall {
+        KvCoulombWall {
+            consts,
+            state,
+            x_slider,
+        }
     }
 
     /// Direction of the current slip (`±1`), 0 before the first slip.
     pub fn slip_direction(&self) -> f64 {
-        self.dir
+        self.state.dir
     }
+}
 
+impl KvConsts {
     /// Stick over at most `rem` s at slider velocity `v`. Returns the time used and whether
     /// it switched at once; switches to slip when the required force leaves `±L_s` (at once
     /// if `check_start` and it is out already).
     #[inline]
-    fn stick(&mut self, v: f64, rem: f64, check_start: bool, sums: &mut StepSums) -> (f64, bool) {
+    fn stick(
+        &self,
+        st: &mut KvState,
+        v: f64,
+        rem: f64,
+        check_start: bool,
+        sums: &mut StepSums,
+    ) -> (f64, bool) {
         let (k, limit) = (self.k, self.limit);
-        let f0 = k * self.x_wall + self.c * v;
+        let f0 = k * st.x_wall + self.c * v;
         if check_start && f0.abs() > limit {
-            self.slip = true;
-            self.dir = sign(f0);
+            st.slip = true;
+            st.dir = sign(f0);
             return (0.0, true);
         }
         let kv = k * v;
@@ -100,13 +140,13 @@ impl KvCoulombWall {
         } else {
             let s = sign(f1);
             let t = ((s * limit - f0) / kv).clamp(0.0, rem);
-            self.slip = true;
-            self.dir = s;
+            st.slip = true;
+            st.dir = s;
             t
         };
         sums.impulse += (f0 + 0.5 * kv * t) * t;
-        sums.elastic += (k * self.x_wall + 0.5 * kv * t) * t;
-        self.x_wall += v * t;
+        sums.elastic += (k * st.x_wall + 0.5 * kv * t) * t;
+        st.x_wall += v * t;
         (t, false)
     }
 
@@ -114,18 +154,25 @@ impl KvCoulombWall {
     /// it switched at once; re-sticks when `s v_rel` reaches 0 (at once if `check_start` and
     /// it is ≤ 0 already).
     #[inline]
-    fn slide(&mut self, v: f64, rem: f64, check_start: bool, sums: &mut StepSums) -> (f64, bool) {
-        let (k, c, mu_k, s) = (self.k, self.c, self.mu_k, self.dir);
+    fn slide(
+        &self,
+        st: &mut KvState,
+        v: f64,
+        rem: f64,
+        check_start: bool,
+        sums: &mut StepSums,
+    ) -> (f64, bool) {
+        let (k, c, mu_k, s) = (self.k, self.c, self.mu_k, st.dir);
         let a = s * v;
         if k == 0.0 {
-            return self.slide_viscous(v, rem, check_start, sums);
+            return self.slide_viscous(st, v, rem, check_start, sums);
         }
         let x_eq = s * mu_k / k;
         if c == 0.0 {
             // massless spring: relaxed at once, slips while the slider moves along s
-            self.x_wall = x_eq;
+            st.x_wall = x_eq;
             if check_start && a <= 0.0 {
-                self.slip = false;
+                st.slip = false;
                 return (0.0, true);
             }
             sums.impulse += s * mu_k * rem;
@@ -134,9 +181,9 @@ impl KvCoulombWall {
             return (rem, false);
         }
         // c s v_rel = s F_req − mu_k N
-        let gap = s * (k * self.x_wall + c * v) - mu_k;
+        let gap = s * (k * st.x_wall + c * v) - mu_k;
         if check_start && (gap < 0.0 || (gap == 0.0 && a <= 0.0)) {
-            self.slip = false;
+            st.slip = false;
             return (0.0, true);
         }
         // s v_rel(t) = a − b e^{−t/T}, b = s ẋ_w(0): it falls to 0 within the step only when
@@ -144,7 +191,7 @@ impl KvCoulombWall {
         let mut t = rem;
         let mut restick = false;
         if a < 0.0 {
-            let num = s * k * self.x_wall - mu_k; // −c b
+            let num = s * k * st.x_wall - mu_k; // −c b
             let den = -c * a; // −c a > 0
             if num > den {
                 let tc = self.t_relax * (num.ln() - den.ln());
@@ -163,49 +210,49 @@ impl KvCoulombWall {
             let z = -t / self.t_relax;
             (z.exp(), -self.t_relax * z.exp_m1())
         };
-        let x0 = self.x_wall;
+        let x0 = st.x_wall;
         sums.impulse += s * mu_k * t;
         sums.elastic += k * (x_eq * t + (x0 - x_eq) * g);
         sums.slip_time += t;
-        self.x_wall = x_eq + (x0 - x_eq) * e;
+        st.x_wall = x_eq + (x0 - x_eq) * e;
         if restick {
-            self.slip = false;
+            st.slip = false;
         }
         (t, false)
     }
-}
 
-impl KvCoulombWall {
     /// Slip of a wall without a spring (`k = 0`): `c ẋ_w = s mu_k N`, so
     /// `s v_rel = s v − mu_k N / c` is constant within the step and slip ends only at a
     /// step boundary, when `c s v_rel = s c v − mu_k N` is no longer positive (or at once
     /// with `c = 0`, where no force can be needed: the wall then offers none).
     #[inline]
     fn slide_viscous(
-        &mut self,
+        &self,
+        st: &mut KvState,
         v: f64,
         rem: f64,
         check_start: bool,
         sums: &mut StepSums,
     ) -> (f64, bool) {
-        let (c, mu_k, s) = (self.c, self.mu_k, self.dir);
+        let (c, mu_k, s) = (self.c, self.mu_k, st.dir);
         let gap = s * c * v - mu_k;
         if c == 0.0 || (check_start && (gap < 0.0 || (gap == 0.0 && s * v <= 0.0))) {
-            self.slip = false;
+            st.slip = false;
             return (0.0, true);
         }
         sums.impulse += s * mu_k * rem;
         sums.slip_time += rem;
-        self.x_wall += s * mu_k / c * rem;
+        st.x_wall += s * mu_k / c * rem;
         (rem, false)
     }
 }
 
-impl WallContact for KvCoulombWall {
+impl KvConsts {
+    /// One step at slider velocity `v` (m/s, constant within the step): the state moves on
+    /// and the step's exact means are returned. The one implementation of the step, used by
+    /// [`KvCoulombWall`] and by the capsule runner alike (so that they agree bit for bit).
     #[inline]
-    fn step(&mut self, x_slider: f64) -> WallSample {
-        let v = (x_slider - self.x_slider) * self.inv_dt;
-        self.x_slider = x_slider;
+    pub(super) fn advance(&self, st: &mut KvState, v: f64) -> WallSample {
         let mut sums = StepSums::default();
         let mut rem = self.dt;
         // After a switch inside the step the new mode is consistent by construction: its
@@ -214,10 +261,10 @@ impl WallContact for KvCoulombWall {
         for event in 0..=MAX_EVENTS {
             // the last pass (never reached with finite input) finishes the step unchecked
             let check = check_start && event < MAX_EVENTS;
-            let (used, at_once) = if self.slip {
-                self.slide(v, rem, check, &mut sums)
+            let (used, at_once) = if st.slip {
+                self.slide(st, v, rem, check, &mut sums)
             } else {
-                self.stick(v, rem, check, &mut sums)
+                self.stick(st, v, rem, check, &mut sums)
             };
             rem -= used;
             if !(rem > 0.0) {
@@ -234,11 +281,26 @@ impl WallContact for KvCoulombWall {
         }
     }
 
+    /// Slider velocity of a displacement step `dx` (m), m/s.
+    #[inline]
+    pub(super) fn velocity(&self, dx: f64) -> f64 {
+        dx * self.inv_dt
+    }
+}
+
+impl WallContact for KvCoulombWall {
+    #[inline]
+    fn step(&mut self, x_slider: f64) -> WallSample {
+        let v = self.consts.velocity(x_slider - self.x_slider);
+        self.x_slider = x_slider;
+        self.consts.advance(&mut self.state, v)
+    }
+
     fn wall_displacement(&self) -> f64 {
-        self.x_wall
+        self.state.x_wall
     }
 
     fn is_slipping(&self) -> bool {
-        self.slip
+        self.state.slip
     }
 }

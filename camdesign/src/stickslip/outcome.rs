@@ -48,7 +48,7 @@ pub struct StickSlipSummary {
     pub last_change_n: f64,
     /// Largest `|F_wall|` or `|k x_w|` of one slider over the last revolution, N.
     pub peak_force_n: f64,
-    /// The runaway bound of the run, [`RUNAWAY_FACTOR`] `· (L_s + (c + k Δt) v_max)`, N: a
+    /// The runaway bound of the run, [`super::RUNAWAY_FACTOR`] `· (L_s + (c + k Δt) v_max)`, N: a
     /// `peak_force_n` above it is a [`SteadyState::Runaway`].
     pub runaway_bound_n: f64,
     /// Cycle mean thrust of the run this one was compared with, N: the check run at twice
@@ -81,7 +81,7 @@ impl StickSlipTrace {
         self.theta.len()
     }
 
-    /// Whether the trace has no samples (never, for a trace from [`simulate_capsule`]).
+    /// Whether the trace has no samples (never, for a trace from [`super::simulate_capsule`]).
     pub fn is_empty(&self) -> bool {
         self.theta.is_empty()
     }
@@ -136,7 +136,7 @@ pub(super) struct Replay {
     pub(super) first_revolution: bool,
 }
 
-/// Result of [`simulate_capsule`]: the summary figures and the last revolution's trace.
+/// Result of [`super::simulate_capsule`]: the summary figures and the last revolution's trace.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StickSlip {
     /// Figures over the last revolution.

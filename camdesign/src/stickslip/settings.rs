@@ -30,7 +30,7 @@ pub struct StickSlipSettings {
     /// Sign reading of Algorithm 1's `F_target` (`paper` only).
     pub target_sign: TargetSign,
     /// Repeat a converged run at twice the steps per revolution and refuse a result that
-    /// depends on the step (see [`simulate_capsule`]). Triples the cost.
+    /// depends on the step (see [`super::simulate_capsule`]). Triples the cost.
     pub step_check: bool,
     /// Allowed change of the cycle mean in the step check, as a share of the friction
     /// capacity `n L_s`.

@@ -46,6 +46,16 @@ pub enum SpecKey {
     Preload,
     /// `wall.friction_limit_n`.
     WallFriction,
+    /// `wall.static_limit_n`.
+    WallStatic,
+    /// `wall.stiffness_n_per_m`.
+    WallStiffness,
+    /// `wall.damping_n_s_per_m`.
+    WallDamping,
+    /// `wall.tau_retract_s`.
+    TauRetract,
+    /// `wall.tau_advance_s`.
+    TauAdvance,
     /// `motor.bearing_loss_mnm`.
     BearingLoss,
     /// `cam_body.inner_radius_mm`.
@@ -83,6 +93,11 @@ impl SpecKey {
             K::SpringRate => "spring.rate_n_per_mm",
             K::Preload => "spring.preload_n",
             K::WallFriction => "wall.friction_limit_n",
+            K::WallStatic => "wall.static_limit_n",
+            K::WallStiffness => "wall.stiffness_n_per_m",
+            K::WallDamping => "wall.damping_n_s_per_m",
+            K::TauRetract => "wall.tau_retract_s",
+            K::TauAdvance => "wall.tau_advance_s",
             K::BearingLoss => "motor.bearing_loss_mnm",
             K::BodyInnerRadius => "cam_body.inner_radius_mm",
             K::BodyOuterRadius => "cam_body.outer_radius_mm",
@@ -136,6 +151,24 @@ pub fn drive_error_key(e: &LawError) -> Option<SpecKey> {
     match e {
         LawError::InvalidInput { name, .. } => input_key(name),
         _ => Some(SpecKey::Law),
+    }
+}
+
+/// The spec key a stick–slip error comes from: the wall parameter it names, or `[wall]` for
+/// any other error of the run.
+pub fn wall_error_key(e: &LawError) -> SpecKey {
+    use camdesign::stickslip::WallParameter as W;
+    match e {
+        LawError::InvalidWallParameter { parameter, .. } => match parameter {
+            W::Stiffness => SpecKey::WallStiffness,
+            W::Damping => SpecKey::WallDamping,
+            W::StaticLimit => SpecKey::WallStatic,
+            W::FrictionLimit => SpecKey::WallFriction,
+            W::TauRetract => SpecKey::TauRetract,
+            W::TauAdvance => SpecKey::TauAdvance,
+            _ => SpecKey::Wall,
+        },
+        _ => SpecKey::Wall,
     }
 }
 

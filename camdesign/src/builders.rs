@@ -94,11 +94,11 @@ pub fn polyline(
                 )
             } else {
                 format!(
-                    "θ must increase strictly: θ = {}° follows corner {}'s θ = {}°, {:e}° before it",
+                    "θ must increase strictly: θ = {}° follows corner {}'s θ = {}°, {}° before it",
                     all_digits(t.to_degrees()),
                     i - 1,
                     all_digits(prev.to_degrees()),
-                    (prev - t).to_degrees()
+                    LawError::format_number((prev - t).to_degrees())
                 )
             });
         }
@@ -415,8 +415,8 @@ impl OscarParams {
                         format!(
                             "the rise of a jump spans {} mm of the pitch circle (radius {r_mm} mm), less than the geometry tolerance of {tol_mm} mm: advance + dwell = {} must be at most 1/k − {shown} = {}",
                             len_mm(run),
-                            LawError::format_number(a + w),
-                            LawError::format_number(per - least * (1.0 + 1e-5))
+                            LawError::format_given(a + w),
+                            LawError::format_given(per - least * (1.0 + 1e-5))
                         ),
                     )
                 }

@@ -136,13 +136,24 @@ pub enum LawError {
     },
     /// A named builder or model parameter is outside the range where its physics has meaning;
     /// `parameter` says which, so a caller can name the input it came from.
-    #[error("{parameter} = {}: {rule}", LawError::format_number(*value))]
+    #[error("{parameter} = {}: {rule}", LawError::format_given(*value))]
     BadParameter {
         /// Which parameter.
         parameter: Parameter,
         /// The value given (SI).
         value: f64,
         /// The rule it breaks, in words, with the bound the caller can act on.
+        rule: String,
+    },
+    /// A wall parameter of a stick–slip run is outside its valid range (the parameter is
+    /// named, so that a caller can point at its own key for it).
+    #[error("{parameter} = {}: {rule}", LawError::format_number(*value))]
+    InvalidWallParameter {
+        /// Which wall parameter.
+        parameter: crate::stickslip::WallParameter,
+        /// The value given, SI.
+        value: f64,
+        /// The rule it breaks, in words.
         rule: String,
     },
 }
@@ -185,6 +196,20 @@ impl std::fmt::Display for Parameter {
 const SIGNIFICANT: i32 = 6;
 
 impl LawError {
+    /// A number the caller gave, for a message: as [`LawError::format_number`] where its six
+    /// significant digits are the number itself, else with every digit (shortest round trip),
+    /// so that `0.99999999999999` is not shown as `1`.
+    pub fn format_given(v: f64) -> String {
+        let short = LawError::format_number(v);
+        if short.parse::<f64>() == Ok(v) || !v.is_finite() {
+            short
+        } else if (1e-4..1e9).contains(&v.abs()) {
+            format!("{v}")
+        } else {
+            format!("{v:e}")
+        }
+    }
+
     /// A number for a message, rounded to 6 significant digits with the trailing zeros
     /// dropped: `100.02000000000001` → `100.02`, `0.12000000000000001` → `0.12`,
     /// `0.1500123` → `0.150012`, `4` → `4` (the integer digits are all kept:

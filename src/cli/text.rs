@@ -284,6 +284,13 @@ fn why_not_converged(r: &SimulateReport) -> String {
              or did not settle: the result is an artefact of the step."
                 .to_string()
         }
+        SteadyState::StepCapReached => format!(
+            "Refinement doubled the steps per revolution up to {} (the cap on sliders × \
+             steps) and the last two runs still disagreed by {}: the result depends on the step.",
+            r.steps_per_rev,
+            r.step_change_n
+                .map_or("—".to_string(), |v| format!("{v:.2e} N"))
+        ),
         SteadyState::Converged => String::new(),
     };
     if r.model == WallModel::Paper {

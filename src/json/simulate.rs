@@ -14,11 +14,11 @@ pub struct SimulateReport {
     pub rpm: f64,
     /// A periodic steady state was reached.
     pub converged: bool,
-    /// How the run ended (`converged`, `max-revolutions`, `non-finite`, `runaway`, `step-sensitive`).
+    /// How the run ended (`converged`, `max-revolutions`, `non-finite`, `runaway`, `step-sensitive`, `step-cap-reached`).
     pub status: SteadyState,
     /// Revolutions run.
     pub revolutions: usize,
-    /// Steps per revolution.
+    /// Steps per revolution of the run reported (after refinement: the finest).
     pub steps_per_rev: usize,
     /// Mean capsule thrust `Σ F_wall` over the last revolution (forward positive), N.
     pub mean_thrust_n: Option<f64>,
@@ -38,6 +38,9 @@ pub struct SimulateReport {
     pub ideal_mean_n: f64,
     /// Change of the mean over the last revolution, N (null after a single revolution).
     pub last_change_n: Option<f64>,
+    /// The mean of the finest run minus that of the run at half its steps (the step check, or
+    /// the last refinement), N; null when no check ran.
+    pub step_change_n: Option<f64>,
     /// Largest wall or elastic force of one slider over the last revolution, N.
     pub peak_force_n: Option<f64>,
     /// The runaway bound: a `peak_force_n` above it is a runaway, N.
@@ -64,8 +67,19 @@ impl Default for SimulateReport {
             slip_fraction: None,
             ideal_mean_n: 0.0,
             last_change_n: None,
+            step_change_n: None,
             peak_force_n: None,
             runaway_bound_n: None,
         }
     }
+}
+
+/// `simulate.json` of `design`: the report of each wall model, keyed by its name.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DesignSimulations {
+    /// The paper's Algorithm 1.
+    pub paper: SimulateReport,
+    /// The Kelvin–Voigt wall with Coulomb friction.
+    #[serde(rename = "kv-coulomb")]
+    pub kv_coulomb: SimulateReport,
 }

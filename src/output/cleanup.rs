@@ -51,6 +51,23 @@ pub fn create<T>(
     Ok(made)
 }
 
+/// Puts the temporary `path` into place with `rename` (which may first remove what it
+/// replaces) and forgets it, under the registry's lock: a signal being handled either comes
+/// first, and then nothing is renamed (an interrupted error; the handler removes the
+/// temporary), or after, and then the target is complete and the handler leaves it alone.
+pub fn commit(path: &Path, rename: impl FnOnce() -> std::io::Result<()>) -> std::io::Result<()> {
+    let mut r = registry();
+    if r.stopping {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::Interrupted,
+            "stopped by a signal",
+        ));
+    }
+    let done = rename();
+    r.paths.retain(|p| p != path);
+    done
+}
+
 /// Forgets `path` (renamed into place, or removed by its owner).
 pub fn release(path: &Path) {
     registry().paths.retain(|p| p != path);

@@ -86,10 +86,12 @@ pub fn write_dir(out: &Path, files: &[OutputFile], force: bool) -> anyhow::Resul
         for OutputFile { name: file, bytes } in files {
             std::fs::write(tmp.join(file), bytes)?;
         }
-        if out.exists() && force {
-            std::fs::remove_dir_all(out)?;
-        }
-        std::fs::rename(&tmp, out)
+        super::cleanup::commit(&tmp, || {
+            if out.exists() && force {
+                std::fs::remove_dir_all(out)?;
+            }
+            std::fs::rename(&tmp, out)
+        })
     })();
     super::cleanup::release(&tmp);
     if let Err(e) = result {

@@ -31,7 +31,8 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
         let mut f = cleanup::create(&tmp, |p| std::fs::File::create(p))?;
         f.write_all(bytes)?;
         f.sync_all()?;
-        std::fs::rename(&tmp, path)
+        drop(f);
+        cleanup::commit(&tmp, || std::fs::rename(&tmp, path))
     })();
     cleanup::release(&tmp);
     if let Err(e) = result {

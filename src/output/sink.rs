@@ -99,7 +99,7 @@ impl Sink {
                     .into_inner()
                     .map_err(|e| e.into_error())
                     .and_then(|f| f.sync_all())
-                    .and_then(|()| std::fs::rename(&tmp, &path));
+                    .and_then(|()| super::cleanup::commit(tmp, || std::fs::rename(&tmp, &path)));
                 super::cleanup::release(tmp);
                 done.map_err(|e| file_error(e, tmp, path))
             }

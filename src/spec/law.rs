@@ -1,6 +1,6 @@
 //! The `[law]` section: the OSCAR family or a polyline, built into a [`CamLaw`].
 
-use camdesign::{CamLaw, LawError, OscarParams};
+use camdesign::{CamLaw, LawError, OscarParams, Parameter};
 
 use super::error::{Invalid, invalid};
 use super::limits::*;
@@ -195,6 +195,20 @@ fn law_error(e: LawError, blend_key: &str, points_key: Option<&str>) -> Invalid 
             }
         }
         (LawError::BadCorner { corner, .. }, Some(p)) => format!("{p}[{corner}]"),
+        (
+            LawError::BadParameter {
+                parameter: Parameter::AdvanceFraction,
+                ..
+            },
+            _,
+        ) => "law.advance_fraction".to_string(),
+        (
+            LawError::BadParameter {
+                parameter: Parameter::DwellFraction,
+                ..
+            },
+            _,
+        ) => "law.dwell_fraction".to_string(),
         (_, Some(p)) => p.to_string(),
         (_, None) => "law".to_string(),
     };

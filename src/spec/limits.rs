@@ -25,11 +25,20 @@ pub const MIN_TABLE_STEP_DEG: f64 = 0.001;
 /// Coarsest machining-table step, degrees.
 pub const MAX_TABLE_STEP_DEG: f64 = 10.0;
 
+/// `v` with its unit for a message (`0.5 mm`, or `0` for a number without a unit).
+fn quantity(v: f64, unit: &str) -> String {
+    if unit.is_empty() {
+        show(v)
+    } else {
+        format!("{} {unit}", show(v))
+    }
+}
+
 pub(crate) fn finite_at_least(key: &str, v: f64, min: f64, unit: &str) -> Result<f64, Invalid> {
     if !v.is_finite() || v < min {
         return Err(invalid(
             key,
-            format!("{} {unit} must be a finite number ≥ {min}", show(v)),
+            format!("{} must be a finite number ≥ {min}", quantity(v, unit)),
         ));
     }
     let cap = if unit == "mm" {
@@ -41,15 +50,15 @@ pub(crate) fn finite_at_least(key: &str, v: f64, min: f64, unit: &str) -> Result
         return Err(invalid(
             key,
             format!(
-                "{} {unit} is beyond the sanity limit of {cap} {unit}",
-                show(v)
+                "{} is beyond the sanity limit of {}",
+                quantity(v, unit),
+                quantity(cap, unit)
             ),
         ));
     }
     Ok(v)
 }
 
-/// A number as the spec gives it, for a message: as written (shortest round trip), in
 /// A radius in mm: from `MIN_RADIUS_MM` to `MAX_LENGTH_MM`.
 pub(crate) fn radius_mm(key: &str, v: f64) -> Result<f64, Invalid> {
     let v = positive(key, v, "mm")?;
@@ -69,7 +78,7 @@ pub(crate) fn positive(key: &str, v: f64, unit: &str) -> Result<f64, Invalid> {
     if !v.is_finite() || v <= 0.0 {
         return Err(invalid(
             key,
-            format!("{} {unit} must be a finite number above 0", show(v)),
+            format!("{} must be a finite number above 0", quantity(v, unit)),
         ));
     }
     finite_at_least(key, v, 0.0, unit)

@@ -121,6 +121,9 @@ pub struct Duplicate {
     pub key: String,
     /// Whether it is a `[section]` header rather than a `key = value` line.
     pub section: bool,
+    /// Whether the second occurrence is an `[[array]]` header (an array of tables named like
+    /// a table given before).
+    pub array: bool,
     /// 1-based line of its first occurrence, when found.
     pub first_line: Option<usize>,
 }
@@ -135,14 +138,19 @@ pub fn duplicate_at(src: &str, at: usize) -> Option<Duplicate> {
     let line_no = src[..line_start].matches('\n').count() + 1;
     let line = src[line_start..].lines().next().unwrap_or("");
     let lines: Vec<&str> = src.lines().collect();
-    if let Some(name) = header_name(line) {
+    let array = array_header_name(line);
+    if let Some(name) = header_name(line).or_else(|| array.clone()) {
         let first_line = lines[..line_no - 1]
             .iter()
-            .position(|l| header_name(l).as_deref() == Some(name.as_str()))
+            .position(|l| {
+                header_name(l).as_deref() == Some(name.as_str())
+                    || array_header_name(l).as_deref() == Some(name.as_str())
+            })
             .map(|i| i + 1);
         return Some(Duplicate {
             key: name,
             section: true,
+            array: array.is_some(),
             first_line,
         });
     }
@@ -167,8 +175,20 @@ pub fn duplicate_at(src: &str, at: usize) -> Option<Duplicate> {
             None => name,
         },
         section: false,
+        array: false,
         first_line,
     })
+}
+
+/// The dotted name of an `[[array]]` header line, normalised like [`header_name`].
+fn array_header_name(line: &str) -> Option<String> {
+    let rest = line.trim_start().strip_prefix("[[")?;
+    let end = rest.find("]]")?;
+    let after = rest[end + 2..].trim_start();
+    if !(after.is_empty() || after.starts_with('#')) {
+        return None;
+    }
+    dotted(&rest[..end])
 }
 
 /// The dotted name of a `[header]` line (not `[[array]]`), normalised: `[ "a" . b ]` → `a.b`.
@@ -323,6 +343,7 @@ mod tests {
             Some(Duplicate {
                 key: "capsule.sliders".into(),
                 section: false,
+                array: false,
                 first_line: Some(3)
             })
         );
@@ -332,6 +353,7 @@ mod tests {
             Some(Duplicate {
                 key: "capsule".into(),
                 section: true,
+                array: false,
                 first_line: Some(2)
             })
         );
@@ -341,6 +363,7 @@ mod tests {
             Some(Duplicate {
                 key: "name".into(),
                 section: false,
+                array: false,
                 first_line: Some(1)
             })
         );

@@ -643,3 +643,37 @@ fn export_makes_missing_parents_like_the_readme_command() {
     assert_eq!(run.status.code(), Some(2));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Issue 10.7 and 10.8: a recording with a byte-order mark (as spreadsheets write it) is the
+/// same recording, and one written in other units gives the same wall in SI.
+#[test]
+fn fit_tissue_takes_a_byte_order_mark_and_any_units() {
+    let dir = std::env::temp_dir().join(format!("camforge-fit-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string("tests/data/tissue-paper-10rpm.csv").unwrap();
+    let plain = json(&["fit-tissue", "tests/data/tissue-paper-10rpm.csv", "--json"]);
+    let bom = dir.join("bom.csv");
+    std::fs::write(&bom, format!("\u{feff}{text}")).unwrap();
+    let mut with_bom = json(&["fit-tissue", bom.to_str().unwrap(), "--json"]);
+    let mut plain_fit = plain.clone();
+    // the same fit; only the recording's name differs
+    with_bom.as_object_mut().unwrap().remove("recording");
+    plain_fit.as_object_mut().unwrap().remove("recording");
+    assert_eq!(with_bom, plain_fit);
+    // displacement and force both × 1e-200: k = force/displacement is unchanged
+    let mut scaled = String::from("time_s,slider_displacement_m,force_n\n");
+    for line in text.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        scaled += &format!("{},{:e},{:e}\n", v[0], v[1] * 1e-200, v[2] * 1e-200);
+    }
+    let tiny = dir.join("tiny.csv");
+    std::fs::write(&tiny, scaled).unwrap();
+    let v = json(&["fit-tissue", tiny.to_str().unwrap(), "--json"]);
+    let k = v["stiffness_n_per_m"].as_f64().unwrap();
+    let k0 = plain["stiffness_n_per_m"].as_f64().unwrap();
+    assert!((k - k0).abs() <= 1e-6 * k0, "k {k} vs {k0}");
+    for key in ["stiffness_se_n_per_m", "damping_se_n_s_per_m"] {
+        assert!(v[key].is_f64(), "{key}: {}", v[key]);
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -372,6 +372,14 @@ pub fn build(spec: &Spec, optimise: bool, progress: &dyn Fn(&str)) -> anyhow::Re
         plots::ripple_map_svg(&ripple, Some(duty.asymmetry()))?,
         &mut files,
     );
+    files.push(file(
+        "simulate.json",
+        serde_json::to_string_pretty(&crate::json::simulate::DesignSimulations {
+            paper: paper.clone(),
+            kv_coulomb: kv.clone(),
+        })?
+        .into_bytes(),
+    ));
     data.viscoelastic = vec![kv, paper];
     progress("exporting DXF, STL and the machining table");
     export_files(spec, &d, &mut files, &mut data)?;

@@ -9,7 +9,6 @@ use camdesign::stickslip::{
 
 use crate::error::BadArgument;
 use crate::json::SimulateReport;
-use crate::keys::SpecKey;
 use crate::output::Sink;
 use crate::spec::{Design, Spec};
 
@@ -96,7 +95,7 @@ pub fn run(
     settings.target_sign = target;
     let wall = d.wall_params();
     let run = simulate_capsule(&d.law, &wall, &settings)
-        .map_err(|e| spec.error_at(SpecKey::Wall.as_str(), e.to_string()))?;
+        .map_err(|e| spec.error_at(crate::keys::wall_error_key(&e).as_str(), e.to_string()))?;
     let s = &run.summary;
     let ok = s.converged;
     let keep = |v: f64| if ok { finite(v) } else { None };
@@ -118,6 +117,7 @@ pub fn run(
         slip_fraction: keep(s.slip_fraction),
         ideal_mean_n: ideal,
         last_change_n: finite(s.last_change_n),
+        step_change_n: s.step_change_n.and_then(finite),
         peak_force_n: finite(s.peak_force_n),
         runaway_bound_n: finite(s.runaway_bound_n),
     };

@@ -335,7 +335,10 @@ fn thrust_section(md: &mut Md, d: &ReportData) {
         md.line(
             "All sliders run against a viscoelastic wall at constant cam speed until the cycle \
              mean settles (a periodic steady state); the figures are over the last revolution. \
-             A run that does not settle reports none.",
+             Each run is checked at twice its steps per revolution; where the two disagree the \
+             steps are doubled until two successive runs agree (the step change is the last \
+             difference, the steps those of the finest run). A run that does not settle reports \
+             none.",
         );
         let rows: Vec<Vec<String>> = d
             .viscoelastic
@@ -352,6 +355,7 @@ fn thrust_section(md: &mut Md, d: &ReportData) {
                         format!("did not converge ({})", v.status)
                     },
                     format!("{} × {}", v.revolutions, v.steps_per_rev),
+                    v.step_change_n.map_or("—".into(), |x| format!("{x:.1e}")),
                     n(v.mean_thrust_n),
                     n(v.mean_slider_force_n),
                     n(v.mean_elastic_n),
@@ -366,6 +370,7 @@ fn thrust_section(md: &mut Md, d: &ReportData) {
                 "speed (rpm)",
                 "status",
                 "revolutions × steps",
+                "step change (N)",
                 "thrust Σ F_wall (N)",
                 "Σ F_slider (N)",
                 "Σ k x_wall (N)",

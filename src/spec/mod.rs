@@ -39,13 +39,13 @@ pub struct Spec {
 impl Spec {
     /// Reads, parses and validates a spec file.
     pub fn load(path: &Path) -> Result<Spec, SpecError> {
-        let src = std::fs::read_to_string(path).map_err(|e| SpecError {
+        let bytes = std::fs::read(path).map_err(|e| SpecError {
             file: path.to_path_buf(),
             at: None,
             key: None,
             message: format!("cannot read the spec: {e}"),
         })?;
-        Spec::parse(path, src)
+        Spec::parse(path, utf8(path, bytes)?)
     }
 
     /// Parses and validates spec text; `path` names it in messages, and its file stem names a
@@ -124,6 +124,30 @@ pub fn parse(path: &Path, src: &str, stem: &str) -> Result<Design, SpecError> {
     })
 }
 
+/// The spec's bytes as text, or an error at the line and column of the first byte that is not
+/// UTF-8 (a spec saved in Latin-1, say).
+fn utf8(path: &Path, bytes: Vec<u8>) -> Result<String, SpecError> {
+    String::from_utf8(bytes).map_err(|e| {
+        let bytes = e.as_bytes();
+        let bad = e.utf8_error().valid_up_to();
+        let line_start = bytes[..bad]
+            .iter()
+            .rposition(|&b| b == b'\n')
+            .map_or(0, |i| i + 1);
+        let line = bytes[..line_start].iter().filter(|&&b| b == b'\n').count() + 1;
+        let column = bad - line_start + 1;
+        SpecError {
+            file: path.to_path_buf(),
+            at: Some((line, column)),
+            key: None,
+            message: format!(
+                "byte {column} of line {line} (0x{:02x}) is not UTF-8: save the spec as UTF-8 text",
+                bytes[bad]
+            ),
+        }
+    })
+}
+
 /// A TOML or serde error of the spec, with its position and, wherever the span or the
 /// message tells it, the key: a duplicated key or section is read from the text at the span
 /// (the document does not parse, so no key path is known), and a missing field is named as
@@ -143,7 +167,12 @@ fn toml_error(path: &Path, src: &str, e: &toml::de::Error) -> SpecError {
         let first = dup
             .first_line
             .map_or(String::new(), |l| format!(" (first at line {l})"));
-        let message = if dup.section {
+        let message = if dup.array {
+            format!(
+                "duplicate section: [[{0}]] declares an array of tables named like the section [{0}]{first}; camforge's sections are single tables: give [{0}] once",
+                dup.key
+            )
+        } else if dup.section {
             format!(
                 "duplicate section: [{}] is given a second time here{first}; give each section once",
                 dup.key

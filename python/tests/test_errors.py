@@ -150,5 +150,5 @@ def test_a_spec_that_is_not_text(cli, tmp_path):
     path.write_bytes(K1.read_bytes().replace(b"# The paper", b"# \xe9 The paper", 1))
     with pytest.raises(camforge.SpecError) as info:
         camforge.load(path)
-    assert info.value.line is None and info.value.key is None
+    assert (info.value.line, info.value.column, info.value.key) == (1, 3, None)
     assert str(info.value) == cli.error("analyze", path)

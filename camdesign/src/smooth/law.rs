@@ -1,0 +1,347 @@
+//! [`MotionLaw`]: the normalised motion laws `f(u)`, `u ∈ [0, 1]`, with closed-form derivatives.
+
+use std::f64::consts::PI;
+use std::fmt;
+use std::str::FromStr;
+
+use super::error::SmoothError;
+
+/// Value and first three derivatives of a normalised law at one `u`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LawValue {
+    /// `f(u)`.
+    pub f: f64,
+    /// `f'(u)`.
+    pub f1: f64,
+    /// `f''(u)`.
+    pub f2: f64,
+    /// `f'''(u)`.
+    pub f3: f64,
+}
+
+/// Peak factor of the modified sine: `1 / (4 + π)` scales its pieces.
+const MS: f64 = 1.0 / (4.0 + PI);
+/// Peak acceleration of the modified trapezoid, `A = 8π / (2 + π)`.
+const MT_A: f64 = 8.0 * PI / (2.0 + PI);
+
+/// A normalised motion law: `f: [0, 1] → [0, 1]`, `f(0) = 0`, `f(1) = 1`, nondecreasing.
+///
+/// Every law except [`MotionLaw::Line`] has `f'(0) = f'(1) = 0`, and every law is point
+/// symmetric, `f(u) + f(1 − u) = 1`, so `∫₀¹ f du = ½` exactly. A rise of `Δh` over `Δs` is
+/// `h = h₀ + Δh f((s − s₀)/Δs)`: its slope is `Δh f'/Δs`, its `h''` is `Δh f''/Δs²`, its
+/// `h'''` is `Δh f'''/Δs³`. The constants (standard cam-design definitions, e.g. Norton,
+/// *Cam Design and Manufacturing Handbook*, ch. 3; checked by the tests):
+///
+/// | law | `c_v = max f'` | `c_a = max |f''|` | `c_j = max |f'''|` | `sup |f''''|` (bound) |
+/// |---|---|---|---|---|
+/// | line | 1 | 0 | 0 | 0 |
+/// | cycloidal | 2 | 2π ≈ 6.2832 | 4π² ≈ 39.478 | 8π³ |
+/// | harmonic | π/2 ≈ 1.5708 | π²/2 ≈ 4.9348 | π³/2 ≈ 15.503 | π⁴/2 |
+/// | 3-4-5 | 15/8 = 1.875 | 10√3/3 ≈ 5.7735 | 60 | 360 |
+/// | 4-5-6-7 | 35/16 = 2.1875 | 84√5/25 ≈ 7.5132 | 52.5 | 840 |
+/// | modified sine | 4π/(4+π) ≈ 1.7596 | 4π²/(4+π) ≈ 5.5280 | 16π³/(4+π) ≈ 69.466 | 64π⁴/(4+π) |
+/// | modified trapezoid | 2 | 8π/(2+π) ≈ 4.8881 | 32π²/(2+π) ≈ 61.425 | 128π³/(2+π) |
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[non_exhaustive]
+pub enum MotionLaw {
+    /// `f = u`: constant velocity (the line of lines-and-arcs laws; `f'(0) = 1`).
+    #[default]
+    Line,
+    /// Cycloidal: `f = u − sin(2πu)/(2π)`, `f' = 1 − cos 2πu`, `f'' = 2π sin 2πu`,
+    /// `f''' = 4π² cos 2πu`. Acceleration zero at both ends.
+    Cycloidal,
+    /// Simple harmonic: `f = (1 − cos πu)/2`, `f' = (π/2) sin πu`, `f'' = (π²/2) cos πu`,
+    /// `f''' = −(π³/2) sin πu`. Its acceleration steps by `π²/2` at a dwell.
+    Harmonic,
+    /// 3-4-5 polynomial: `f = 10u³ − 15u⁴ + 6u⁵`, `f' = 30u²(1 − u)²`,
+    /// `f'' = 60u(1 − u)(1 − 2u)`, `f''' = 60 − 360u + 360u²`.
+    Poly345,
+    /// 4-5-6-7 polynomial: `f = 35u⁴ − 84u⁵ + 70u⁶ − 20u⁷`, `f' = 140u³(1 − u)³`,
+    /// `f'' = 420u²(1 − u)²(1 − 2u)`, `f''' = 840u(1 − u)(1 − 5u + 5u²)`. Jerk zero at the ends.
+    Poly4567,
+    /// Modified sine (Norton): with `k = 1/(4 + π)`, on `[0, ⅛]`
+    /// `f = k(πu − ¼ sin 4πu)`, on `[⅛, ½]` `f = k(2 + πu − (9/4) sin(π(1 + 4u)/3))`, and
+    /// `f(u) = 1 − f(1 − u)` on `[½, 1]`; acceleration peak `4π²k` at `u = ⅛`.
+    ModifiedSine,
+    /// Modified trapezoid (Norton): acceleration `A sin 4πu` on `[0, ⅛]`, `A` on `[⅛, ⅜]`,
+    /// `A cos 4π(u − ⅜)` on `[⅜, ½]`, mirrored (odd about `u = ½`) on `[½, 1]`, with
+    /// `A = 8π/(2 + π)` so that `f(1) = 1`; `f` is its double integral from `f(0) = f'(0) = 0`.
+    ModifiedTrapezoid,
+}
+
+impl MotionLaw {
+    /// Every law, in the order of the spec names.
+    pub const ALL: [MotionLaw; 7] = [
+        MotionLaw::Line,
+        MotionLaw::Cycloidal,
+        MotionLaw::Harmonic,
+        MotionLaw::Poly345,
+        MotionLaw::Poly4567,
+        MotionLaw::ModifiedSine,
+        MotionLaw::ModifiedTrapezoid,
+    ];
+
+    /// The spec name: `line`, `cycloidal`, `harmonic`, `poly345`, `poly4567`,
+    /// `modified-sine`, `modified-trapezoid`.
+    pub fn name(self) -> &'static str {
+        match self {
+            MotionLaw::Line => "line",
+            MotionLaw::Cycloidal => "cycloidal",
+            MotionLaw::Harmonic => "harmonic",
+            MotionLaw::Poly345 => "poly345",
+            MotionLaw::Poly4567 => "poly4567",
+            MotionLaw::ModifiedSine => "modified-sine",
+            MotionLaw::ModifiedTrapezoid => "modified-trapezoid",
+        }
+    }
+
+    /// True for every law with zero slope at both ends (all but [`MotionLaw::Line`]).
+    pub fn has_flat_ends(self) -> bool {
+        self != MotionLaw::Line
+    }
+
+    /// Peak velocity factor `c_v = max f'` (exact): the steepest slope of a piece is
+    /// `c_v Δh/Δs`.
+    pub fn peak_velocity(self) -> f64 {
+        match self {
+            MotionLaw::Line => 1.0,
+            MotionLaw::Cycloidal => 2.0,
+            MotionLaw::Harmonic => PI / 2.0,
+            MotionLaw::Poly345 => 1.875,
+            MotionLaw::Poly4567 => 2.1875,
+            MotionLaw::ModifiedSine => 4.0 * PI * MS,
+            MotionLaw::ModifiedTrapezoid => 2.0,
+        }
+    }
+
+    /// Where `f'` peaks (exact): `u = ½` for every law (any `u` for the line).
+    pub fn peak_velocity_at(self) -> f64 {
+        0.5
+    }
+
+    /// Peak acceleration factor `c_a = max |f''|` (exact).
+    pub fn peak_acceleration(self) -> f64 {
+        match self {
+            MotionLaw::Line => 0.0,
+            MotionLaw::Cycloidal => 2.0 * PI,
+            MotionLaw::Harmonic => PI * PI / 2.0,
+            MotionLaw::Poly345 => 10.0 * 3f64.sqrt() / 3.0,
+            MotionLaw::Poly4567 => 84.0 * 5f64.sqrt() / 25.0,
+            MotionLaw::ModifiedSine => 4.0 * PI * PI * MS,
+            MotionLaw::ModifiedTrapezoid => MT_A,
+        }
+    }
+
+    /// A `u ∈ [0, ½]` where `|f''|` reaches [`MotionLaw::peak_acceleration`] (exact; the
+    /// trapezoid's plateau `[⅛, ⅜]` is represented by `⅛`).
+    pub fn peak_acceleration_at(self) -> f64 {
+        match self {
+            MotionLaw::Line => 0.0,
+            MotionLaw::Cycloidal => 0.25,
+            MotionLaw::Harmonic => 0.0,
+            MotionLaw::Poly345 => 0.5 - 3f64.sqrt() / 6.0,
+            MotionLaw::Poly4567 => 0.5 - 0.5 / 5f64.sqrt(),
+            MotionLaw::ModifiedSine | MotionLaw::ModifiedTrapezoid => 0.125,
+        }
+    }
+
+    /// Peak jerk factor `c_j = max |f'''|` over `(0, 1)` (exact).
+    pub fn peak_jerk(self) -> f64 {
+        match self {
+            MotionLaw::Line => 0.0,
+            MotionLaw::Cycloidal => 4.0 * PI * PI,
+            MotionLaw::Harmonic => PI.powi(3) / 2.0,
+            MotionLaw::Poly345 => 60.0,
+            MotionLaw::Poly4567 => 52.5,
+            MotionLaw::ModifiedSine => 16.0 * PI.powi(3) * MS,
+            MotionLaw::ModifiedTrapezoid => 4.0 * PI * MT_A,
+        }
+    }
+
+    /// An upper bound of `|f''''|` over `(0, 1)` where it exists (it is piecewise continuous
+    /// for every law): the constant the curvature bounds of [`crate::smooth::Smooth`] use.
+    /// Exact suprema: cycloidal `8π³`, harmonic `π⁴/2`, 3-4-5 `360`, 4-5-6-7 `840`,
+    /// modified sine `64π⁴/(4+π)`, modified trapezoid `16π² A`.
+    pub fn fourth_derivative_bound(self) -> f64 {
+        match self {
+            MotionLaw::Line => 0.0,
+            MotionLaw::Cycloidal => 8.0 * PI.powi(3),
+            MotionLaw::Harmonic => PI.powi(4) / 2.0,
+            MotionLaw::Poly345 => 360.0,
+            MotionLaw::Poly4567 => 840.0,
+            MotionLaw::ModifiedSine => 64.0 * PI.powi(4) * MS,
+            MotionLaw::ModifiedTrapezoid => 16.0 * PI * PI * MT_A,
+        }
+    }
+
+    /// `f, f', f'', f'''` at `u` (closed form). Outside `[0, 1]` the line continues
+    /// linearly and the other laws continue as the dwell they join (`f = 0` or `1`,
+    /// derivatives 0), which is their C1 extension.
+    pub fn eval(self, u: f64) -> LawValue {
+        if self == MotionLaw::Line {
+            return LawValue {
+                f: u,
+                f1: 1.0,
+                f2: 0.0,
+                f3: 0.0,
+            };
+        }
+        if u.is_nan() {
+            return LawValue {
+                f: f64::NAN,
+                f1: f64::NAN,
+                f2: f64::NAN,
+                f3: f64::NAN,
+            };
+        }
+        if u <= 0.0 || u >= 1.0 {
+            let f = if u <= 0.0 { 0.0 } else { 1.0 };
+            return LawValue {
+                f,
+                f1: 0.0,
+                f2: 0.0,
+                f3: 0.0,
+            };
+        }
+        match self {
+            MotionLaw::Line => LawValue {
+                f: u,
+                f1: 1.0,
+                f2: 0.0,
+                f3: 0.0,
+            },
+            MotionLaw::Cycloidal => {
+                let (sn, cs) = (2.0 * PI * u).sin_cos();
+                LawValue {
+                    f: u - sn / (2.0 * PI),
+                    f1: 1.0 - cs,
+                    f2: 2.0 * PI * sn,
+                    f3: 4.0 * PI * PI * cs,
+                }
+            }
+            MotionLaw::Harmonic => {
+                let (sn, cs) = (PI * u).sin_cos();
+                LawValue {
+                    f: 0.5 * (1.0 - cs),
+                    f1: 0.5 * PI * sn,
+                    f2: 0.5 * PI * PI * cs,
+                    f3: -0.5 * PI.powi(3) * sn,
+                }
+            }
+            MotionLaw::Poly345 => {
+                let w = 1.0 - u;
+                LawValue {
+                    f: u * u * u * (10.0 - 15.0 * u + 6.0 * u * u),
+                    f1: 30.0 * u * u * w * w,
+                    f2: 60.0 * u * w * (1.0 - 2.0 * u),
+                    f3: 60.0 - 360.0 * u + 360.0 * u * u,
+                }
+            }
+            MotionLaw::Poly4567 => {
+                let w = 1.0 - u;
+                let u3 = u * u * u;
+                LawValue {
+                    f: u3 * u * (35.0 + u * (-84.0 + u * (70.0 - 20.0 * u))),
+                    f1: 140.0 * u3 * w * w * w,
+                    f2: 420.0 * u * u * w * w * (1.0 - 2.0 * u),
+                    f3: 840.0 * u * w * (1.0 - 5.0 * u + 5.0 * u * u),
+                }
+            }
+            MotionLaw::ModifiedSine => symmetric(u, modified_sine_half),
+            MotionLaw::ModifiedTrapezoid => symmetric(u, modified_trapezoid_half),
+        }
+    }
+
+    /// `f(u)`.
+    pub fn f(self, u: f64) -> f64 {
+        self.eval(u).f
+    }
+}
+
+/// Extends a law given on `[0, ½]` to `(0, 1)` by `f(u) = 1 − f(1 − u)`.
+fn symmetric(u: f64, half: fn(f64) -> LawValue) -> LawValue {
+    if u <= 0.5 {
+        half(u)
+    } else {
+        let v = half(1.0 - u);
+        LawValue {
+            f: 1.0 - v.f,
+            f1: v.f1,
+            f2: -v.f2,
+            f3: v.f3,
+        }
+    }
+}
+
+fn modified_sine_half(u: f64) -> LawValue {
+    if u <= 0.125 {
+        let (sn, cs) = (4.0 * PI * u).sin_cos();
+        LawValue {
+            f: MS * (PI * u - 0.25 * sn),
+            f1: MS * PI * (1.0 - cs),
+            f2: MS * 4.0 * PI * PI * sn,
+            f3: MS * 16.0 * PI.powi(3) * cs,
+        }
+    } else {
+        let (sn, cs) = (PI * (1.0 + 4.0 * u) / 3.0).sin_cos();
+        LawValue {
+            f: MS * (2.0 + PI * u - 2.25 * sn),
+            f1: MS * PI * (1.0 - 3.0 * cs),
+            f2: MS * 4.0 * PI * PI * sn,
+            f3: MS * 16.0 * PI.powi(3) / 3.0 * cs,
+        }
+    }
+}
+
+fn modified_trapezoid_half(u: f64) -> LawValue {
+    let a = MT_A;
+    let k = 4.0 * PI;
+    // State at the knots u = 1/8 and u = 3/8 (double integrals of the acceleration).
+    let v1 = a / k;
+    let f1 = a / k * (0.125 - 1.0 / k);
+    let v2 = v1 + 0.25 * a;
+    let f2 = f1 + 0.25 * v1 + 0.5 * a * 0.0625;
+    if u <= 0.125 {
+        let (sn, cs) = (k * u).sin_cos();
+        LawValue {
+            f: a / k * (u - sn / k),
+            f1: a / k * (1.0 - cs),
+            f2: a * sn,
+            f3: k * a * cs,
+        }
+    } else if u <= 0.375 {
+        let t = u - 0.125;
+        LawValue {
+            f: f1 + v1 * t + 0.5 * a * t * t,
+            f1: v1 + a * t,
+            f2: a,
+            f3: 0.0,
+        }
+    } else {
+        let t = u - 0.375;
+        let (sn, cs) = (k * t).sin_cos();
+        LawValue {
+            f: f2 + v2 * t + a * (1.0 - cs) / (k * k),
+            f1: v2 + a * sn / k,
+            f2: a * cs,
+            f3: -k * a * sn,
+        }
+    }
+}
+
+impl fmt::Display for MotionLaw {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for MotionLaw {
+    type Err = SmoothError;
+    fn from_str(s: &str) -> Result<MotionLaw, SmoothError> {
+        MotionLaw::ALL
+            .iter()
+            .copied()
+            .find(|l| l.name() == s)
+            .ok_or_else(|| SmoothError::UnknownLaw { name: s.to_owned() })
+    }
+}

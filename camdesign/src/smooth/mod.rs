@@ -1,0 +1,12 @@
+//! Smooth motion laws (cycloidal, harmonic, polynomial, modified sine and trapezoid) as exact
+//! pieces of the developed plane, and their arc-spline fits for DXF and machining.
+
+mod biarc;
+mod error;
+mod law;
+mod piece;
+
+pub use biarc::{ArcFit, DEFAULT_FIT_TOLERANCE, MAX_FIT_PIECES, fit_arc_spline};
+pub use error::SmoothError;
+pub use law::{LawValue, MotionLaw};
+pub use piece::{RADIUS_REL_TOLERANCE, RadiusBound, Smooth};

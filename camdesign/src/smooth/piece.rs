@@ -1,0 +1,376 @@
+//! [`Smooth`]: a rise or fall of the developed plane following a [`MotionLaw`].
+
+use crate::line::FLAT_SLOPE;
+use crate::segment::{LiftCurve, SlopeSplit};
+
+use super::error::SmoothError;
+use super::law::{LawValue, MotionLaw};
+
+/// Default relative width of the certified interval of [`Smooth::min_radius`].
+pub const RADIUS_REL_TOLERANCE: f64 = 1e-9;
+
+/// Evaluation budget of the branch and bound of [`Smooth::min_radius`].
+const RADIUS_MAX_EVALUATIONS: usize = 400_000;
+
+/// A piece `h(s) = h₀ + Δh f((s − s₀)/Δs)` from `(s0, h0)` to `(s1, h1)`, `s1 > s0`,
+/// `Δh = h1 − h0` (a rise if positive, a fall if negative), `Δs = s1 − s0`, `f` a
+/// [`MotionLaw`]. Every figure is closed form except [`Smooth::min_radius`], which is a
+/// certified interval.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Smooth {
+    /// Start abscissa, m.
+    pub s0: f64,
+    /// Lift at the start, m.
+    pub h0: f64,
+    /// End abscissa, m.
+    pub s1: f64,
+    /// Lift at the end, m.
+    pub h1: f64,
+    /// The normalised law.
+    pub law: MotionLaw,
+}
+
+/// A certified enclosure of the smallest radius of curvature of a piece.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RadiusBound {
+    /// Proven lower bound of the smallest radius, m (`INFINITY` for a straight piece).
+    pub lower: f64,
+    /// The smallest radius found at an evaluated point, an upper bound of the true minimum, m.
+    pub upper: f64,
+    /// Abscissa where `upper` was found (on the first half; the minimum repeats at the
+    /// mirror point `s0 + s1 − s` with the opposite bend), m.
+    pub s: f64,
+}
+
+impl Smooth {
+    /// A checked piece: finite coordinates and `s1 > s0`.
+    pub fn new(s0: f64, h0: f64, s1: f64, h1: f64, law: MotionLaw) -> Result<Smooth, SmoothError> {
+        for (name, value) in [("s0", s0), ("h0", h0), ("s1", s1), ("h1", h1)] {
+            if !value.is_finite() {
+                return Err(SmoothError::InvalidInput {
+                    name,
+                    value,
+                    rule: "must be finite",
+                });
+            }
+        }
+        if !(s1 > s0) {
+            return Err(SmoothError::InvalidInput {
+                name: "s1 - s0",
+                value: s1 - s0,
+                rule: "the piece must run forward in s (s1 > s0)",
+            });
+        }
+        Ok(Smooth {
+            s0,
+            h0,
+            s1,
+            h1,
+            law,
+        })
+    }
+
+    /// Height change `Δh = h1 − h0`, m.
+    pub fn rise(&self) -> f64 {
+        self.h1 - self.h0
+    }
+
+    /// Mean slope `Δh/Δs`.
+    pub fn mean_slope(&self) -> f64 {
+        self.rise() / (self.s1 - self.s0)
+    }
+
+    fn u(&self, s: f64) -> f64 {
+        (s - self.s0) / (self.s1 - self.s0)
+    }
+
+    fn at(&self, s: f64) -> LawValue {
+        self.law.eval(self.u(s))
+    }
+
+    /// The same piece moved by `ds` along `s`.
+    pub fn shifted(&self, ds: f64) -> Smooth {
+        Smooth {
+            s0: self.s0 + ds,
+            s1: self.s1 + ds,
+            ..*self
+        }
+    }
+
+    /// Steepest `|dh/ds|` over the piece, `c_v |Δh|/Δs` (exact), at `s = (s0 + s1)/2`.
+    pub fn steepest_slope(&self) -> f64 {
+        self.law.peak_velocity() * self.mean_slope().abs()
+    }
+
+    /// Largest `|d²h/ds²|`, `c_a |Δh|/Δs²` (exact).
+    pub fn peak_d2h(&self) -> f64 {
+        let l = self.s1 - self.s0;
+        self.law.peak_acceleration() * self.rise().abs() / (l * l)
+    }
+
+    /// Largest `|d³h/ds³|` inside the span, `c_j |Δh|/Δs³` (exact).
+    pub fn peak_d3h(&self) -> f64 {
+        let l = self.s1 - self.s0;
+        self.law.peak_jerk() * self.rise().abs() / (l * l * l)
+    }
+
+    /// The curvature in the variable `u` and its `u`-derivative: with `a = Δh/Δs²`,
+    /// `m = Δh/Δs`, `q = 1 + m² f'²`: `κ = a f'' q^{-3/2}`,
+    /// `dκ/du = a (f''' q^{-3/2} − 3 m² f' f''² q^{-5/2})`.
+    fn kappa_u(&self, u: f64) -> (f64, f64) {
+        let l = self.s1 - self.s0;
+        let m = self.rise() / l;
+        let a = m / l;
+        let v = self.law.eval(u);
+        let q = 1.0 + m * m * v.f1 * v.f1;
+        let q15 = q * q.sqrt();
+        (
+            a * v.f2 / q15,
+            a * (v.f3 / q15 - 3.0 * m * m * v.f1 * v.f2 * v.f2 / (q15 * q)),
+        )
+    }
+
+    /// Bound of `|d²κ/du²|` (a.e.): differentiating `dκ/du` and using `q ≥ 1` and
+    /// `m |f'| q^{-1/2} ≤ 1`,
+    /// `|κ_uu| ≤ |a| (sup|f''''| + 9 |m| c_a c_j + 18 m² c_a³)`.
+    fn kappa_uu_bound(&self) -> f64 {
+        let l = self.s1 - self.s0;
+        let m = self.rise() / l;
+        let a = m / l;
+        let (ca, cj, c4) = (
+            self.law.peak_acceleration(),
+            self.law.peak_jerk(),
+            self.law.fourth_derivative_bound(),
+        );
+        a.abs() * (c4 + 9.0 * m.abs() * ca * cj + 18.0 * m * m * ca.powi(3))
+    }
+
+    /// Certified smallest radius of curvature of the piece in the developed plane, with the
+    /// enclosure of relative width about `rel_tol` ([`RADIUS_REL_TOLERANCE`] by default).
+    ///
+    /// Every law is point symmetric, so `κ(s0 + s1 − s) = −κ(s)`: the crest and the valley
+    /// have the same smallest radius, and on the first half `κ` has the sign of `Δh`
+    /// (`f'' ≥ 0` on `[0, ½]`). The maximum of `g = |κ|` on `u ∈ [0, ½]` is found by branch
+    /// and bound: on a cell `[a, b]` of width `w`, with `M` the bound of
+    /// `|κ_uu|` above, `g ≤ max(g(a) + max(g'(a), 0) w/2, g(b) + max(−g'(b), 0) w/2) + M w²/8`
+    /// (Taylor from the nearer end), so cells whose bound is below the best value found are
+    /// discarded and the rest halved. The result holds up to the rounding of the `f64`
+    /// evaluation (relative ~1e-15). Returns an infinite radius for a straight piece.
+    pub fn min_radius(&self, rel_tol: f64) -> RadiusBound {
+        let l = self.s1 - self.s0;
+        if self.law.peak_acceleration() == 0.0 || self.rise() == 0.0 {
+            return RadiusBound {
+                lower: f64::INFINITY,
+                upper: f64::INFINITY,
+                s: self.s0,
+            };
+        }
+        let rel = if rel_tol.is_finite() && rel_tol > 0.0 {
+            rel_tol.max(1e-14)
+        } else {
+            RADIUS_REL_TOLERANCE
+        };
+        let sign = self.rise().signum();
+        let g = |u: f64| {
+            let (k, dk) = self.kappa_u(u);
+            (sign * k, sign * dk)
+        };
+        let big_m = self.kappa_uu_bound();
+        let n0 = 64usize;
+        let mut best = (0.0f64, 0.0f64);
+        let mut pts = Vec::with_capacity(n0 + 1);
+        for i in 0..=n0 {
+            let u = 0.5 * i as f64 / n0 as f64;
+            let v = g(u);
+            if v.0 > best.0 {
+                best = (v.0, u);
+            }
+            pts.push((u, v));
+        }
+        let mut stack: Vec<((f64, (f64, f64)), (f64, (f64, f64)))> =
+            pts.windows(2).map(|w| (w[0], w[1])).collect();
+        let bound = |a: &(f64, (f64, f64)), b: &(f64, (f64, f64))| {
+            let w = b.0 - a.0;
+            let left = (a.1).0 + (a.1).1.max(0.0) * 0.5 * w;
+            let right = (b.1).0 + (-(b.1).1).max(0.0) * 0.5 * w;
+            left.max(right) + big_m * w * w / 8.0
+        };
+        let mut pruned_max = 0.0f64;
+        let mut evaluations = n0 + 1;
+        while let Some((a, b)) = stack.pop() {
+            let ub = bound(&a, &b);
+            if ub <= best.0 * (1.0 + rel) {
+                pruned_max = pruned_max.max(ub);
+                continue;
+            }
+            if evaluations >= RADIUS_MAX_EVALUATIONS || b.0 - a.0 <= f64::EPSILON {
+                pruned_max = pruned_max.max(ub);
+                continue;
+            }
+            let mid = 0.5 * (a.0 + b.0);
+            let vm = g(mid);
+            evaluations += 1;
+            if vm.0 > best.0 {
+                best = (vm.0, mid);
+            }
+            stack.push((a, (mid, vm)));
+            stack.push(((mid, vm), b));
+        }
+        let upper_kappa = pruned_max.max(best.0);
+        RadiusBound {
+            lower: 1.0 / upper_kappa,
+            upper: 1.0 / best.0,
+            s: self.s0 + best.1 * l,
+        }
+    }
+
+    /// Centre point `(s, h)` of the pitch curve at `s` moved by `rho` along the unit normal
+    /// to the cam side, `n = (h', −1)/√(1 + h'²)`: the cam surface of a tip of radius `rho`
+    /// (exact).
+    pub fn offset_point(&self, s: f64, rho: f64) -> (f64, f64) {
+        let d1 = self.dh(s);
+        let n = 1.0 / (1.0 + d1 * d1).sqrt();
+        (s + rho * d1 * n, self.h(s) - rho * n)
+    }
+
+    /// Signed curvature of the offset curve at the point [`Smooth::offset_point`] of `s`:
+    /// `κ / (1 + ρ κ)` (the crest radius shrinks by `ρ`, the valley radius grows by `ρ`).
+    /// Infinite or of the wrong sign where `1 + ρκ ≤ 0` (undercut).
+    pub fn offset_curvature(&self, s: f64, rho: f64) -> f64 {
+        let k = self.curvature(s);
+        k / (1.0 + rho * k)
+    }
+
+    /// Checks that the offset by `rho ≥ 0` is regular: the certified smallest crest radius
+    /// must exceed `rho`. Where the enclosure straddles `rho` the piece is refused too
+    /// (the bound cannot prove it). Returns the radius enclosure on success.
+    pub fn check_offset(&self, rho: f64) -> Result<RadiusBound, SmoothError> {
+        if !(rho.is_finite() && rho >= 0.0) {
+            return Err(SmoothError::InvalidInput {
+                name: "tip radius",
+                value: rho,
+                rule: "must be finite and at least 0",
+            });
+        }
+        let r = self.min_radius(RADIUS_REL_TOLERANCE);
+        if rho > 0.0 && r.lower <= rho {
+            // The crest (κ < 0) is the second half of a rise and the first half of a fall.
+            let s = if self.rise() > 0.0 {
+                self.s0 + self.s1 - r.s
+            } else {
+                r.s
+            };
+            return Err(SmoothError::Undercut {
+                law: self.law.name(),
+                s,
+                radius: r.upper,
+                radius_lower: r.lower,
+                rho,
+            });
+        }
+        Ok(r)
+    }
+
+    /// The offset curve as a graph over its own abscissa `x`: returns `(σ, Y(x), Y'(x))`
+    /// with `σ` the pitch abscissa whose offset point has abscissa `x`. `x(σ) = σ + ρ h'/√(1+h'²)`
+    /// increases (`dx/dσ = 1 + ρκ > 0` when [`Smooth::check_offset`] passed), so `σ` is found
+    /// by a safeguarded Newton iteration to full precision; `Y' = h'(σ)`. For `rho = 0` this
+    /// is the pitch curve itself. Meant for the flat-ended laws, whose offset spans exactly
+    /// `[s0, s1]` (the search stays in that span).
+    pub fn offset_graph(&self, x: f64, rho: f64) -> (f64, f64, f64) {
+        if rho == 0.0 {
+            return (x, self.h(x), self.dh(x));
+        }
+        let xo = |s: f64| self.offset_point(s, rho).0;
+        let (mut lo, mut hi) = (self.s0, self.s1);
+        // The ends of a flat-ended law are fixed points of the offset map.
+        let mut s = x.clamp(lo, hi);
+        for _ in 0..100 {
+            let fx = xo(s) - x;
+            if fx == 0.0 {
+                break;
+            }
+            if fx > 0.0 {
+                hi = s;
+            } else {
+                lo = s;
+            }
+            let d = 1.0 + rho * self.curvature(s);
+            let mut next = s - fx / d;
+            if !(next > lo && next < hi) || !d.is_finite() || d <= 0.0 {
+                next = 0.5 * (lo + hi);
+            }
+            if (next - s).abs() <= 1e-17 * (1.0 + s.abs()) || hi - lo <= 0.0 {
+                s = next;
+                break;
+            }
+            s = next;
+        }
+        let (_, y) = self.offset_point(s, rho);
+        (s, y, self.dh(s))
+    }
+}
+
+impl LiftCurve for Smooth {
+    fn start(&self) -> f64 {
+        self.s0
+    }
+    fn end(&self) -> f64 {
+        self.s1
+    }
+    fn h(&self, s: f64) -> f64 {
+        self.h0 + self.rise() * self.at(s).f
+    }
+    fn dh(&self, s: f64) -> f64 {
+        self.mean_slope() * self.at(s).f1
+    }
+    fn d2h(&self, s: f64) -> f64 {
+        let l = self.s1 - self.s0;
+        self.rise() / (l * l) * self.at(s).f2
+    }
+    fn d3h(&self, s: f64) -> f64 {
+        let l = self.s1 - self.s0;
+        self.rise() / (l * l * l) * self.at(s).f3
+    }
+    fn slope_split(&self) -> SlopeSplit {
+        // f' > 0 on (0, 1) for every law: the whole span rises or falls (the zero slope at
+        // the two ends has no length).
+        let len = self.length();
+        if self.steepest_slope() <= FLAT_SLOPE {
+            SlopeSplit {
+                flat: len,
+                ..Default::default()
+            }
+        } else if self.rise() > 0.0 {
+            SlopeSplit {
+                rising: len,
+                ..Default::default()
+            }
+        } else {
+            SlopeSplit {
+                falling: len,
+                ..Default::default()
+            }
+        }
+    }
+    fn max_rise_slope(&self) -> f64 {
+        let m = self.steepest_slope();
+        if self.rise() > 0.0 && m > FLAT_SLOPE {
+            m
+        } else {
+            0.0
+        }
+    }
+    fn max_fall_slope(&self) -> f64 {
+        let m = self.steepest_slope();
+        if self.rise() < 0.0 && m > FLAT_SLOPE {
+            m
+        } else {
+            0.0
+        }
+    }
+    fn area(&self) -> f64 {
+        // ∫₀¹ f = ½ by the point symmetry f(u) + f(1 − u) = 1.
+        0.5 * (self.h0 + self.h1) * self.length()
+    }
+}

@@ -1,22 +1,19 @@
 //! Output files written atomically: to a temporary file beside the target, then renamed, so
-//! no half-written file is ever left under the final name.
+//! no half-written file is ever left under the final name; streamed outputs ([`Sink`]); the
+//! output directory of `design` ([`write_dir`], with its marker and the `--force` rules).
 
 use std::io::Write;
 use std::path::Path;
 
 use anyhow::Context;
 
-/// An output path that cannot be written (a bad argument: exit code 2).
-#[derive(Debug)]
-pub struct OutputError(pub String);
+pub use self::dir::{MARKER, OutputFile, check_out, write_dir};
+pub use self::sink::Sink;
+use crate::error::OutputError;
 
-impl std::fmt::Display for OutputError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for OutputError {}
+pub mod cleanup;
+mod dir;
+mod sink;
 
 /// Writes `bytes` to `path` atomically (temporary file in the same directory, then rename).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
@@ -27,17 +24,16 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     let name = path
         .file_name()
         .with_context(|| format!("{} is not a file path", path.display()))?;
-    let tmp = dir.join(format!(
-        ".{}.tmp-{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
+    let name = name.to_string_lossy();
+    cleanup::remove_stale(&dir, &name);
+    let tmp = cleanup::temp_path(&dir, &name, "tmp");
     let result = (|| -> std::io::Result<()> {
-        let mut f = std::fs::File::create(&tmp)?;
+        let mut f = cleanup::create(&tmp, |p| std::fs::File::create(p))?;
         f.write_all(bytes)?;
         f.sync_all()?;
         std::fs::rename(&tmp, path)
     })();
+    cleanup::release(&tmp);
     if let Err(e) = result {
         let _ = std::fs::remove_file(&tmp);
         return Err(OutputError(format!("cannot write {}: {e}", path.display())).into());

@@ -47,7 +47,6 @@ pub use crate::law::{CamLaw, Corner, LiftState};
 pub use crate::line::{FLAT_SLOPE, Line};
 pub use crate::motor::{Motor, OperatingPoint};
 pub use crate::segment::{LiftCurve, Segment, SlopeSplit};
-pub use crate::smooth::{MotionLaw, Smooth};
 pub use crate::stickslip::{
     KvCoulombWall, PaperWall, SteadyState, StickSlip, StickSlipSettings, StickSlipSummary,
     StickSlipTrace, TargetSign, WallContact, WallModel, WallParams, WallSample, simulate_capsule,

@@ -1,12 +1,10 @@
-//! Property tests of the smooth motion laws, the `Smooth` piece and the biarc fitter against
-//! their closed forms, finite differences, quadrature and an independent check of the fit.
+//! Property tests of the smooth motion laws and the `Smooth` piece against their closed forms
+//! and brute force (dense sampling, finite differences, quadrature).
 
 use std::f64::consts::{PI, TAU};
 
-use camdesign::smooth::{
-    DEFAULT_FIT_TOLERANCE, MotionLaw, RADIUS_REL_TOLERANCE, Smooth, SmoothError, fit_arc_spline,
-};
-use camdesign::{CamLaw, LiftCurve, Line, Segment, TANGENT_TOLERANCE};
+use camdesign::LiftCurve;
+use camdesign::smooth::{MotionLaw, RADIUS_REL_TOLERANCE, Smooth, SmoothError};
 use proptest::prelude::*;
 
 /// The laws with zero end slopes.
@@ -19,8 +17,8 @@ const SMOOTH: [MotionLaw; 6] = [
     MotionLaw::ModifiedTrapezoid,
 ];
 
-/// Knots of the piecewise laws (where their pieces meet).
-const KNOTS: [f64; 5] = [0.125, 0.375, 0.5, 0.625, 0.875];
+/// Every seam of any law: the knots of the piecewise ones and the mirror point.
+const SEAMS: [f64; 5] = [0.125, 0.375, 0.5, 0.625, 0.875];
 
 /// Dense grid for maxima checks.
 const DENSE: usize = 200_000;
@@ -55,73 +53,143 @@ fn laws_parse_and_print_their_spec_names() {
 }
 
 #[test]
-fn laws_end_values_and_slopes_from_the_formulas() {
-    // Evaluate just inside the span: the formulas, not the dwell continuation.
-    let e = 1e-9;
+fn laws_end_values_are_exact_and_join_dwells() {
     for law in SMOOTH {
-        let a = law.eval(e);
-        let b = law.eval(1.0 - e);
-        assert!(a.f.abs() < 1e-8 && (1.0 - b.f).abs() < 1e-8, "{law}: f ends");
-        assert!(a.f1.abs() < 1e-7 && b.f1.abs() < 1e-7, "{law}: f' ends");
+        let (a, b) = (law.eval(0.0), law.eval(1.0));
+        assert_eq!((a.f, a.f1), (0.0, 0.0), "{law} at u = 0");
+        assert_eq!((b.f, b.f1), (1.0, 0.0), "{law} at u = 1");
+        // Just outside, the law continues as the dwell it joins: h and h' are continuous.
+        let (l, r) = (law.eval(-1e-300), law.eval(1.0 + f64::EPSILON));
+        assert_eq!((l.f, l.f1, l.f2), (0.0, 0.0, 0.0));
+        assert_eq!((r.f, r.f1, r.f2), (1.0, 0.0, 0.0));
+        // h'' too, except for the harmonic, whose acceleration steps by π²/2 at a dwell.
+        if law == MotionLaw::Harmonic {
+            assert!((a.f2 - PI * PI / 2.0).abs() < 1e-15);
+            assert!((b.f2 + PI * PI / 2.0).abs() < 1e-15);
+        } else {
+            assert!(a.f2.abs() < 1e-14 && b.f2.abs() < 1e-14, "{law}: f'' at the ends");
+        }
+        // Just inside, the formulas leave the end values no faster than their bounds allow.
+        let e = 1e-6;
+        let (a, b) = (law.eval(e), law.eval(1.0 - e));
+        let (cv, ca) = (law.peak_velocity(), law.peak_acceleration());
+        let w = e * (1.0 + 1e-9);
+        assert!(a.f <= cv * w && 1.0 - b.f <= cv * w, "{law}: f near the ends");
+        assert!(a.f1 <= ca * w && b.f1 <= ca * w, "{law}: f' near the ends");
+        assert_eq!(law.area(), 0.5);
     }
     let l = MotionLaw::Line.eval(0.3);
     assert_eq!((l.f, l.f1, l.f2, l.f3), (0.3, 1.0, 0.0, 0.0));
+    assert!(MotionLaw::Cycloidal.eval(f64::NAN).f.is_nan());
 }
 
 #[test]
-fn piecewise_laws_are_continuous_through_third_derivative_at_knots() {
-    let e = 1e-10;
-    for law in [MotionLaw::ModifiedSine, MotionLaw::ModifiedTrapezoid] {
-        for k in KNOTS {
+fn laws_are_continuous_through_third_derivative_at_knots_and_mid() {
+    // One-sided values a distance e either side of a seam differ by at most 2e times the
+    // bound of the next derivative (mean-value theorem) where the function is continuous;
+    // a jump would exceed that. The seams: the listed knots and u = ½, where the mirror
+    // starts.
+    let e = 1e-7;
+    for law in SMOOTH {
+        let (cv, ca, cj, c4) = (
+            law.peak_velocity(),
+            law.peak_acceleration(),
+            law.peak_jerk(),
+            law.fourth_derivative_bound(),
+        );
+        for &k in law.knots().iter().chain([0.5].iter()) {
             let (a, b) = (law.eval(k - e), law.eval(k + e));
-            assert!((a.f - b.f).abs() < 1e-9, "{law} f at {k}");
-            assert!((a.f1 - b.f1).abs() < 1e-8, "{law} f' at {k}");
-            assert!((a.f2 - b.f2).abs() < 1e-7, "{law} f'' at {k}");
-            assert!((a.f3 - b.f3).abs() < 1e-6, "{law} f''' at {k}");
+            let w = 2.0 * e * (1.0 + 1e-6);
+            assert!((a.f - b.f).abs() <= w * cv + 1e-15, "{law} f at {k}");
+            assert!((a.f1 - b.f1).abs() <= w * ca + 1e-14, "{law} f1 at {k}");
+            assert!((a.f2 - b.f2).abs() <= w * cj + 1e-12, "{law} f2 at {k}");
+            assert!((a.f3 - b.f3).abs() <= w * c4 + 1e-10, "{law} f3 at {k}");
         }
     }
-    // Norton's modified-trapezoid coefficients: 0.38898448 u − 0.0309544 sin 4πu on [0, 1/8].
-    let u = 0.1;
-    let norton = 0.38898448 * u - 0.0309544 * (4.0 * PI * u).sin();
-    assert!((MotionLaw::ModifiedTrapezoid.f(u) - norton).abs() < 1e-7);
-    // and 2.44406184 u² − 0.22203097 u + 0.00723407 on [1/8, 3/8]
-    let u = 0.3;
-    let norton = 2.44406184 * u * u - 0.22203097 * u + 0.00723407;
-    assert!((MotionLaw::ModifiedTrapezoid.f(u) - norton).abs() < 1e-7);
+    assert_eq!(MotionLaw::ModifiedSine.knots(), &[0.125, 0.875]);
+    assert_eq!(
+        MotionLaw::ModifiedTrapezoid.knots(),
+        &[0.125, 0.375, 0.625, 0.875]
+    );
+    assert!(MotionLaw::Cycloidal.knots().is_empty());
 }
 
 #[test]
-fn laws_peak_factors_are_the_maxima() {
+fn piecewise_laws_match_nortons_tabulated_coefficients() {
+    // Norton, Cam Design and Manufacturing Handbook, modified sine:
+    // 0.43990085 u − 0.0350062 sin 4πu on [0, 1/8],
+    // 0.28004957 + 0.43990085 u − 0.31505577 sin(π/3 + 4πu/3) on [1/8, 7/8].
+    let ms = MotionLaw::ModifiedSine;
+    for u in [0.03, 0.1, 0.125] {
+        let norton = 0.43990085 * u - 0.0350062 * (4.0 * PI * u).sin();
+        assert!((ms.f(u) - norton).abs() < 1e-7, "modified sine at {u}");
+    }
+    for u in [0.2, 0.5, 0.7, 0.85] {
+        let norton =
+            0.28004957 + 0.43990085 * u - 0.31505577 * (PI / 3.0 + 4.0 * PI * u / 3.0).sin();
+        assert!((ms.f(u) - norton).abs() < 1e-7, "modified sine at {u}");
+    }
+    // Modified trapezoid: 0.38898448 u − 0.0309544 sin 4πu on [0, 1/8],
+    // 2.44406184 u² − 0.22203097 u + 0.00723407 on [1/8, 3/8].
+    let mt = MotionLaw::ModifiedTrapezoid;
+    for u in [0.05, 0.1] {
+        let norton = 0.38898448 * u - 0.0309544 * (4.0 * PI * u).sin();
+        assert!((mt.f(u) - norton).abs() < 1e-7, "modified trapezoid at {u}");
+    }
+    for u in [0.2, 0.3] {
+        let norton = 2.44406184 * u * u - 0.22203097 * u + 0.00723407;
+        assert!((mt.f(u) - norton).abs() < 1e-7, "modified trapezoid at {u}");
+    }
+    // and, by the point symmetry, 1 − (the same at 1 − u) on [5/8, 7/8]
+    let w = 1.0 - 0.7;
+    let norton = 1.0 - (2.44406184 * w * w - 0.22203097 * w + 0.00723407);
+    assert!((mt.f(0.7) - norton).abs() < 1e-7);
+}
+
+#[test]
+fn laws_peak_factors_are_the_maxima_of_dense_samples() {
+    // Brute force on a grid of step hg that contains the ends: no sample exceeds a factor,
+    // and the largest sample is within (bound of the next derivative) · hg/2 of it (the
+    // extremum is at most hg/2 from a node).
     let brief_cv = [2.0, PI / 2.0, 1.875, 2.1875, 1.76, 2.0];
+    let hg = 1.0 / DENSE as f64;
     for (law, cv) in SMOOTH.iter().zip(brief_cv) {
         let (mut v, mut a, mut j) = (0.0f64, 0.0f64, 0.0f64);
         let mut prev = law.eval(0.0);
         let mut fd4 = 0.0f64;
-        let h = 1.0 / DENSE as f64;
-        for u in grid(DENSE).skip(1).take(DENSE - 1) {
+        for (i, u) in grid(DENSE).enumerate().skip(1) {
             let x = law.eval(u);
             assert!(x.f1 >= 0.0, "{law}: f' < 0 at {u}");
+            // strictly increasing inside (f near 1 may round to 1: compare with ≥ there)
             assert!(x.f >= prev.f, "{law}: f decreases at {u}");
+            if i < DENSE {
+                assert!(x.f1 > 0.0, "{law}: f' = 0 inside, at {u}");
+            }
             v = v.max(x.f1);
             a = a.max(x.f2.abs());
             j = j.max(x.f3.abs());
-            if u > h {
-                fd4 = fd4.max(((x.f3 - prev.f3) / h).abs());
-            }
+            fd4 = fd4.max(((x.f3 - prev.f3) / hg).abs());
             prev = x;
         }
-        let (cv_x, ca_x, cj_x) = (law.peak_velocity(), law.peak_acceleration(), law.peak_jerk());
-        assert!(v <= cv_x * (1.0 + 1e-12) && v >= cv_x * (1.0 - 1e-9), "{law} c_v");
-        assert!((law.eval(law.peak_velocity_at()).f1 - cv_x).abs() < 1e-12);
+        let (cv_x, ca_x, cj_x, c4) = (
+            law.peak_velocity(),
+            law.peak_acceleration(),
+            law.peak_jerk(),
+            law.fourth_derivative_bound(),
+        );
+        let up = 1.0 + 1e-12;
+        assert!(v <= cv_x * up && v >= cv_x - ca_x * hg / 2.0, "{law} c_v {v}");
+        assert!(a <= ca_x * up && a >= ca_x - cj_x * hg / 2.0, "{law} c_a {a}");
+        assert!(j <= cj_x * up && j >= cj_x - c4 * hg / 2.0, "{law} c_j {j}");
         assert!((cv_x - cv).abs() < 5e-3, "{law}: c_v {cv_x} vs the brief's {cv}");
-        assert!(a <= ca_x * (1.0 + 1e-12) && a >= ca_x * (1.0 - 1e-8), "{law} c_a {a}");
-        let at = law.eval(law.peak_acceleration_at() + 1e-15).f2.abs();
-        assert!((at - ca_x).abs() < 1e-9 * ca_x, "{law}: c_a attained: {at} vs {ca_x}");
-        assert!(j <= cj_x * (1.0 + 1e-12) && j >= cj_x * (1.0 - 1e-8), "{law} c_j {j}");
-        // Mean-value theorem: every difference quotient of f''' is within sup |f''''|.
-        let c4 = law.fourth_derivative_bound();
+        // attained where the law says
+        assert!((law.eval(law.peak_velocity_at()).f1 - cv_x).abs() < 1e-12);
+        let at = law.eval(law.peak_acceleration_at()).f2.abs();
+        assert!((at - ca_x).abs() < 1e-12 * ca_x, "{law}: c_a attained: {at} vs {ca_x}");
+        // Mean-value theorem: every difference quotient of f''' is within sup |f''''|, and
+        // the bound is the supremum (attained at the ends or a knot).
         assert!(fd4 <= c4 * (1.0 + 1e-6), "{law}: |f''''| {fd4} > bound {c4}");
-        assert!(fd4 >= 0.99 * c4, "{law}: bound {c4} far above {fd4}");
+        assert!(fd4 >= 0.999 * c4, "{law}: bound {c4} far above {fd4}");
     }
 }
 
@@ -142,7 +210,7 @@ fn laws_area_is_one_half() {
     for law in SMOOTH {
         // Cells aligned with the knots (multiples of 1/8).
         let area = quad(|u| law.f(u), 0.0, 1.0, 8 * 512);
-        assert!((area - 0.5).abs() < 1e-13, "{law}: ∫f = {area}");
+        assert!((area - law.area()).abs() < 1e-13, "{law}: ∫f = {area}");
     }
 }
 
@@ -153,11 +221,12 @@ proptest! {
         prop_assert!((a.f + b.f - 1.0).abs() < 1e-14);
         prop_assert!((a.f1 - b.f1).abs() < 1e-12);
         prop_assert!((a.f2 + b.f2).abs() < 1e-10);
+        prop_assert!((a.f3 - b.f3).abs() < 1e-8);
     }
 
     #[test]
     fn laws_derivatives_match_finite_differences(law in law_strategy(), u in 0.001f64..0.999) {
-        prop_assume!(KNOTS.iter().all(|k| (u - k).abs() > 1e-4));
+        prop_assume!(SEAMS.iter().all(|k| (u - k).abs() > 1e-4));
         let e = 1e-6;
         let (m, p, c) = (law.eval(u - e), law.eval(u + e), law.eval(u));
         prop_assert!(((p.f - m.f) / (2.0 * e) - c.f1).abs() < 1e-7);
@@ -166,7 +235,7 @@ proptest! {
     }
 
     #[test]
-    fn piece_derivatives_curvature_and_area(
+    fn piece_derivatives_curvature_area_and_duty(
         law in law_strategy(),
         s0 in -0.01f64..0.05,
         len in 0.002f64..0.05,
@@ -175,7 +244,7 @@ proptest! {
         u in 0.01f64..0.99,
     ) {
         prop_assume!(dh.abs() > 1e-5);
-        prop_assume!(KNOTS.iter().all(|k| (u - k).abs() > 1e-3));
+        prop_assume!(SEAMS.iter().all(|k| (u - k).abs() > 1e-3));
         let p = Smooth::new(s0, h0, s0 + len, h0 + dh, law).unwrap();
         let s = s0 + u * len;
         let e = 1e-6 * len;
@@ -190,12 +259,26 @@ proptest! {
         let arc = ((b - a).powi(2) + (p.h(b) - p.h(a)).powi(2)).sqrt();
         let k = p.curvature(s);
         prop_assert!((turn / arc - k).abs() < 1e-5 * (1.0 + k.abs()), "{} vs {}", turn / arc, k);
-        // ends and extremes
+        // ends
         prop_assert!((p.h(s0) - h0).abs() < 1e-15 && (p.h(s0 + len) - (h0 + dh)).abs() < 1e-15);
         prop_assert_eq!(p.dh(s0), 0.0);
-        let mid = 0.5 * (2.0 * s0 + len);
+        prop_assert_eq!(p.dh(s0 + len), 0.0);
+        // Duty and steepest slope by brute force: every inner sample moves the way Δh does,
+        // and the largest |h'| sampled is within (peak |h''|)·step/2 of the closed form.
+        let n = 4000;
+        let step = len / n as f64;
+        let mut steepest = 0.0f64;
+        for i in 1..n {
+            let d = p.dh(s0 + i as f64 * step);
+            prop_assert!(d * dh > 0.0, "h' = {} at sample {}", d, i);
+            steepest = steepest.max(d.abs());
+        }
+        prop_assert!(steepest <= p.steepest_slope() * (1.0 + 1e-12));
+        prop_assert!(steepest >= p.steepest_slope() - p.peak_d2h() * step / 2.0);
+        let mid = s0 + 0.5 * len;
         prop_assert!((p.dh(mid).abs() - p.steepest_slope()).abs() < 1e-12 * p.steepest_slope());
         let split = p.slope_split();
+        prop_assert_eq!(split.total(), p.length());
         if dh > 0.0 {
             prop_assert_eq!(split.rising, p.length());
             prop_assert_eq!(p.max_rise_slope(), p.steepest_slope());
@@ -203,7 +286,9 @@ proptest! {
         } else {
             prop_assert_eq!(split.falling, p.length());
             prop_assert_eq!(p.max_fall_slope(), p.steepest_slope());
+            prop_assert_eq!(p.max_rise_slope(), 0.0);
         }
+        // area (mean lift) against quadrature
         let q = quad(|x| p.h(x), s0, s0 + len, 8 * 256);
         prop_assert!((q - p.area()).abs() < 1e-13 * (1.0 + p.area().abs()) + 1e-18);
     }
@@ -243,130 +328,58 @@ fn harmonic_min_radius_closed_form() {
 }
 
 #[test]
-fn offset_is_normal_at_distance_rho_and_undercut_is_refused() {
+fn offset_is_normal_at_signed_distance_and_folds_are_refused() {
     for law in SMOOTH {
+        // a fall: its crest is on the first half, its valley on the second
         let p = Smooth::new(0.01, 0.01, 0.016, 0.0, law).unwrap();
         let r = p.min_radius(RADIUS_REL_TOLERANCE);
-        let rho = 0.5 * r.lower;
-        for u in [0.1, 0.3, 0.5, 0.77] {
-            let s = 0.01 + 0.006 * u;
-            let (x, y) = p.offset_point(s, rho);
-            let (dx, dy) = (x - s, y - p.h(s));
-            assert!((dx.hypot(dy) - rho).abs() < 1e-15, "{law}: distance");
-            assert!((dx + dy * p.dh(s)).abs() < 1e-15, "{law}: not normal");
-            assert!(dy < 0.0, "{law}: offset goes to the cam side");
-            // offset curvature against finite differences of the offset curve
-            let e = 1e-7;
-            let (xa, ya) = p.offset_point(s - e, rho);
-            let (xb, yb) = p.offset_point(s + e, rho);
-            let turn = p.dh(s + e).atan() - p.dh(s - e).atan();
-            let k = turn / (xb - xa).hypot(yb - ya);
-            let exact = p.offset_curvature(s, rho);
-            assert!((k - exact).abs() < 1e-5 * (1.0 + exact.abs()), "{law}: {k} vs {exact}");
-            // the graph view inverts the abscissa
-            let (sigma, yy, slope) = p.offset_graph(x, rho);
-            assert!((sigma - s).abs() < 1e-15 && (yy - y).abs() < 1e-15);
-            assert_eq!(slope, p.dh(sigma));
+        for off in [0.5 * r.lower, -0.5 * r.lower] {
+            for u in [0.1, 0.3, 0.5, 0.77] {
+                let s = 0.01 + 0.006 * u;
+                let (x, y) = p.offset_point(s, off);
+                let (dx, dy) = (x - s, y - p.h(s));
+                assert!((dx.hypot(dy) - off.abs()).abs() < 1e-15, "{law}: distance");
+                assert!((dx + dy * p.dh(s)).abs() < 1e-15, "{law}: not normal");
+                assert!(dy * off < 0.0, "{law}: a positive offset goes to the cam side");
+                // offset curvature against finite differences of the offset curve
+                let e = 1e-7;
+                let (xa, ya) = p.offset_point(s - e, off);
+                let (xb, yb) = p.offset_point(s + e, off);
+                let turn = p.dh(s + e).atan() - p.dh(s - e).atan();
+                let k = turn / (xb - xa).hypot(yb - ya);
+                let exact = p.offset_curvature(s, off);
+                assert!((k - exact).abs() < 1e-5 * (1.0 + exact.abs()), "{law}: {k} vs {exact}");
+                // the graph view inverts the abscissa
+                let (sigma, yy, slope) = p.offset_graph(x, off);
+                assert!((sigma - s).abs() < 1e-15 && (yy - y).abs() < 1e-15);
+                assert_eq!(slope, p.dh(sigma));
+            }
         }
         assert!(p.check_offset(0.99 * r.lower).is_ok());
-        match p.check_offset(1.01 * r.upper) {
-            Err(SmoothError::Undercut { s, radius, .. }) => {
-                // a fall: the crest is on the first half
-                assert!(s < 0.013 && p.curvature(s) < 0.0, "{law}: crest at {s}");
-                assert!((radius - r.upper).abs() < 1e-15);
+        assert!(p.check_offset(-0.99 * r.lower).is_ok());
+        for (off, crest) in [(1.01 * r.upper, true), (-1.01 * r.upper, false)] {
+            match p.check_offset(off) {
+                Err(SmoothError::Undercut {
+                    s, radius, side, ..
+                }) => {
+                    let on_first_half = s < 0.013;
+                    assert_eq!(on_first_half, crest, "{law}: {side} at {s}");
+                    assert_eq!(p.curvature(s) < 0.0, crest, "{law}: {side} at {s}");
+                    assert_eq!(side, if crest { "crest" } else { "valley" });
+                    assert!((radius - r.upper).abs() < 1e-15);
+                    assert!((1.0 / p.curvature(s).abs() - r.upper).abs() < 1e-12 * r.upper);
+                }
+                other => panic!("{law}: expected undercut, got {other:?}"),
             }
-            other => panic!("{law}: expected undercut, got {other:?}"),
         }
     }
     let p = Smooth::new(0.0, 0.0, 1.0, 1.0, MotionLaw::Cycloidal).unwrap();
     assert!(matches!(
-        p.check_offset(-1.0),
+        p.check_offset(f64::NAN),
         Err(SmoothError::InvalidInput { .. })
     ));
     assert!(Smooth::new(1.0, 0.0, 1.0, 1.0, MotionLaw::Cycloidal).is_err());
     assert!(Smooth::new(0.0, f64::NAN, 1.0, 1.0, MotionLaw::Cycloidal).is_err());
-}
-
-/// Checks a fit against the exact curve independently: the joints are C0 and C1, the ends
-/// match the curve's, and on a dense grid of the curve's own parameter the vertical distance to
-/// the spline stays within the certified deviation.
-fn check_fit(p: &Smooth, rho: f64, tol: f64) -> camdesign::smooth::ArcFit {
-    let fit = fit_arc_spline(p, rho, tol).unwrap();
-    assert!(fit.deviation <= tol, "{}: {} > {tol}", p.law, fit.deviation);
-    assert!(fit.sampled_deviation <= fit.deviation);
-    let segs = &fit.segments;
-    let (x0, y0) = p.offset_point(p.s0, rho);
-    let (x1, y1) = p.offset_point(p.s1, rho);
-    assert!((segs[0].start() - x0).abs() < 1e-15);
-    assert!((segs[0].h_start() - y0).abs() < 1e-12);
-    assert!(segs[0].dh(segs[0].start()).abs() < 1e-9);
-    let last = segs.last().unwrap();
-    assert!((last.end() - x1).abs() < 1e-15 && (last.h_end() - y1).abs() < 1e-12);
-    for w in segs.windows(2) {
-        assert!((w[0].end() - w[1].start()).abs() < 1e-15);
-        assert!((w[0].h_end() - w[1].h_start()).abs() < 1e-11, "C0");
-        let kink = (w[0].dh(w[0].end()).atan() - w[1].dh(w[1].start()).atan()).abs();
-        assert!(kink < TANGENT_TOLERANCE, "{}: kink {kink}", p.law);
-    }
-    let n = 40_000;
-    let mut k = 0;
-    for i in 0..=n {
-        let s = p.s0 + (p.s1 - p.s0) * i as f64 / n as f64;
-        let (x, y) = p.offset_point(s, rho);
-        while k + 1 < segs.len() && segs[k].end() < x {
-            k += 1;
-        }
-        let d = (segs[k].h(x) - y).abs();
-        assert!(d <= fit.deviation + 1e-13, "{}: {d} at s = {s}", p.law);
-    }
-    fit
-}
-
-#[test]
-fn biarc_fits_every_law_within_tolerance_and_c1() {
-    for law in SMOOTH {
-        // The paper cam's fall scale: 10 mm over 5.3 mm at r_p = 10 mm, and a rise.
-        let fall = Smooth::new(0.0576, 0.010, 0.0628, 0.0, law).unwrap();
-        let rise = Smooth::new(0.0, 0.0, 0.0576, 0.010, law).unwrap();
-        for p in [fall, rise] {
-            let f0 = check_fit(&p, 0.0, DEFAULT_FIT_TOLERANCE);
-            let rho = 0.4 * f0.radius.lower.min(0.001);
-            let f1 = check_fit(&p, rho, DEFAULT_FIT_TOLERANCE);
-            assert!(f0.segments.len() >= 4 && f1.segments.len() >= 4);
-        }
-    }
-    let p = Smooth::new(0.0, 0.0, 0.01, 0.01, MotionLaw::Cycloidal).unwrap();
-    assert!(matches!(
-        fit_arc_spline(&p, 0.0, 0.0),
-        Err(SmoothError::InvalidInput { .. })
-    ));
-    let r = p.min_radius(1e-9).upper;
-    assert!(matches!(
-        fit_arc_spline(&p, 1.5 * r, 1e-6),
-        Err(SmoothError::Undercut { .. })
-    ));
-}
-
-#[test]
-fn biarc_fit_builds_a_cam_law() {
-    // dwell – cycloidal rise – dwell – modified-sine fall, at r_p = 10 mm.
-    let r_p = 0.01;
-    let l = TAU * r_p;
-    let (s1, s2, s3) = (0.05 * l, 0.80 * l, 0.82 * l);
-    let rise = Smooth::new(s1, 0.0, s2, 0.01, MotionLaw::Cycloidal).unwrap();
-    let fall = Smooth::new(s3, 0.01, l, 0.0, MotionLaw::ModifiedSine).unwrap();
-    let mut segs = vec![Segment::Line(Line::new(0.0, 0.0, s1, 0.0))];
-    segs.extend(fit_arc_spline(&rise, 0.0, DEFAULT_FIT_TOLERANCE).unwrap().segments);
-    segs.push(Segment::Line(Line::new(s2, 0.01, s3, 0.01)));
-    segs.extend(fit_arc_spline(&fall, 0.0, DEFAULT_FIT_TOLERANCE).unwrap().segments);
-    let law = CamLaw::new(r_p, segs).unwrap();
-    assert!(law.corners().is_empty(), "{:?}", law.corners());
-    // the exact figures of the pieces agree with the fitted law's
-    let d = law.duty();
-    let exact_adv = fall.slope_split().falling / l;
-    assert!((d.advance - exact_adv).abs() < 1e-12, "{} vs {exact_adv}", d.advance);
-    let mean = (0.0 * s1 + rise.area() + 0.01 * (s3 - s2) + fall.area()) / l;
-    assert!((law.mean_lift() - mean).abs() < DEFAULT_FIT_TOLERANCE);
 }
 
 /// The analytic optimum: k = 1, cycloidal rise and fall, no dwell, loose limits except

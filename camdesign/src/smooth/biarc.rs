@@ -46,9 +46,10 @@ struct Point {
     y: f64,
 }
 
-/// Fits tangent-continuous biarcs to the piece offset by `rho` (m, `0` for the pitch curve
-/// itself, `> 0` for the cam surface of a tip or the path of a tool of that radius) within
-/// `tolerance` (m, e.g. [`DEFAULT_FIT_TOLERANCE`]).
+/// Fits tangent-continuous biarcs to the piece offset by the signed distance `offset` (m,
+/// towards the cam positive, see [`Smooth::offset_point`]: `0` for the pitch curve, `ρ` for
+/// the cam surface of a tip of radius `ρ`, `ρ − d` for the centre path of a tool of radius
+/// `d` cutting that surface) within `tolerance` (m, e.g. [`DEFAULT_FIT_TOLERANCE`]).
 ///
 /// Method: the parameter span (pitch abscissa `σ`) is split at `u = ½` and then halved until
 /// every part passes. On a part `[σa, σb]` the exact end points and unit tangents of the
@@ -57,7 +58,7 @@ struct Point {
 /// points and tangents exactly. Certificate: on each primitive's abscissa span the error
 /// `e(x) = g(x) − Y(x)` has `e' = g' − h'(σ(x))` and `|e''| ≤ M = sup|g''| + sup|Y''|`, with
 /// `sup|g''| = R²/q³` at the span end farthest from the centre (`q = √(R² − u²)`) and
-/// `sup|Y''| = c_a |Δh|/Δs² / (1 − ρ/r_min)` (`Y'' = h''/(1 + ρκ)`, `r_min` the certified
+/// `sup|Y''| = c_a |Δh|/Δs² / (1 − |δ|/r_min)` (`Y'' = h''/(1 + δκ)`, `r_min` the certified
 /// lower radius). On a grid of step `w` with `M w²/8 ≤ tolerance/4`,
 /// `|e| ≤ max(|e_k| + |e'_k| w/2, |e_{k+1}| + |e'_{k+1}| w/2) + M w²/8` on each cell (Taylor
 /// from the nearer node); the part passes when that bound is within `tolerance`. The figure
@@ -65,7 +66,12 @@ struct Point {
 /// evidence: the samples only feed this bound.
 ///
 /// A [`crate::smooth::MotionLaw::Line`] piece returns its exact (offset) line.
-pub fn fit_arc_spline(piece: &Smooth, rho: f64, tolerance: f64) -> Result<ArcFit, SmoothError> {
+pub fn fit_arc_spline(
+    piece: &Smooth,
+    offset: f64,
+    tolerance: f64,
+) -> Result<ArcFit, SmoothError> {
+    let rho = offset;
     if !(tolerance.is_finite() && tolerance > 0.0) {
         return Err(SmoothError::InvalidInput {
             name: "fit tolerance",
@@ -76,7 +82,11 @@ pub fn fit_arc_spline(piece: &Smooth, rho: f64, tolerance: f64) -> Result<ArcFit
     let radius = piece.check_offset(rho)?;
     if !piece.law.has_flat_ends() || piece.peak_d2h() == 0.0 {
         let line = Line::new(piece.s0, piece.h0, piece.s1, piece.h1);
-        let line = if rho > 0.0 { line.offset_down(rho) } else { line };
+        let line = if rho != 0.0 {
+            line.offset_down(rho)
+        } else {
+            line
+        };
         return Ok(ArcFit {
             segments: vec![Segment::Line(line)],
             deviation: 0.0,
@@ -84,8 +94,8 @@ pub fn fit_arc_spline(piece: &Smooth, rho: f64, tolerance: f64) -> Result<ArcFit
             radius,
         });
     }
-    let ypp = if rho > 0.0 {
-        piece.peak_d2h() / (1.0 - rho / radius.lower)
+    let ypp = if rho != 0.0 {
+        piece.peak_d2h() / (1.0 - rho.abs() / radius.lower)
     } else {
         piece.peak_d2h()
     };
@@ -162,11 +172,9 @@ impl Fitter<'_> {
         let vv = v.x * v.x + v.y * v.y;
         let vt = v.x * t.x + v.y * t.y;
         let qa = 2.0 * (t0.x * t1.x + t0.y * t1.y - 1.0);
-        let d = if qa.abs() < 1e-14 {
-            vv / (2.0 * vt)
-        } else {
-            (vt - (vt * vt - qa * vv).sqrt()) / qa
-        };
+        // The positive root of `qa d² − 2 vt d + vv = 0` (`|Q1 − Q0| = 2d`), in the form
+        // without cancellation; `qa = 2 (T0·T1 − 1) ≤ 0`.
+        let d = vv / (vt + (vt * vt - qa * vv).max(0.0).sqrt());
         if !(d.is_finite() && d > 0.0) {
             return None;
         }

@@ -26,26 +26,29 @@ pub enum SmoothError {
         /// What would be right.
         rule: &'static str,
     },
-    /// The convex (crest) radius of the pitch curve is below the tip radius: its offset
-    /// (the cam surface) folds over itself.
+    /// The offset of a piece folds over itself: its distance reaches the smallest radius of
+    /// the pitch curve on the side it moves towards (crests for an offset towards the cam,
+    /// valleys for one away from it).
     #[error(
-        "undercut at s = {} mm: the smallest crest radius of the {law} piece is {} mm (certified at least {} mm), below the tip radius {} mm; lengthen the piece or use a smaller tip",
+        "undercut at s = {} mm: the smallest {side} radius of the {law} piece is {} mm (certified at least {} mm), not above the offset {} mm; lengthen the piece or use a smaller tip or tool",
         LawError::format_mm(*s),
         LawError::format_mm(*radius),
         LawError::format_mm(*radius_lower),
-        LawError::format_mm(*rho)
+        LawError::format_mm(*offset)
     )]
     Undercut {
         /// Motion law of the piece (spec name).
         law: &'static str,
-        /// Abscissa of the smallest crest radius, m.
+        /// `crest` or `valley`: the side where the offset folds.
+        side: &'static str,
+        /// Abscissa of the smallest radius on that side, m.
         s: f64,
-        /// Smallest crest radius found, m.
+        /// Smallest radius found, m.
         radius: f64,
-        /// Certified lower bound of the smallest crest radius, m.
+        /// Certified lower bound of the smallest radius, m.
         radius_lower: f64,
-        /// Tip radius, m.
-        rho: f64,
+        /// The signed offset asked (towards the cam positive), m.
+        offset: f64,
     },
     /// The arc fit could not certify the tolerance within its piece budget.
     #[error(

@@ -174,18 +174,30 @@ impl MotionLaw {
         }
     }
 
-    /// `f, f', f'', f'''` at `u` (closed form). Outside `[0, 1]` the line continues
-    /// linearly and the other laws continue as the dwell they join (`f = 0` or `1`,
-    /// derivatives 0), which is their C1 extension.
+    /// `f, f', f'', f'''` at `u` (closed form). On the closed interval `[0, 1]` these are
+    /// the law's own formulas (at `u = 0` and `u = 1` their one-sided limits, e.g. the
+    /// harmonic's `f''(0) = π²/2`); every law is evaluated on `[0, ½]` and mirrored by
+    /// `f(u) = 1 − f(1 − u)`, so `f(0) = 0`, `f(1) = 1` and `f'(0) = f'(1) = 0` hold exactly
+    /// in `f64`. Outside `[0, 1]` the line continues linearly and the other laws continue as
+    /// the dwell they join (`f = 0` or `1`, derivatives 0), their C1 extension. A NaN `u`
+    /// gives NaN values.
     pub fn eval(self, u: f64) -> LawValue {
-        if self == MotionLaw::Line {
-            return LawValue {
-                f: u,
-                f1: 1.0,
-                f2: 0.0,
-                f3: 0.0,
-            };
-        }
+        let half: fn(f64) -> LawValue = match self {
+            MotionLaw::Line => {
+                return LawValue {
+                    f: u,
+                    f1: 1.0,
+                    f2: 0.0,
+                    f3: 0.0,
+                };
+            }
+            MotionLaw::Cycloidal => cycloidal_half,
+            MotionLaw::Harmonic => harmonic_half,
+            MotionLaw::Poly345 => poly345_half,
+            MotionLaw::Poly4567 => poly4567_half,
+            MotionLaw::ModifiedSine => modified_sine_half,
+            MotionLaw::ModifiedTrapezoid => modified_trapezoid_half,
+        };
         if u.is_nan() {
             return LawValue {
                 f: f64::NAN,
@@ -194,8 +206,8 @@ impl MotionLaw {
                 f3: f64::NAN,
             };
         }
-        if u <= 0.0 || u >= 1.0 {
-            let f = if u <= 0.0 { 0.0 } else { 1.0 };
+        if !(0.0..=1.0).contains(&u) {
+            let f = if u < 0.0 { 0.0 } else { 1.0 };
             return LawValue {
                 f,
                 f1: 0.0,
@@ -203,62 +215,74 @@ impl MotionLaw {
                 f3: 0.0,
             };
         }
-        match self {
-            MotionLaw::Line => LawValue {
-                f: u,
-                f1: 1.0,
-                f2: 0.0,
-                f3: 0.0,
-            },
-            MotionLaw::Cycloidal => {
-                let (sn, cs) = (2.0 * PI * u).sin_cos();
-                LawValue {
-                    f: u - sn / (2.0 * PI),
-                    f1: 1.0 - cs,
-                    f2: 2.0 * PI * sn,
-                    f3: 4.0 * PI * PI * cs,
-                }
-            }
-            MotionLaw::Harmonic => {
-                let (sn, cs) = (PI * u).sin_cos();
-                LawValue {
-                    f: 0.5 * (1.0 - cs),
-                    f1: 0.5 * PI * sn,
-                    f2: 0.5 * PI * PI * cs,
-                    f3: -0.5 * PI.powi(3) * sn,
-                }
-            }
-            MotionLaw::Poly345 => {
-                let w = 1.0 - u;
-                LawValue {
-                    f: u * u * u * (10.0 - 15.0 * u + 6.0 * u * u),
-                    f1: 30.0 * u * u * w * w,
-                    f2: 60.0 * u * w * (1.0 - 2.0 * u),
-                    f3: 60.0 - 360.0 * u + 360.0 * u * u,
-                }
-            }
-            MotionLaw::Poly4567 => {
-                let w = 1.0 - u;
-                let u3 = u * u * u;
-                LawValue {
-                    f: u3 * u * (35.0 + u * (-84.0 + u * (70.0 - 20.0 * u))),
-                    f1: 140.0 * u3 * w * w * w,
-                    f2: 420.0 * u * u * w * w * (1.0 - 2.0 * u),
-                    f3: 840.0 * u * w * (1.0 - 5.0 * u + 5.0 * u * u),
-                }
-            }
-            MotionLaw::ModifiedSine => symmetric(u, modified_sine_half),
-            MotionLaw::ModifiedTrapezoid => symmetric(u, modified_trapezoid_half),
-        }
+        symmetric(u, half)
     }
 
     /// `f(u)`.
     pub fn f(self, u: f64) -> f64 {
         self.eval(u).f
     }
+
+    /// Exact `∫₀¹ f du`: `½` for every law (point symmetry `f(u) + f(1 − u) = 1`; for the
+    /// line, `∫ u du`). The mean lift of a piece is `h₀ + ½ Δh`.
+    pub fn area(self) -> f64 {
+        0.5
+    }
+
+    /// The inner knots of a piecewise law, where its formula changes (its `f''''` jumps
+    /// there; `f` to `f'''` are continuous): modified sine `⅛, ⅞`; modified trapezoid
+    /// `⅛, ⅜, ⅝, ⅞`; none for the others.
+    pub fn knots(self) -> &'static [f64] {
+        match self {
+            MotionLaw::ModifiedSine => &[0.125, 0.875],
+            MotionLaw::ModifiedTrapezoid => &[0.125, 0.375, 0.625, 0.875],
+            _ => &[],
+        }
+    }
 }
 
-/// Extends a law given on `[0, ½]` to `(0, 1)` by `f(u) = 1 − f(1 − u)`.
+fn cycloidal_half(u: f64) -> LawValue {
+    let (sn, cs) = (2.0 * PI * u).sin_cos();
+    LawValue {
+        f: u - sn / (2.0 * PI),
+        f1: 1.0 - cs,
+        f2: 2.0 * PI * sn,
+        f3: 4.0 * PI * PI * cs,
+    }
+}
+
+fn harmonic_half(u: f64) -> LawValue {
+    let (sn, cs) = (PI * u).sin_cos();
+    LawValue {
+        f: 0.5 * (1.0 - cs),
+        f1: 0.5 * PI * sn,
+        f2: 0.5 * PI * PI * cs,
+        f3: -0.5 * PI.powi(3) * sn,
+    }
+}
+
+fn poly345_half(u: f64) -> LawValue {
+    let w = 1.0 - u;
+    LawValue {
+        f: u * u * u * (10.0 - 15.0 * u + 6.0 * u * u),
+        f1: 30.0 * u * u * w * w,
+        f2: 60.0 * u * w * (1.0 - 2.0 * u),
+        f3: 60.0 - 360.0 * u + 360.0 * u * u,
+    }
+}
+
+fn poly4567_half(u: f64) -> LawValue {
+    let w = 1.0 - u;
+    let u3 = u * u * u;
+    LawValue {
+        f: u3 * u * (35.0 + u * (-84.0 + u * (70.0 - 20.0 * u))),
+        f1: 140.0 * u3 * w * w * w,
+        f2: 420.0 * u * u * w * w * (1.0 - 2.0 * u),
+        f3: 840.0 * u * w * (1.0 - 5.0 * u + 5.0 * u * u),
+    }
+}
+
+/// Extends a law given on `[0, ½]` to `[0, 1]` by `f(u) = 1 − f(1 − u)`.
 fn symmetric(u: f64, half: fn(f64) -> LawValue) -> LawValue {
     if u <= 0.5 {
         half(u)

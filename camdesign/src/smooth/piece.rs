@@ -224,60 +224,69 @@ impl Smooth {
         }
     }
 
-    /// Centre point `(s, h)` of the pitch curve at `s` moved by `rho` along the unit normal
-    /// to the cam side, `n = (h', −1)/√(1 + h'²)`: the cam surface of a tip of radius `rho`
-    /// (exact).
-    pub fn offset_point(&self, s: f64, rho: f64) -> (f64, f64) {
+    /// The point of the pitch curve at `s` moved by the signed distance `offset` along the
+    /// unit normal to the cam side, `n = (h', −1)/√(1 + h'²)` (exact): with `offset = ρ` the
+    /// cam surface of a tip of radius `ρ`; with `offset = ρ − d` the centre path of a tool of
+    /// radius `d` cutting that surface from the follower side (the surface offset up by `d`,
+    /// as [`crate::CamLaw::offset_up`]); a negative offset lies above the pitch curve.
+    pub fn offset_point(&self, s: f64, offset: f64) -> (f64, f64) {
         let d1 = self.dh(s);
         let n = 1.0 / (1.0 + d1 * d1).sqrt();
-        (s + rho * d1 * n, self.h(s) - rho * n)
+        (s + offset * d1 * n, self.h(s) - offset * n)
     }
 
     /// Signed curvature of the offset curve at the point [`Smooth::offset_point`] of `s`:
-    /// `κ / (1 + ρ κ)` (the crest radius shrinks by `ρ`, the valley radius grows by `ρ`).
-    /// Infinite or of the wrong sign where `1 + ρκ ≤ 0` (undercut).
-    pub fn offset_curvature(&self, s: f64, rho: f64) -> f64 {
+    /// `κ / (1 + δ κ)`, `δ` the offset (for `δ > 0` the crest radius shrinks by `δ` and the
+    /// valley radius grows by `δ`; the reverse for `δ < 0`). Infinite or of the wrong sign
+    /// where `1 + δκ ≤ 0` (the offset folds).
+    pub fn offset_curvature(&self, s: f64, offset: f64) -> f64 {
         let k = self.curvature(s);
-        k / (1.0 + rho * k)
+        k / (1.0 + offset * k)
     }
 
-    /// Checks that the offset by `rho ≥ 0` is regular: the certified smallest crest radius
-    /// must exceed `rho`. Where the enclosure straddles `rho` the piece is refused too
-    /// (the bound cannot prove it). Returns the radius enclosure on success.
-    pub fn check_offset(&self, rho: f64) -> Result<RadiusBound, SmoothError> {
-        if !(rho.is_finite() && rho >= 0.0) {
+    /// Checks that the offset by the signed distance `offset` (m) is regular,
+    /// `1 + δκ > 0` everywhere: `|δ|` must be below the certified smallest radius, of the
+    /// crests for `δ > 0` and of the valleys for `δ < 0` (the same figure: the laws are point
+    /// symmetric). Where the enclosure straddles `|δ|` the piece is refused too (the bound
+    /// cannot prove it regular). Returns the radius enclosure on success.
+    pub fn check_offset(&self, offset: f64) -> Result<RadiusBound, SmoothError> {
+        if !offset.is_finite() {
             return Err(SmoothError::InvalidInput {
-                name: "tip radius",
-                value: rho,
-                rule: "must be finite and at least 0",
+                name: "offset",
+                value: offset,
+                rule: "must be finite",
             });
         }
         let r = self.min_radius(RADIUS_REL_TOLERANCE);
-        if rho > 0.0 && r.lower <= rho {
-            // The crest (κ < 0) is the second half of a rise and the first half of a fall.
-            let s = if self.rise() > 0.0 {
-                self.s0 + self.s1 - r.s
-            } else {
+        if offset != 0.0 && r.lower <= offset.abs() {
+            // `r.s` lies on the first half, where κ has the sign of Δh: a valley of a rise,
+            // a crest of a fall. The crest of a rise (and the valley of a fall) is its mirror.
+            let crest_first = self.rise() < 0.0;
+            let s = if (offset > 0.0) == crest_first {
                 r.s
+            } else {
+                self.s0 + self.s1 - r.s
             };
             return Err(SmoothError::Undercut {
                 law: self.law.name(),
+                side: if offset > 0.0 { "crest" } else { "valley" },
                 s,
                 radius: r.upper,
                 radius_lower: r.lower,
-                rho,
+                offset,
             });
         }
         Ok(r)
     }
 
     /// The offset curve as a graph over its own abscissa `x`: returns `(σ, Y(x), Y'(x))`
-    /// with `σ` the pitch abscissa whose offset point has abscissa `x`. `x(σ) = σ + ρ h'/√(1+h'²)`
-    /// increases (`dx/dσ = 1 + ρκ > 0` when [`Smooth::check_offset`] passed), so `σ` is found
-    /// by a safeguarded Newton iteration to full precision; `Y' = h'(σ)`. For `rho = 0` this
-    /// is the pitch curve itself. Meant for the flat-ended laws, whose offset spans exactly
-    /// `[s0, s1]` (the search stays in that span).
-    pub fn offset_graph(&self, x: f64, rho: f64) -> (f64, f64, f64) {
+    /// with `σ` the pitch abscissa whose offset point has abscissa `x`. `x(σ) = σ + δ h'/√(1+h'²)`
+    /// increases (`dx/dσ = 1 + δκ > 0` when [`Smooth::check_offset`] passed), so `σ` is found
+    /// by a safeguarded Newton iteration to full precision; `Y' = h'(σ)`. For `offset = 0`
+    /// this is the pitch curve itself. Meant for the flat-ended laws, whose offset spans
+    /// exactly `[s0, s1]` (the search stays in that span).
+    pub fn offset_graph(&self, x: f64, offset: f64) -> (f64, f64, f64) {
+        let rho = offset;
         if rho == 0.0 {
             return (x, self.h(x), self.dh(x));
         }

@@ -67,14 +67,20 @@ fn laws_end_values_are_exact_and_join_dwells() {
             assert!((a.f2 - PI * PI / 2.0).abs() < 1e-15);
             assert!((b.f2 + PI * PI / 2.0).abs() < 1e-15);
         } else {
-            assert!(a.f2.abs() < 1e-14 && b.f2.abs() < 1e-14, "{law}: f'' at the ends");
+            assert!(
+                a.f2.abs() < 1e-14 && b.f2.abs() < 1e-14,
+                "{law}: f'' at the ends"
+            );
         }
         // Just inside, the formulas leave the end values no faster than their bounds allow.
         let e = 1e-6;
         let (a, b) = (law.eval(e), law.eval(1.0 - e));
         let (cv, ca) = (law.peak_velocity(), law.peak_acceleration());
         let w = e * (1.0 + 1e-9);
-        assert!(a.f <= cv * w && 1.0 - b.f <= cv * w, "{law}: f near the ends");
+        assert!(
+            a.f <= cv * w && 1.0 - b.f <= cv * w,
+            "{law}: f near the ends"
+        );
         assert!(a.f1 <= ca * w && b.f1 <= ca * w, "{law}: f' near the ends");
         assert_eq!(law.area(), 0.5);
     }
@@ -178,17 +184,32 @@ fn laws_peak_factors_are_the_maxima_of_dense_samples() {
             law.fourth_derivative_bound(),
         );
         let up = 1.0 + 1e-12;
-        assert!(v <= cv_x * up && v >= cv_x - ca_x * hg / 2.0, "{law} c_v {v}");
-        assert!(a <= ca_x * up && a >= ca_x - cj_x * hg / 2.0, "{law} c_a {a}");
+        assert!(
+            v <= cv_x * up && v >= cv_x - ca_x * hg / 2.0,
+            "{law} c_v {v}"
+        );
+        assert!(
+            a <= ca_x * up && a >= ca_x - cj_x * hg / 2.0,
+            "{law} c_a {a}"
+        );
         assert!(j <= cj_x * up && j >= cj_x - c4 * hg / 2.0, "{law} c_j {j}");
-        assert!((cv_x - cv).abs() < 5e-3, "{law}: c_v {cv_x} vs the brief's {cv}");
+        assert!(
+            (cv_x - cv).abs() < 5e-3,
+            "{law}: c_v {cv_x} vs the brief's {cv}"
+        );
         // attained where the law says
         assert!((law.eval(law.peak_velocity_at()).f1 - cv_x).abs() < 1e-12);
         let at = law.eval(law.peak_acceleration_at()).f2.abs();
-        assert!((at - ca_x).abs() < 1e-12 * ca_x, "{law}: c_a attained: {at} vs {ca_x}");
+        assert!(
+            (at - ca_x).abs() < 1e-12 * ca_x,
+            "{law}: c_a attained: {at} vs {ca_x}"
+        );
         // Mean-value theorem: every difference quotient of f''' is within sup |f''''|, and
         // the bound is the supremum (attained at the ends or a knot).
-        assert!(fd4 <= c4 * (1.0 + 1e-6), "{law}: |f''''| {fd4} > bound {c4}");
+        assert!(
+            fd4 <= c4 * (1.0 + 1e-6),
+            "{law}: |f''''| {fd4} > bound {c4}"
+        );
         assert!(fd4 >= 0.999 * c4, "{law}: bound {c4} far above {fd4}");
     }
 }
@@ -340,7 +361,10 @@ fn offset_is_normal_at_signed_distance_and_folds_are_refused() {
                 let (dx, dy) = (x - s, y - p.h(s));
                 assert!((dx.hypot(dy) - off.abs()).abs() < 1e-15, "{law}: distance");
                 assert!((dx + dy * p.dh(s)).abs() < 1e-15, "{law}: not normal");
-                assert!(dy * off < 0.0, "{law}: a positive offset goes to the cam side");
+                assert!(
+                    dy * off < 0.0,
+                    "{law}: a positive offset goes to the cam side"
+                );
                 // offset curvature against finite differences of the offset curve
                 let e = 1e-7;
                 let (xa, ya) = p.offset_point(s - e, off);
@@ -348,7 +372,10 @@ fn offset_is_normal_at_signed_distance_and_folds_are_refused() {
                 let turn = p.dh(s + e).atan() - p.dh(s - e).atan();
                 let k = turn / (xb - xa).hypot(yb - ya);
                 let exact = p.offset_curvature(s, off);
-                assert!((k - exact).abs() < 1e-5 * (1.0 + exact.abs()), "{law}: {k} vs {exact}");
+                assert!(
+                    (k - exact).abs() < 1e-5 * (1.0 + exact.abs()),
+                    "{law}: {k} vs {exact}"
+                );
                 // the graph view inverts the abscissa
                 let (sigma, yy, slope) = p.offset_graph(x, off);
                 assert!((sigma - s).abs() < 1e-15 && (yy - y).abs() < 1e-15);

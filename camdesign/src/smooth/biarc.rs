@@ -66,11 +66,7 @@ struct Point {
 /// evidence: the samples only feed this bound.
 ///
 /// A [`crate::smooth::MotionLaw::Line`] piece returns its exact (offset) line.
-pub fn fit_arc_spline(
-    piece: &Smooth,
-    offset: f64,
-    tolerance: f64,
-) -> Result<ArcFit, SmoothError> {
+pub fn fit_arc_spline(piece: &Smooth, offset: f64, tolerance: f64) -> Result<ArcFit, SmoothError> {
     let rho = offset;
     if !(tolerance.is_finite() && tolerance > 0.0) {
         return Err(SmoothError::InvalidInput {

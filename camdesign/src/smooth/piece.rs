@@ -30,6 +30,14 @@ pub struct Smooth {
     pub law: MotionLaw,
 }
 
+/// A node of the branch and bound of [`Smooth::min_radius`]: `g = |κ|` and `g'` at `u`.
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    u: f64,
+    g: f64,
+    dg: f64,
+}
+
 /// A certified enclosure of the smallest radius of curvature of a piece.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RadiusBound {
@@ -171,28 +179,30 @@ impl Smooth {
             RADIUS_REL_TOLERANCE
         };
         let sign = self.rise().signum();
-        let g = |u: f64| {
+        let node = |u: f64| {
             let (k, dk) = self.kappa_u(u);
-            (sign * k, sign * dk)
+            Node {
+                u,
+                g: sign * k,
+                dg: sign * dk,
+            }
         };
         let big_m = self.kappa_uu_bound();
         let n0 = 64usize;
         let mut best = (0.0f64, 0.0f64);
         let mut pts = Vec::with_capacity(n0 + 1);
         for i in 0..=n0 {
-            let u = 0.5 * i as f64 / n0 as f64;
-            let v = g(u);
-            if v.0 > best.0 {
-                best = (v.0, u);
+            let v = node(0.5 * i as f64 / n0 as f64);
+            if v.g > best.0 {
+                best = (v.g, v.u);
             }
-            pts.push((u, v));
+            pts.push(v);
         }
-        let mut stack: Vec<((f64, (f64, f64)), (f64, (f64, f64)))> =
-            pts.windows(2).map(|w| (w[0], w[1])).collect();
-        let bound = |a: &(f64, (f64, f64)), b: &(f64, (f64, f64))| {
-            let w = b.0 - a.0;
-            let left = (a.1).0 + (a.1).1.max(0.0) * 0.5 * w;
-            let right = (b.1).0 + (-(b.1).1).max(0.0) * 0.5 * w;
+        let mut stack: Vec<(Node, Node)> = pts.windows(2).map(|w| (w[0], w[1])).collect();
+        let bound = |a: &Node, b: &Node| {
+            let w = b.u - a.u;
+            let left = a.g + a.dg.max(0.0) * 0.5 * w;
+            let right = b.g + (-b.dg).max(0.0) * 0.5 * w;
             left.max(right) + big_m * w * w / 8.0
         };
         let mut pruned_max = 0.0f64;
@@ -203,18 +213,17 @@ impl Smooth {
                 pruned_max = pruned_max.max(ub);
                 continue;
             }
-            if evaluations >= RADIUS_MAX_EVALUATIONS || b.0 - a.0 <= f64::EPSILON {
+            if evaluations >= RADIUS_MAX_EVALUATIONS || b.u - a.u <= f64::EPSILON {
                 pruned_max = pruned_max.max(ub);
                 continue;
             }
-            let mid = 0.5 * (a.0 + b.0);
-            let vm = g(mid);
+            let vm = node(0.5 * (a.u + b.u));
             evaluations += 1;
-            if vm.0 > best.0 {
-                best = (vm.0, mid);
+            if vm.g > best.0 {
+                best = (vm.g, vm.u);
             }
-            stack.push((a, (mid, vm)));
-            stack.push(((mid, vm), b));
+            stack.push((a, vm));
+            stack.push((vm, b));
         }
         let upper_kappa = pruned_max.max(best.0);
         RadiusBound {
@@ -306,7 +315,8 @@ impl Smooth {
             }
             let d = 1.0 + rho * self.curvature(s);
             let mut next = s - fx / d;
-            if !(next > lo && next < hi) || !d.is_finite() || d <= 0.0 {
+            let inside = next > lo && next < hi;
+            if !inside || !d.is_finite() || d <= 0.0 {
                 next = 0.5 * (lo + hi);
             }
             if (next - s).abs() <= 1e-17 * (1.0 + s.abs()) || hi - lo <= 0.0 {

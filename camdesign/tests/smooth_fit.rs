@@ -208,6 +208,13 @@ fn biarc_fits_every_law_and_offset_within_tolerance_by_an_independent_measure() 
             // tip (offset ρ − d > 0) and of one larger (ρ − d < 0, above the pitch curve)
             for offset in [0.0, tip, tip - 0.5 * tip, tip - 2.0 * tip] {
                 let f = check_fit(&p, offset, DEFAULT_FIT_TOLERANCE);
+                eprintln!(
+                    "{law:<18} {:<4} offset {:>+.3e} m (r_min {r:.3e} m): {:>3} primitives, certified {:.3e} m",
+                    if p.rise() > 0.0 { "rise" } else { "fall" },
+                    offset,
+                    f.segments.len(),
+                    f.deviation
+                );
                 assert!(
                     f.segments.len() >= 4,
                     "{law}: {} primitives",
@@ -228,6 +235,12 @@ fn biarc_deviation_is_tight_and_arc_count_grows_as_the_cube_root() {
         let mut counts = Vec::new();
         for tol in [1e-5, 1e-6, 1e-7, 1e-8] {
             let f = check_fit(&p, 0.0, tol);
+            eprintln!(
+                "{law:<18} fall, tol {tol:.0e} m: {:>4} primitives, certified {:.3e} m, sampled {:.3e} m",
+                f.segments.len(),
+                f.deviation,
+                f.sampled_deviation
+            );
             // the certificate is not loose: a sample reaches a good part of it
             assert!(f.sampled_deviation >= 0.1 * f.deviation, "{law}: {f:?}");
             counts.push(f.segments.len());

@@ -267,6 +267,16 @@ fn biarc_fit_refuses_bad_input() {
             Err(SmoothError::Undercut { .. })
         ));
     }
+    // a piece built from its fields is checked too
+    let backwards = Smooth {
+        s0: 0.01,
+        s1: 0.0,
+        ..p
+    };
+    assert!(matches!(
+        fit_arc_spline(&backwards, 0.0, 1e-6),
+        Err(SmoothError::InvalidInput { .. })
+    ));
     // a line law or a flat piece is its own exact fit
     let l = Smooth::new(0.0, 0.0, 0.01, 0.01, MotionLaw::Line).unwrap();
     let f = fit_arc_spline(&l, 0.001, 1e-6).unwrap();
@@ -277,6 +287,12 @@ fn biarc_fit_refuses_bad_input() {
         )]
     );
     assert_eq!(f.deviation, 0.0);
+    let flat = Smooth::new(0.0, 0.002, 0.01, 0.002, MotionLaw::Poly345).unwrap();
+    let f = fit_arc_spline(&flat, 0.001, 1e-6).unwrap();
+    assert_eq!(
+        f.segments,
+        vec![Segment::Line(Line::new(0.0, 0.001, 0.01, 0.001))]
+    );
 }
 
 #[test]

@@ -53,7 +53,25 @@ pub struct RadiusBound {
 impl Smooth {
     /// A checked piece: finite coordinates and `s1 > s0`.
     pub fn new(s0: f64, h0: f64, s1: f64, h1: f64, law: MotionLaw) -> Result<Smooth, SmoothError> {
-        for (name, value) in [("s0", s0), ("h0", h0), ("s1", s1), ("h1", h1)] {
+        let piece = Smooth {
+            s0,
+            h0,
+            s1,
+            h1,
+            law,
+        };
+        piece.validate()?;
+        Ok(piece)
+    }
+
+    /// Checks what [`Smooth::new`] checks, for a piece built from its public fields.
+    pub fn validate(&self) -> Result<(), SmoothError> {
+        for (name, value) in [
+            ("s0", self.s0),
+            ("h0", self.h0),
+            ("s1", self.s1),
+            ("h1", self.h1),
+        ] {
             if !value.is_finite() {
                 return Err(SmoothError::InvalidInput {
                     name,
@@ -62,20 +80,14 @@ impl Smooth {
                 });
             }
         }
-        if !(s1 > s0) {
+        if !(self.s1 > self.s0) {
             return Err(SmoothError::InvalidInput {
                 name: "s1 - s0",
-                value: s1 - s0,
+                value: self.s1 - self.s0,
                 rule: "the piece must run forward in s (s1 > s0)",
             });
         }
-        Ok(Smooth {
-            s0,
-            h0,
-            s1,
-            h1,
-            law,
-        })
+        Ok(())
     }
 
     /// Height change `Δh = h1 − h0`, m.
@@ -259,6 +271,7 @@ impl Smooth {
     /// symmetric). Where the enclosure straddles `|δ|` the piece is refused too (the bound
     /// cannot prove it regular). Returns the radius enclosure on success.
     pub fn check_offset(&self, offset: f64) -> Result<RadiusBound, SmoothError> {
+        self.validate()?;
         if !offset.is_finite() {
             return Err(SmoothError::InvalidInput {
                 name: "offset",

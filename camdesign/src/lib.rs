@@ -30,6 +30,7 @@ mod law;
 mod line;
 mod motor;
 mod segment;
+pub mod smooth;
 pub mod stickslip;
 pub mod sweep;
 mod thrust;

@@ -42,6 +42,7 @@ pub mod dxf;
 mod dxf_tables;
 mod error;
 mod plane;
+pub mod step;
 pub mod stl;
 pub mod toolpath;
 

@@ -25,7 +25,7 @@ fn flat(n: usize) -> CamLaw {
 
 fn export_all(law: &CamLaw) -> usize {
     let tool = 0.00012;
-    let table = toolpath::machining_table(law, tool, 0.5f64.to_radians()).unwrap();
+    let table = toolpath::machining_table(law, tool, 1e-6, 10f64.to_radians()).unwrap();
     let dev = toolpath::contact_deviation(law, tool, 0.009, 0.011).unwrap();
     let params = dxf::DxfParams::new(0.009, 0.011, BODY, 0.0);
     let bytes = dxf::dxf_bytes(law, law, &params).unwrap();

@@ -51,9 +51,9 @@ fn bench_files(c: &mut Criterion) {
     c.bench_function("dxf_bytes", |b| {
         b.iter(|| dxf::dxf_bytes(black_box(&law), &surface, &params).unwrap())
     });
-    c.bench_function("machining_table_0.5deg", |b| {
+    c.bench_function("machining_table_1um", |b| {
         b.iter(|| {
-            toolpath::machining_table(black_box(&surface), 0.00012, 0.5f64.to_radians()).unwrap()
+            toolpath::machining_table(black_box(&surface), 0.00012, 1e-6, 10f64.to_radians()).unwrap()
         })
     });
 }

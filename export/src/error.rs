@@ -11,6 +11,8 @@ pub enum Quantity {
     Length,
     /// An angle in radians, shown in degrees.
     Angle,
+    /// A speed in metres per second, shown in millimetres per minute.
+    Speed,
 }
 
 impl Quantity {
@@ -20,6 +22,7 @@ impl Quantity {
         match self {
             Quantity::Length => format!("{} mm", LawError::format_mm(value)),
             Quantity::Angle => format!("{}°", LawError::format_number(value.to_degrees())),
+            Quantity::Speed => format!("{} mm/min", LawError::format_number(value * 60e3)),
         }
     }
 }

@@ -8,12 +8,16 @@
 //!   parameters as text; reproducible byte for byte.
 //! - [`stl`]: the cam ring as a closed, outward-facing 2-manifold mesh, tessellated
 //!   adaptively to a chordal tolerance.
+//! - [`step`]: the cam ring as one closed B-rep solid (STEP AP214): exact plane and
+//!   cylinders, one ruled B-spline face per law piece.
 //! - [`toolpath`]: the tool-centre path of a wire EDM or a 4-axis mill with a rotary axis, θ
-//!   against axial position, as CSV; and the error that path leaves away from the pitch radius.
+//!   against axial position, spaced to a path tolerance, as CSV; and the error that path
+//!   leaves away from the pitch radius. [`gcode`] writes the same rows as an RS-274 program.
+//! - [`frame`]: the part frame every file states.
 //!
 //! ```
 //! use camdesign::{oscar, OscarParams};
-//! use export::{CamBody, dxf, stl, toolpath};
+//! use export::{CamBody, dxf, gcode, stl, toolpath};
 //!
 //! // The paper's single-jump cam with 0.15 mm blends, r_p = 10 mm, a 0.1 mm follower tip.
 //! let law = oscar(0.010, &OscarParams {
@@ -32,15 +36,21 @@
 //! let bytes = dxf::dxf_bytes(&law, &surface, &params).unwrap();
 //! assert_eq!(bytes, dxf::dxf_bytes(&law, &surface, &params).unwrap()); // reproducible
 //!
-//! // a 0.1 mm wire with a 0.02 mm spark gap; a row every 0.5° plus every segment end
-//! let table = toolpath::machining_table(&surface, 0.00012, 0.5f64.to_radians()).unwrap();
+//! // a 0.1 mm wire with a 0.02 mm spark gap; straight moves within 1 µm of the exact path
+//! let table = toolpath::machining_table(&surface, 0.00012, 1e-6, 10f64.to_radians()).unwrap();
 //! assert!(table.to_csv().starts_with("theta_deg,axial_mm\n"));
+//! assert!(table.deviation() <= 1e-6);
+//! let nc = gcode::program(&table, &gcode::GcodeParams::new("cam", 0.004, 0.0001, 0.00002))
+//!     .unwrap();
+//! assert!(nc.contains("G21 G90"));
 //! ```
 
 mod body;
 pub mod dxf;
 mod dxf_tables;
 mod error;
+pub mod frame;
+pub mod gcode;
 mod plane;
 pub mod step;
 pub mod stl;

@@ -181,8 +181,25 @@ impl Mesh {
         Ok(())
     }
 
-    /// Writes the mesh as binary STL (millimetres, f32, facet normals from the f64 geometry).
+    /// Writes the mesh as binary STL (millimetres, f32, facet normals from the f64 geometry)
+    /// with the header [`header`] of the title "camforge face cam".
     pub fn write_binary(&self, out: &mut impl Write) -> Result<(), ExportError> {
+        self.write_binary_named("camforge face cam", out)
+    }
+
+    /// [`Mesh::write_binary`] with `name` (the spec's name) in the 80-byte header.
+    pub fn write_binary_named(&self, name: &str, out: &mut impl Write) -> Result<(), ExportError> {
+        out.write_all(&self.to_binary_named(name))?;
+        Ok(())
+    }
+
+    /// The binary STL file as bytes, see [`Mesh::write_binary`].
+    pub fn to_binary(&self) -> Vec<u8> {
+        self.to_binary_named("camforge face cam")
+    }
+
+    /// The binary STL file as bytes with `name` in the header, see [`header`].
+    pub fn to_binary_named(&self, name: &str) -> Vec<u8> {
         let to_mm = |p: [f64; 3]| stl_io::Vector::new(p.map(|c| (c * 1e3) as f32));
         let tris = self.triangles.iter().map(|t| {
             let [a, b, c] = self.corners(t);
@@ -193,17 +210,30 @@ impl Mesh {
                 vertices: [to_mm(a), to_mm(b), to_mm(c)],
             }
         });
-        stl_io::write_stl(out, tris)?;
-        Ok(())
-    }
-
-    /// The binary STL file as bytes, see [`Mesh::write_binary`].
-    pub fn to_binary(&self) -> Vec<u8> {
         let mut v = Vec::with_capacity(84 + 50 * self.triangles.len());
-        self.write_binary(&mut v)
-            .expect("writing to a Vec<u8> cannot fail");
+        stl_io::write_stl(&mut v, tris).expect("writing to a Vec<u8> cannot fail");
+        v[..80].copy_from_slice(&header(name));
         v
     }
+}
+
+/// The 80-byte header of the binary STL: `"<name>; mm; z=0 bottom, theta=0 +x, ccw from +z"`
+/// in printable ASCII, cut to fit and padded with spaces. It never starts with `solid` (which
+/// makes some readers take a binary file for ASCII): such a name gets `cam ` before it.
+pub fn header(name: &str) -> [u8; 80] {
+    const FRAME: &str = "; mm; z=0 bottom, theta=0 +x, ccw from +z";
+    let mut name = crate::frame::ascii(name);
+    if name.trim_start().to_ascii_lowercase().starts_with("solid") {
+        name.insert_str(0, "cam ");
+    }
+    let room = 80 - FRAME.len();
+    if name.len() > room {
+        name.truncate(room);
+    }
+    let mut h = [b' '; 80];
+    let text = format!("{name}{FRAME}");
+    h[..text.len()].copy_from_slice(text.as_bytes());
+    h
 }
 
 /// The volume error a tessellation to `tolerance` allows, m³: `tolerance` times the area of

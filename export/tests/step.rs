@@ -418,11 +418,13 @@ fn fit_deviation(checked: &Checked, surface: &CamLaw, body: &CamBody) -> f64 {
     worst * 1e-3
 }
 
-/// Writes `text` as `target/tmp/step/<file>` for the hand check in FreeCAD (docs/step.md).
-fn keep(file: &str, text: &str) {
+/// Writes `text` as `target/tmp/step/<file>.step`, and its exact volume in mm³ as
+/// `<file>.volume`, for the hand check in FreeCAD (docs/export.md).
+fn keep(file: &str, text: &str, exact_m3: f64) {
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("step");
     std::fs::create_dir_all(&dir).unwrap();
-    std::fs::write(dir.join(file), text).unwrap();
+    std::fs::write(dir.join(format!("{file}.step")), text).unwrap();
+    std::fs::write(dir.join(format!("{file}.volume")), format!("{:.9}\n", exact_m3 * 1e9)).unwrap();
 }
 
 fn check_law(name: &str, surface: &CamLaw, body: &CamBody) -> (usize, f64) {
@@ -431,7 +433,7 @@ fn check_law(name: &str, surface: &CamLaw, body: &CamBody) -> (usize, f64) {
         .chars()
         .map(|c| if c.is_ascii_alphanumeric() { c } else { '-' })
         .collect();
-    keep(&format!("{file}.step"), &text);
+    keep(&file, &text, body.exact_volume(surface));
     let checked = check_file(&text);
     let solid = CamSolid::new(surface, body, DEFAULT_FIT_TOLERANCE).unwrap();
     assert_eq!(checked.faces, 3 * solid.top_faces().len() + 1);

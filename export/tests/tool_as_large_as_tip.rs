@@ -16,7 +16,7 @@ fn filleted_polyline() -> CamLaw {
 /// The path of a tool as large as the tip is the pitch curve: same lift everywhere.
 fn assert_path_is_pitch(law: &CamLaw, tip: f64) {
     let surface = law.surface(tip).unwrap();
-    let table = toolpath::machining_table(&surface, tip, 0.5f64.to_radians())
+    let table = toolpath::machining_table(&surface, tip, 1e-6, 10f64.to_radians())
         .unwrap_or_else(|e| panic!("tool = tip = {tip}: {e}"));
     for k in 0..=7200 {
         let th = std::f64::consts::TAU * k as f64 / 7200.0;

@@ -53,7 +53,8 @@ fn bench_files(c: &mut Criterion) {
     });
     c.bench_function("machining_table_1um", |b| {
         b.iter(|| {
-            toolpath::machining_table(black_box(&surface), 0.00012, 1e-6, 10f64.to_radians()).unwrap()
+            toolpath::machining_table(black_box(&surface), 0.00012, 1e-6, 10f64.to_radians())
+                .unwrap()
         })
     });
 }

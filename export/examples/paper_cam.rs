@@ -56,14 +56,19 @@ fn main() -> Result<(), ExportError> {
     );
 
     let wire = 0.00012;
-    let table = toolpath::machining_table(&surface, wire, 0.5f64.to_radians())?;
+    let table = toolpath::machining_table(
+        &surface,
+        wire,
+        toolpath::DEFAULT_PATH_TOLERANCE,
+        10f64.to_radians(),
+    )?;
     table.write_csv(&mut BufWriter::new(File::create(
         dir.join("paper_cam_edm.csv"),
     )?))?;
     println!(
-        "table: {} rows, linear interpolation error {:.3} µm",
+        "table: {} rows, straight moves within {:.3} µm of the exact path",
         table.rows().len(),
-        table.interpolation_error() * 1e6
+        table.deviation() * 1e6
     );
     let [inner, outer] = toolpath::contact_deviation(&surface, wire, 0.009, 0.011)?;
     for d in [inner, outer] {

@@ -91,7 +91,10 @@ fn positive(name: &'static str, v: f64, quantity: Quantity) -> Result<(), Export
 /// A number with [`DECIMALS`] decimals, no `-0`.
 fn word(v: f64) -> String {
     let s = format!("{:.*}", DECIMALS as usize, v);
-    if s.trim_start_matches('-').trim_matches(|c| c == '0' || c == '.').is_empty() {
+    if s.trim_start_matches('-')
+        .trim_matches(|c| c == '0' || c == '.')
+        .is_empty()
+    {
         format!("{:.*}", DECIMALS as usize, 0.0)
     } else {
         s
@@ -136,7 +139,10 @@ pub fn program(table: &Table, params: &GcodeParams) -> Result<String, ExportErro
     let rows = table.rows();
     let base = params.base_height;
     let z = |axial: f64| (base + axial) * 1e3;
-    let top = rows.iter().map(|r| r.axial).fold(f64::NEG_INFINITY, f64::max);
+    let top = rows
+        .iter()
+        .map(|r| r.axial)
+        .fold(f64::NEG_INFINITY, f64::max);
     let safe = z(top) + params.clearance * 1e3;
     let feed = params.feed * 60e3; // mm/min
     let rounding = rounding_error(rp, DECIMALS, DECIMALS);

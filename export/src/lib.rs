@@ -47,7 +47,6 @@
 
 mod body;
 pub mod dxf;
-mod dxf_tables;
 mod error;
 pub mod frame;
 pub mod gcode;

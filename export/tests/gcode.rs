@@ -98,7 +98,10 @@ fn interpret(text: &str) -> Run {
         if na.is_none() && nz.is_none() {
             continue;
         }
-        assert!(run.metric && run.absolute, "line {n}: motion before G21 G90");
+        assert!(
+            run.metric && run.absolute,
+            "line {n}: motion before G21 G90"
+        );
         let m = motion.expect("a motion mode");
         if m == 1 {
             if inverse_time {
@@ -136,10 +139,20 @@ fn distance(g: &Segment, x: f64, y: f64) -> f64 {
                 side && px >= a.s0 && px <= a.s1
             };
             let r = (x - a.cs).hypot(y - a.ch);
-            let (px, py) = (a.cs + a.radius * (x - a.cs) / r, a.ch + a.radius * (y - a.ch) / r);
+            let (px, py) = (
+                a.cs + a.radius * (x - a.cs) / r,
+                a.ch + a.radius * (y - a.ch) / r,
+            );
             let ends = [(a.s0, g.h_start()), (a.s1, g.h_end())];
-            let to_ends = ends.iter().map(|e| (x - e.0).hypot(y - e.1)).fold(f64::MAX, f64::min);
-            if on_arc(px, py) { (r - a.radius).abs().min(to_ends) } else { to_ends }
+            let to_ends = ends
+                .iter()
+                .map(|e| (x - e.0).hypot(y - e.1))
+                .fold(f64::MAX, f64::min);
+            if on_arc(px, py) {
+                (r - a.radius).abs().min(to_ends)
+            } else {
+                to_ends
+            }
         }
     }
 }
@@ -159,7 +172,12 @@ fn check(table: &Table, params: &GcodeParams) -> Vec<Move> {
     assert!(run.ended);
     let rp = table.path().pitch_radius();
     let base = params.base_height * 1e3;
-    let cuts: Vec<Move> = run.moves.iter().copied().filter(|m| m.inverse_time).collect();
+    let cuts: Vec<Move> = run
+        .moves
+        .iter()
+        .copied()
+        .filter(|m| m.inverse_time)
+        .collect();
     assert!(cuts.iter().all(|m| !m.rapid));
     // from A0 to A360, A never going back
     assert_eq!(cuts[0].from.0, 0.0);
@@ -183,11 +201,16 @@ fn check(table: &Table, params: &GcodeParams) -> Vec<Move> {
         let len = (q.0 - p.0).hypot(q.1 - p.1) * 1e3;
         let minutes = 1.0 / m.feed;
         let want = len / (params.feed * 60e3);
-        assert!((minutes - want).abs() <= 1e-4 * want + 1e-9, "{minutes} vs {want}");
+        assert!(
+            (minutes - want).abs() <= 1e-4 * want + 1e-9,
+            "{minutes} vs {want}"
+        );
     }
     assert!(worst <= tol, "chords off the path by {worst:e} m > {tol:e}");
-    let chords: Vec<((f64, f64), (f64, f64))> =
-        cuts.iter().map(|m| (to_plane(m.from), to_plane(m.to))).collect();
+    let chords: Vec<((f64, f64), (f64, f64))> = cuts
+        .iter()
+        .map(|m| (to_plane(m.from), to_plane(m.to)))
+        .collect();
     let mut back: f64 = 0.0;
     let n = 20_000;
     let mut k = 0;
@@ -210,7 +233,13 @@ fn check(table: &Table, params: &GcodeParams) -> Vec<Move> {
     assert!(back <= tol, "path off the chords by {back:e} m");
     // approach and retract: rapids only at or above the safe height but the one straight down
     // at A0 to 1 mm above the start, and the feed move down to the start
-    let top = table.rows().iter().map(|r| r.axial).fold(f64::MIN, f64::max) * 1e3 + base;
+    let top = table
+        .rows()
+        .iter()
+        .map(|r| r.axial)
+        .fold(f64::MIN, f64::max)
+        * 1e3
+        + base;
     let safe = top + params.clearance * 1e3;
     let before: Vec<&Move> = run.moves.iter().take_while(|m| !m.inverse_time).collect();
     assert!(before.len() >= 3, "{before:?}");
@@ -218,7 +247,10 @@ fn check(table: &Table, params: &GcodeParams) -> Vec<Move> {
         let vertical = m.from.0 == m.to.0 || m.from.0.is_nan();
         // the first move, from where the machine stands, only goes up to the safe height
         let high = (m.from.1 >= safe - 1e-5 || m.from.1.is_nan()) && m.to.1 >= safe - 1e-5;
-        assert!(!m.from.1.is_nan() || (m.to.0.is_nan() && high), "first move {m:?}");
+        assert!(
+            !m.from.1.is_nan() || (m.to.0.is_nan() && high),
+            "first move {m:?}"
+        );
         assert!(high || (vertical && m.to.0 == 0.0), "unsafe approach {m:?}");
         if !m.rapid {
             assert!(m.from.1 > m.to.1 && m.to.1 < cuts[0].from.1 + 1e-9, "{m:?}");
@@ -265,7 +297,12 @@ fn gcode_spacing_adapts_to_the_arcs() {
     let d = f64::to_radians;
     let law = polyline(
         0.010,
-        &[(0.0, 0.0), (d(290.0), 0.008), (d(315.0), 0.004), (d(330.0), 0.0)],
+        &[
+            (0.0, 0.0),
+            (d(290.0), 0.008),
+            (d(315.0), 0.004),
+            (d(330.0), 0.0),
+        ],
         &[0.002, 0.0008, 0.0015, 0.001],
     )
     .unwrap();
@@ -277,14 +314,23 @@ fn gcode_spacing_adapts_to_the_arcs() {
     let (mut arc_moves, mut arc_deg, mut line_moves, mut line_deg) = (0, 0.0, 0, 0.0);
     for m in &cuts {
         let mid = 0.5 * (m.from.0 + m.to.0).to_radians() * rp;
-        let g = table.path().segments().iter().find(|g| g.start() <= mid && mid <= g.end());
+        let g = table
+            .path()
+            .segments()
+            .iter()
+            .find(|g| g.start() <= mid && mid <= g.end());
         match g {
-            Some(Segment::Arc(_)) => (arc_moves, arc_deg) = (arc_moves + 1, arc_deg + m.to.0 - m.from.0),
+            Some(Segment::Arc(_)) => {
+                (arc_moves, arc_deg) = (arc_moves + 1, arc_deg + m.to.0 - m.from.0)
+            }
             _ => (line_moves, line_deg) = (line_moves + 1, line_deg + m.to.0 - m.from.0),
         }
     }
     let (arc_density, line_density) = (arc_moves as f64 / arc_deg, line_moves as f64 / line_deg);
-    assert!(arc_density > 20.0 * line_density, "{arc_density} vs {line_density} moves per degree");
+    assert!(
+        arc_density > 20.0 * line_density,
+        "{arc_density} vs {line_density} moves per degree"
+    );
 }
 
 #[test]
@@ -296,7 +342,12 @@ fn gcode_refuses_bad_parameters() {
     assert!(gcode::program(&table, &p).is_err());
     let mut p = params("x", 0.004);
     p.spark_gap = 0.0;
-    assert!(gcode::program(&table, &p).unwrap_err().to_string().contains("tool radius"));
+    assert!(
+        gcode::program(&table, &p)
+            .unwrap_err()
+            .to_string()
+            .contains("tool radius")
+    );
     let mut p = params("x", f64::NAN);
     p.base_height = f64::NAN;
     assert!(gcode::program(&table, &p).is_err());
@@ -309,7 +360,10 @@ fn gcode_refuses_bad_parameters() {
 fn stl_header_names_the_cam_and_its_unit() {
     let h = export::stl::header("OSCAR single-jump cam");
     let s = std::str::from_utf8(&h).unwrap();
-    assert!(s.starts_with("OSCAR single-jump cam; mm; z=0 bottom"), "{s}");
+    assert!(
+        s.starts_with("OSCAR single-jump cam; mm; z=0 bottom"),
+        "{s}"
+    );
     let long = export::stl::header(&"solid ".repeat(30));
     assert!(!long.starts_with(b"solid") && long.len() == 80);
 }

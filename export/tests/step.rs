@@ -38,7 +38,12 @@ fn filleted_surface() -> CamLaw {
     let d = f64::to_radians;
     let law = polyline(
         0.010,
-        &[(0.0, 0.0), (d(290.0), 0.008), (d(315.0), 0.004), (d(330.0), 0.0)],
+        &[
+            (0.0, 0.0),
+            (d(290.0), 0.008),
+            (d(315.0), 0.004),
+            (d(330.0), 0.0),
+        ],
         &[0.002, 0.0008, 0.0015, 0.001],
     )
     .unwrap();
@@ -161,9 +166,8 @@ fn de_boor(degree: usize, t: &[f64], c: &[[f64; 3]], x: f64) -> [f64; 3] {
         for j in (r..=p).rev() {
             let i = j + k - p;
             let alpha = (x - t[i]) / (t[i + 1 + p - r] - t[i]);
-            for q in 0..3 {
-                d[j][q] = (1.0 - alpha) * d[j - 1][q] + alpha * d[j][q];
-            }
+            let prev = d[j - 1];
+            d[j] = [0, 1, 2].map(|q| (1.0 - alpha) * prev[q] + alpha * d[j][q]);
         }
     }
     d[p]
@@ -234,7 +238,11 @@ fn check_file(text: &str) -> Checked {
     let (kind, shell) = f.get(reference(&p[1]));
     assert_eq!(kind, "CLOSED_SHELL");
     let faces: Vec<u64> = list(&shell[1]).iter().map(reference).collect();
-    assert_eq!(faces.len(), f.of_kind("ADVANCED_FACE").len(), "every face in the shell");
+    assert_eq!(
+        faces.len(),
+        f.of_kind("ADVANCED_FACE").len(),
+        "every face in the shell"
+    );
 
     // edge → uses (face, traversed forward)
     let mut uses: HashMap<u64, Vec<(u64, bool)>> = HashMap::new();
@@ -265,7 +273,11 @@ fn check_file(text: &str) -> Checked {
                 uses.entry(edge).or_default().push((face, fwd));
             }
             for k in 0..chain.len() {
-                assert_eq!(chain[k].1, chain[(k + 1) % chain.len()].0, "loop of face #{face} is closed");
+                assert_eq!(
+                    chain[k].1,
+                    chain[(k + 1) % chain.len()].0,
+                    "loop of face #{face} is closed"
+                );
             }
             face_vertices.extend(chain.iter().map(|c| f.vertex(c.0)));
         }
@@ -284,7 +296,10 @@ fn check_file(text: &str) -> Checked {
                     // a vertical wall: n_z = 0; every vertex on it
                     let r = real(&sp[2]);
                     for v in &face_vertices {
-                        assert!((v[0].hypot(v[1]) - r).abs() < 1e-12 * r, "{v:?} off r = {r}");
+                        assert!(
+                            (v[0].hypot(v[1]) - r).abs() < 1e-12 * r,
+                            "{v:?} off r = {r}"
+                        );
                     }
                 }
             }
@@ -305,7 +320,12 @@ fn check_file(text: &str) -> Checked {
                 };
                 // the boundary is the parameter rectangle: its corners are the face's vertices
                 let (v0, v1) = (face.knots[0], *face.knots.last().unwrap());
-                for corner in [face.at(0.0, v0), face.at(1.0, v0), face.at(0.0, v1), face.at(1.0, v1)] {
+                for corner in [
+                    face.at(0.0, v0),
+                    face.at(1.0, v0),
+                    face.at(0.0, v1),
+                    face.at(1.0, v1),
+                ] {
                     assert!(face_vertices.contains(&corner), "{corner:?} is a vertex");
                 }
                 volume += top_volume(&face);
@@ -371,14 +391,21 @@ fn check_edge_geometry(f: &File, edge: u64) {
             let d: Vec<f64> = list(&dp[1]).iter().map(real).collect();
             for p in [a, b] {
                 let w = [p[0] - o[0], p[1] - o[1], p[2] - o[2]];
-                let c = [w[1] * d[2] - w[2] * d[1], w[2] * d[0] - w[0] * d[2], w[0] * d[1] - w[1] * d[0]];
+                let c = [
+                    w[1] * d[2] - w[2] * d[1],
+                    w[2] * d[0] - w[0] * d[2],
+                    w[0] * d[1] - w[1] * d[0],
+                ];
                 assert!(c.iter().all(|x| x.abs() < 1e-12), "{p:?} off the line");
             }
         }
         "CIRCLE" => {
             let r = real(&cp[2]);
             for p in [a, b] {
-                assert!((p[0].hypot(p[1]) - r).abs() < 1e-12 * r && p[2] == 0.0, "{p:?}");
+                assert!(
+                    (p[0].hypot(p[1]) - r).abs() < 1e-12 * r && p[2] == 0.0,
+                    "{p:?}"
+                );
             }
         }
         "B_SPLINE_CURVE_WITH_KNOTS" => {
@@ -424,7 +451,11 @@ fn keep(file: &str, text: &str, exact_m3: f64) {
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("step");
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join(format!("{file}.step")), text).unwrap();
-    std::fs::write(dir.join(format!("{file}.volume")), format!("{:.9}\n", exact_m3 * 1e9)).unwrap();
+    std::fs::write(
+        dir.join(format!("{file}.volume")),
+        format!("{:.9}\n", exact_m3 * 1e9),
+    )
+    .unwrap();
 }
 
 fn check_law(name: &str, surface: &CamLaw, body: &CamBody) -> (usize, f64) {
@@ -444,10 +475,18 @@ fn check_law(name: &str, surface: &CamLaw, body: &CamBody) -> (usize, f64) {
     let exact = body.exact_volume(surface);
     let read = checked.volume_mm3 * 1e-9;
     // the top face is within the fit tolerance of the exact one, axially, over the annulus
-    let allowed = PI * (body.outer_radius.powi(2) - body.inner_radius.powi(2)) * DEFAULT_FIT_TOLERANCE;
-    assert!((read - exact).abs() <= allowed, "{name}: {read:e} vs exact {exact:e}");
+    let allowed =
+        PI * (body.outer_radius.powi(2) - body.inner_radius.powi(2)) * DEFAULT_FIT_TOLERANCE;
+    assert!(
+        (read - exact).abs() <= allowed,
+        "{name}: {read:e} vs exact {exact:e}"
+    );
     assert!((read - exact).abs() <= 2e-5 * exact);
-    assert!((solid.volume() - read).abs() <= 1e-12 * exact, "{} vs {read}", solid.volume());
+    assert!(
+        (solid.volume() - read).abs() <= 1e-12 * exact,
+        "{} vs {read}",
+        solid.volume()
+    );
     (text.len(), (read - exact).abs() / exact)
 }
 
@@ -456,7 +495,11 @@ fn step_oscar_k1_is_one_closed_shell_of_the_exact_volume() {
     let (bytes, rel) = check_law("OSCAR single-jump cam", &k1_sharp(), &K1_BODY);
     assert!(bytes < 5_000_000, "{bytes} bytes");
     assert!(rel < 1e-6, "{rel}");
-    let (bytes, _) = check_law("OSCAR single-jump cam, 0.15 mm blends", &k1_blended(), &K1_BODY);
+    let (bytes, _) = check_law(
+        "OSCAR single-jump cam, 0.15 mm blends",
+        &k1_blended(),
+        &K1_BODY,
+    );
     assert!(bytes < 5_000_000, "{bytes} bytes");
 }
 
@@ -487,7 +530,12 @@ fn step_more_laws_close_and_keep_their_volume() {
     // a flat cam: one segment, cut in two
     let flat = CamLaw::new(
         0.01,
-        vec![camdesign::Segment::Line(camdesign::Line::new(0.0, 0.002, TAU * 0.01, 0.002))],
+        vec![camdesign::Segment::Line(camdesign::Line::new(
+            0.0,
+            0.002,
+            TAU * 0.01,
+            0.002,
+        ))],
     )
     .unwrap();
     check_law("flat", &flat, &K1_BODY);
@@ -496,12 +544,23 @@ fn step_more_laws_close_and_keep_their_volume() {
 #[test]
 fn step_names_and_frame_are_in_the_file() {
     let text = step::step_string(&k1_sharp(), &K1_BODY, "cam 'θ'").unwrap();
-    assert!(text.contains("PRODUCT('cam ''\\X2\\03B8\\X0\\'''"), "{}", &text[..2000]);
-    assert!(text.contains("origin on the cam axis; z = 0 the bottom face"));
-    assert!(text.contains("theta = 0 along +x, theta counter-clockwise seen from +z"));
+    assert!(
+        text.contains("PRODUCT('cam ''\\X2\\03B8\\X0\\'''"),
+        "{}",
+        &text[..2000]
+    );
+    for line in export::frame::FRAME_LINES {
+        // in the file description and in the product's description
+        assert_eq!(text.matches(line).count(), 2, "{line}");
+    }
+    assert!(text.contains("theta = 0 along +x; theta counter-clockwise seen from +z"));
+    assert!(text.contains("in use the cam turns clockwise seen from +z"));
     assert!(text.contains("SI_UNIT(.MILLI.,.METRE.)"));
     // reproducible
-    assert_eq!(text, step::step_string(&k1_sharp(), &K1_BODY, "cam 'θ'").unwrap());
+    assert_eq!(
+        text,
+        step::step_string(&k1_sharp(), &K1_BODY, "cam 'θ'").unwrap()
+    );
 }
 
 #[test]
@@ -511,7 +570,10 @@ fn step_refuses_bad_input_with_reasons() {
         ..POLY_BODY
     };
     let e = step::step_string(&filleted_surface(), &low, "x").unwrap_err();
-    assert!(matches!(e, StepError::Body(ExportError::BaseTooLow { .. })), "{e}");
+    assert!(
+        matches!(e, StepError::Body(ExportError::BaseTooLow { .. })),
+        "{e}"
+    );
     let e = CamSolid::new(&k1_sharp(), &K1_BODY, 1e-3).unwrap_err();
     assert!(e.to_string().contains("STEP fit tolerance = 1 mm"), "{e}");
     assert!(CamSolid::new(&k1_sharp(), &K1_BODY, f64::NAN).is_err());

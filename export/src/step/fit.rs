@@ -138,7 +138,11 @@ impl PieceFit {
         let mut pending: Vec<(f64, f64)> = (0..n0)
             .rev()
             .map(|k| {
-                let lo = if k == 0 { a0 } else { a0 + (b0 - a0) * k as f64 / n0 as f64 };
+                let lo = if k == 0 {
+                    a0
+                } else {
+                    a0 + (b0 - a0) * k as f64 / n0 as f64
+                };
                 let hi = if k + 1 == n0 {
                     b0
                 } else {
@@ -312,10 +316,10 @@ impl PieceFit {
 const GAUSS8: [(f64, f64); 8] = [
     (-0.960_289_856_497_536_3, 0.101_228_536_290_376_26),
     (-0.796_666_477_413_626_7, 0.222_381_034_453_374_48),
-    (-0.525_532_409_916_329_0, 0.313_706_645_877_887_3),
-    (-0.183_434_642_495_649_8, 0.362_683_783_378_362_0),
-    (0.183_434_642_495_649_8, 0.362_683_783_378_362_0),
-    (0.525_532_409_916_329_0, 0.313_706_645_877_887_3),
+    (-0.525_532_409_916_329, 0.313_706_645_877_887_3),
+    (-0.183_434_642_495_649_8, 0.362_683_783_378_362),
+    (0.183_434_642_495_649_8, 0.362_683_783_378_362),
+    (0.525_532_409_916_329, 0.313_706_645_877_887_3),
     (0.796_666_477_413_626_7, 0.222_381_034_453_374_48),
     (0.960_289_856_497_536_3, 0.101_228_536_290_376_26),
 ];
@@ -376,7 +380,10 @@ mod tests {
                 let (v, _) = fit.eval(x);
                 let scale = if c < 2 { 0.012 } else { 1.0 };
                 let want = v[c] * scale;
-                assert!((de_boor(&knots, &vals, x) - want).abs() < 1e-15, "c {c} x {x}");
+                assert!(
+                    (de_boor(&knots, &vals, x) - want).abs() < 1e-15,
+                    "c {c} x {x}"
+                );
             }
         }
         for k in 0..=1000 {
@@ -392,14 +399,22 @@ mod tests {
     fn piecefit_of_a_line_is_exact_on_one_span() {
         let line = Line::new(0.0, 0.001, 0.05, 0.006);
         let rp = 0.01;
-        let fit = PieceFit::fit(&line, rp, 0.0, end(0.0, 0.001), end(0.1, line.h(0.001)), 1e-9, 1.0)
-            .unwrap();
+        let fit = PieceFit::fit(
+            &line,
+            rp,
+            0.0,
+            end(0.0, 0.001),
+            end(0.1, line.h(0.001)),
+            1e-9,
+            1.0,
+        )
+        .unwrap();
         assert_eq!(fit.breaks(), &[0.0, 0.1]);
         assert!(fit.lift_error() < 1e-18);
         // the swept moment of a flat disc sector of height z: z (b − a) up to the circle fit
         let flat = Line::new(0.0, 0.002, 0.05, 0.002);
-        let fit = PieceFit::fit(&flat, rp, 0.0, end(0.0, 0.002), end(0.5, 0.002), 1e-9, 0.1)
-            .unwrap();
+        let fit =
+            PieceFit::fit(&flat, rp, 0.0, end(0.0, 0.002), end(0.5, 0.002), 1e-9, 0.1).unwrap();
         let m = fit.swept_moment();
         // the unit circle's fit on spans of 0.1 rad is within 0.1⁶ / 46080 ≈ 2e-11
         assert!((m - 0.002 * 0.5).abs() < 0.001 * 1e-10, "{m}");
@@ -462,7 +477,10 @@ mod tests {
         let fit = PieceFit::fit(&c, rp, 0.003, end(0.0, 0.003), end(b, 0.011), 1e-9, 0.3).unwrap();
         for k in 0..=5000 {
             let t = b * k as f64 / 5000.0;
-            assert!((fit.eval(t).0[2] - 0.003 - c.h(rp * t)).abs() <= 1e-9, "t {t}");
+            assert!(
+                (fit.eval(t).0[2] - 0.003 - c.h(rp * t)).abs() <= 1e-9,
+                "t {t}"
+            );
         }
     }
 
@@ -503,8 +521,16 @@ mod tests {
             }
         }
         let b = 1.0;
-        let e = PieceFit::fit(&Ripple, 1.0, 0.0, end(0.0, 0.0), end(b, Ripple.h(b)), 1e-9, 0.3)
-            .unwrap_err();
+        let e = PieceFit::fit(
+            &Ripple,
+            1.0,
+            0.0,
+            end(0.0, 0.0),
+            end(b, Ripple.h(b)),
+            1e-9,
+            0.3,
+        )
+        .unwrap_err();
         assert!(e.error > 0.5e-9 && e.spans == MAX_SPANS, "{e:?}");
     }
 }

@@ -90,7 +90,7 @@ impl CamSolid {
     /// a segment that cannot be fitted ([`StepError::FitFailed`]).
     pub fn new(surface: &CamLaw, body: &CamBody, tolerance: f64) -> Result<CamSolid, StepError> {
         body.check_surface(surface)?;
-        if !(tolerance >= MIN_FIT_TOLERANCE && tolerance <= MAX_FIT_TOLERANCE) {
+        if !(MIN_FIT_TOLERANCE..=MAX_FIT_TOLERANCE).contains(&tolerance) {
             return Err(StepError::BadTolerance {
                 tolerance_mm: tolerance * 1e3,
                 min_mm: MIN_FIT_TOLERANCE * 1e3,
@@ -132,10 +132,10 @@ impl CamSolid {
             })
             .collect();
         // the circle's remainder bound R_out √2 Δ⁶ / 46080 stays below 1 % of the tolerance
-        let max_span =
-            (0.01 * tolerance * 46080.0 / (std::f64::consts::SQRT_2 * body.outer_radius))
-                .powf(1.0 / 6.0)
-                .min(MAX_SPAN);
+        let max_span = (0.01 * tolerance * 46080.0
+            / (std::f64::consts::SQRT_2 * body.outer_radius))
+            .powf(1.0 / 6.0)
+            .min(MAX_SPAN);
         let mut faces = Vec::with_capacity(n);
         for (j, &(i, _, _)) in pieces.iter().enumerate() {
             let start = joints[j];

@@ -4,11 +4,6 @@ use std::fmt::Write;
 
 use super::CamSolid;
 
-/// What the file says about its frame (in the file description and the product description).
-pub(crate) const FRAME: &str = "Frame: origin on the cam axis; z = 0 the bottom face, +z toward the \
-followers (top face z = base + cam surface(theta)); theta = 0 along +x, theta counter-clockwise \
-seen from +z; millimetres.";
-
 /// Entities written in order, numbered from 1.
 struct Data {
     text: String,
@@ -56,13 +51,24 @@ impl Data {
     fn edge_loop(&mut self, edges: &[(u64, bool)]) -> u64 {
         let oriented: Vec<String> = edges
             .iter()
-            .map(|&(e, fwd)| format!("#{}", self.add(format!("ORIENTED_EDGE('',*,*,#{e},{})", logical(fwd)))))
+            .map(|&(e, fwd)| {
+                format!(
+                    "#{}",
+                    self.add(format!("ORIENTED_EDGE('',*,*,#{e},{})", logical(fwd)))
+                )
+            })
             .collect();
         self.add(format!("EDGE_LOOP('',({}))", oriented.join(",")))
     }
 
     /// An `ADVANCED_FACE` with an outer loop and optional holes.
-    fn face(&mut self, outer: &[(u64, bool)], holes: &[&[(u64, bool)]], surface: u64, same: bool) -> u64 {
+    fn face(
+        &mut self,
+        outer: &[(u64, bool)],
+        holes: &[&[(u64, bool)]],
+        surface: u64,
+        same: bool,
+    ) -> u64 {
         let l = self.edge_loop(outer);
         let mut bounds = vec![self.add(format!("FACE_OUTER_BOUND('',#{l},.T.)"))];
         for h in holes {
@@ -93,11 +99,17 @@ fn logical(b: bool) -> &'static str {
 }
 
 fn refs(ids: &[u64]) -> String {
-    ids.iter().map(|i| format!("#{i}")).collect::<Vec<_>>().join(",")
+    ids.iter()
+        .map(|i| format!("#{i}"))
+        .collect::<Vec<_>>()
+        .join(",")
 }
 
 fn list<T: ToString>(v: impl IntoIterator<Item = T>) -> String {
-    v.into_iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",")
+    v.into_iter()
+        .map(|x| x.to_string())
+        .collect::<Vec<_>>()
+        .join(",")
 }
 
 /// A STEP string literal: quotes doubled, backslashes doubled, other than printable ASCII as
@@ -147,8 +159,14 @@ pub(crate) fn write(solid: &CamSolid, name: &str) -> String {
     let x = d.direction([1.0, 0.0, 0.0]);
     let axis = d.add(format!("AXIS2_PLACEMENT_3D('',#{origin},#{z},#{x})"));
     let plane = d.add(format!("PLANE('',#{axis})"));
-    let cyl_in = d.add(format!("CYLINDRICAL_SURFACE('',#{axis},{})", real(ri * 1e3)));
-    let cyl_out = d.add(format!("CYLINDRICAL_SURFACE('',#{axis},{})", real(ro * 1e3)));
+    let cyl_in = d.add(format!(
+        "CYLINDRICAL_SURFACE('',#{axis},{})",
+        real(ri * 1e3)
+    ));
+    let cyl_out = d.add(format!(
+        "CYLINDRICAL_SURFACE('',#{axis},{})",
+        real(ro * 1e3)
+    ));
     let circ_in = d.add(format!("CIRCLE('',#{axis},{})", real(ri * 1e3)));
     let circ_out = d.add(format!("CIRCLE('',#{axis},{})", real(ro * 1e3)));
 
@@ -222,7 +240,12 @@ pub(crate) fn write(solid: &CamSolid, name: &str) -> String {
         ));
         // top: normal σ_u × σ_θ = e_r × e_θ = +z, loop counter-clockwise seen from above
         faces.push(d.face(
-            &[(e_out, true), (radial[k], false), (e_in, false), (radial[j], true)],
+            &[
+                (e_out, true),
+                (radial[k], false),
+                (e_in, false),
+                (radial[j], true),
+            ],
             &[],
             surf,
             true,
@@ -231,14 +254,24 @@ pub(crate) fn write(solid: &CamSolid, name: &str) -> String {
         let a_out = d.edge(bot_out[j].1, bot_out[k].1, circ_out);
         // outer wall, seen from outside: along the bottom with θ, up, back along the top, down
         faces.push(d.face(
-            &[(a_out, true), (up_out[k], true), (e_out, false), (up_out[j], false)],
+            &[
+                (a_out, true),
+                (up_out[k], true),
+                (e_out, false),
+                (up_out[j], false),
+            ],
             &[],
             cyl_out,
             true,
         ));
         // bore, seen from the axis: along the bottom against θ, up, along the top, down
         faces.push(d.face(
-            &[(a_in, false), (up_in[j], true), (e_in, true), (up_in[k], false)],
+            &[
+                (a_in, false),
+                (up_in[j], true),
+                (e_in, true),
+                (up_in[k], false),
+            ],
             &[],
             cyl_in,
             false,
@@ -262,16 +295,20 @@ pub(crate) fn write(solid: &CamSolid, name: &str) -> String {
         "APPLICATION_PROTOCOL_DEFINITION('international standard','automotive_design',2000,#{app})"
     ));
     let pctx = d.add(format!("PRODUCT_CONTEXT('',#{app},'mechanical')"));
-    let description = format!("camforge face cam. {FRAME}");
+    let description = format!("camforge face cam. {}", crate::frame::frame_text());
     let product = d.add(format!(
         "PRODUCT({},{},{},(#{pctx}))",
         string(name),
         string(name),
         string(&description)
     ));
-    d.add(format!("PRODUCT_RELATED_PRODUCT_CATEGORY('part',$,(#{product}))"));
+    d.add(format!(
+        "PRODUCT_RELATED_PRODUCT_CATEGORY('part',$,(#{product}))"
+    ));
     let form = d.add(format!("PRODUCT_DEFINITION_FORMATION('','',#{product})"));
-    let dctx = d.add(format!("PRODUCT_DEFINITION_CONTEXT('part definition',#{app},'design')"));
+    let dctx = d.add(format!(
+        "PRODUCT_DEFINITION_CONTEXT('part definition',#{app},'design')"
+    ));
     let def = d.add(format!("PRODUCT_DEFINITION('design','',#{form},#{dctx})"));
     let shape = d.add(format!("PRODUCT_DEFINITION_SHAPE('','',#{def})"));
     d.add(format!("SHAPE_DEFINITION_REPRESENTATION(#{shape},#{rep})"));
@@ -282,7 +319,7 @@ pub(crate) fn write(solid: &CamSolid, name: &str) -> String {
         out,
         "FILE_DESCRIPTION(({},{}),'2;1');",
         string(&format!("camforge face cam: {name}")),
-        string(FRAME)
+        string(&crate::frame::frame_text())
     );
     let _ = writeln!(
         out,

@@ -96,4 +96,3 @@ pub(super) fn deviation_at(path: &CamLaw, d: f64, k: f64, s: f64, h: f64) -> f64
     let at_pitch = distance_to_law(path, 1.0, s, h) - d;
     at_r - at_pitch
 }
-

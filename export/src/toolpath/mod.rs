@@ -282,7 +282,11 @@ pub fn machining_table(
             let (a, b) = (w[0], w[1]);
             let m = ((b - a) / max_step).ceil().max(1.0) as usize;
             for j in 0..m {
-                theta.push(if j == 0 { a } else { a + (b - a) * j as f64 / m as f64 });
+                theta.push(if j == 0 {
+                    a
+                } else {
+                    a + (b - a) * j as f64 / m as f64
+                });
             }
         }
     }

@@ -60,6 +60,10 @@ pub enum SpecKey {
     ChordalTolerance,
     /// `export.wire_radius_mm`.
     WireRadius,
+    /// `export.path_tolerance_mm`.
+    PathTolerance,
+    /// `export.feed_mm_per_min`.
+    Feed,
 }
 
 impl SpecKey {
@@ -90,6 +94,8 @@ impl SpecKey {
             K::TableStep => "export.table_step_deg",
             K::ChordalTolerance => "export.chordal_tolerance_mm",
             K::WireRadius => "export.wire_radius_mm",
+            K::PathTolerance => "export.path_tolerance_mm",
+            K::Feed => "export.feed_mm_per_min",
         }
     }
 }
@@ -122,6 +128,8 @@ pub const INPUT_KEYS: &[(&str, SpecKey)] = &[
     ("outer contact radius", SpecKey::ContactOuterRadius),
     ("table step", SpecKey::TableStep),
     ("tessellation tolerance", SpecKey::ChordalTolerance),
+    ("path tolerance", SpecKey::PathTolerance),
+    ("feed", SpecKey::Feed),
 ];
 
 /// The spec key of a library's named input, from [`INPUT_KEYS`]; `None` for a name the table

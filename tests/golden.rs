@@ -1,6 +1,7 @@
 //! Golden files of the exported geometry: the DXF's entities (layer, kind, coordinates to
 //! 1e-6 mm), a digest of the STL (triangle count, volume, bounding box, a hash of the vertex
-//! list rounded to 1e-6 mm) and the machining table, for `examples/oscar-k1.toml` (its law as
+//! list rounded to 1e-6 mm), the STEP file (its numbers rounded to 9 decimals, the version in
+//! its header left out), the machining table and the G-code, for `examples/oscar-k1.toml` (its law as
 //! given, by `camforge export`) and `tests/specs/filleted-polyline.toml`.
 //!
 //! After a reviewed change of the geometry, regenerate them with
@@ -135,6 +136,47 @@ fn stl_digest(path: &Path) -> String {
     )
 }
 
+/// The STEP file with every real number rounded to 9 decimals (a last-bit difference of the
+/// platform's sine is not a change of the geometry) and camforge's version taken out.
+fn step_listing(path: &Path) -> String {
+    let text = std::fs::read_to_string(path).expect("an ASCII STEP file");
+    let version = format!("'camforge {}'", env!("CARGO_PKG_VERSION"));
+    let text = text.replace(&version, "'camforge <version>'");
+    let mut out = String::with_capacity(text.len());
+    let b = text.as_bytes();
+    let mut i = 0;
+    let mut in_string = false;
+    while i < b.len() {
+        let c = b[i] as char;
+        if c == '\'' {
+            in_string = !in_string;
+        }
+        let starts_number = !in_string
+            && (c.is_ascii_digit() || c == '-')
+            && i > 0
+            && matches!(b[i - 1], b'(' | b',');
+        if starts_number {
+            let mut j = i + 1;
+            while j < b.len() && (b[j].is_ascii_digit() || b"+-.E".contains(&b[j])) {
+                j += 1;
+            }
+            let word = &text[i..j];
+            if word.contains('.') {
+                let v: f64 = word.parse().expect("a STEP real");
+                let r = format!("{v:.9}");
+                out.push_str(if r == "-0.000000000" { "0.000000000" } else { &r });
+            } else {
+                out.push_str(word);
+            }
+            i = j;
+            continue;
+        }
+        out.push(c);
+        i += 1;
+    }
+    out
+}
+
 fn check(name: &str, actual: &str) -> Option<String> {
     let path = root().join("tests/golden").join(name);
     if std::env::var_os("UPDATE_GOLDEN").is_some() {
@@ -181,6 +223,14 @@ fn golden(spec: &str, stem: &str) {
         check(
             &format!("{stem}.machining.csv"),
             &std::fs::read_to_string(out.join("machining.csv")).unwrap(),
+        ),
+        check(
+            &format!("{stem}.machining.nc"),
+            &std::fs::read_to_string(out.join("machining.nc")).unwrap(),
+        ),
+        check(
+            &format!("{stem}.step.txt"),
+            &step_listing(&out.join("cam.step")),
         ),
     ]
     .into_iter()

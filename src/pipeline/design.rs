@@ -1,12 +1,12 @@
 //! `design` (the main job) and `export`: optimise when the spec asks, analyse, export DXF,
-//! STL and the machining table, plot, and write the report — all in memory; then
+//! STL, STEP, the machining table and its G-code, plot, and write the report — all in memory; then
 //! [`write_design`] writes them into a fresh directory that appears only when all is written.
 
 use std::path::Path;
 
 use camdesign::stickslip::{TargetSign, WallModel};
 use camdesign::{DriveModel, IdealThrust, Motion, SliderLoads};
-use export::{CamBody, ExportError, dxf, stl, toolpath};
+use export::{CamBody, ExportError, dxf, gcode, step, stl, toolpath};
 
 use crate::json::{DesignSummary, WrittenFile};
 use crate::keys::{self, SpecKey};
@@ -104,8 +104,10 @@ fn export_files(
     data: &mut ReportData,
 ) -> anyhow::Result<()> {
     let Some(ex) = d.export else {
-        data.notes
-            .push("No [cam_body] section: no DXF, STL or machining table was written.".into());
+        data.notes.push(
+            "No [cam_body] section: no DXF, STL, STEP, machining table or G-code was written."
+                .into(),
+        );
         return Ok(());
     };
     let body = CamBody {
@@ -114,11 +116,20 @@ fn export_files(
         base_height: ex.base_height,
     };
     let tool = ex.wire_radius + ex.spark_gap;
-    let table = toolpath::machining_table(&d.surface, tool, ex.table_step)
+    let table = toolpath::machining_table(&d.surface, tool, ex.path_tolerance, ex.table_step)
         .map_err(|e| export_error(spec, d, &ex, e))?;
     files.push(file("machining.csv", table.to_csv().into_bytes()));
+    let mut nc = gcode::GcodeParams::new(&d.name, ex.base_height, ex.wire_radius, ex.spark_gap);
+    nc.feed = ex.feed;
+    let program = gcode::program(&table, &nc).map_err(|e| export_error(spec, d, &ex, e))?;
+    files.push(file("machining.nc", program.into_bytes()));
     let mut params = dxf::DxfParams::new(d.inner_radius, d.outer_radius, body, d.tip_radius);
     params.title = d.name.clone();
+    // the jumps as analysis.json states them (`law.jumps`)
+    params.jumps = match &d.law_kind {
+        LawKind::Oscar(p) => Some(p.jumps),
+        LawKind::Polyline { .. } => None,
+    };
     let dxf_bytes =
         dxf::dxf_bytes(&d.law, &d.surface, &params).map_err(|e| export_error(spec, d, &ex, e))?;
     files.push(file("cam.dxf", dxf_bytes));
@@ -134,13 +145,39 @@ fn export_files(
         exact * 1e9,
         (mesh.volume() - exact).abs() * 1e9
     ));
-    files.push(file("cam.stl", mesh.to_binary()));
+    files.push(file("cam.stl", mesh.to_binary_named(&d.name)));
+    let solid = step::CamSolid::new(&d.surface, &body, step::DEFAULT_FIT_TOLERANCE).map_err(
+        |e| match e {
+            step::StepError::Body(e) => export_error(spec, d, &ex, e),
+            e => anyhow::anyhow!(
+                "internal error: the STEP export of {} failed on input that passed the spec's checks: {e}",
+                spec.path.display()
+            ),
+        },
+    )?;
+    data.notes.push(format!(
+        "STEP: one closed B-rep solid, {} faces (plane, cylinders, one ruled B-spline per law piece within {:.1e} mm of the exact face); its volume {:.6} mm³ against the exact {:.6} mm³.",
+        3 * solid.top_faces().len() + 1,
+        solid.fit_error() * 1e3,
+        solid.volume() * 1e9,
+        exact * 1e9
+    ));
+    files.push(file("cam.step", solid.to_step(&d.name).into_bytes()));
+    data.notes.push(format!(
+        "G-code: {} straight A–Z moves within {} mm of the exact offset path at r_p (chords {:.2e} mm, rounding of the words {:.2e} mm), at {} mm/min along the path (G93 inverse time); machining.csv holds the same points.",
+        table.rows().len() - 1,
+        crate::format::mm(ex.path_tolerance),
+        table.deviation() * 1e3,
+        toolpath::rounding_error(d.pitch_radius, gcode::DECIMALS, gcode::DECIMALS) * 1e3,
+        crate::format::mm(ex.feed * 60.0)
+    ));
+    data.frame = Some(export::frame::frame_text());
     if tool > 0.0 {
         let [inner, outer] =
             toolpath::contact_deviation(&d.surface, tool, d.inner_radius, d.outer_radius)
                 .map_err(|e| export_error(spec, d, &ex, e))?;
         data.notes.push(format!(
-            "Machining table: the tool path of a {:.3} mm wire or cutter (radius + spark gap) is planned in the developed plane at r_p; cut on a rotary axis it departs from the intended surface at the other radii: at r_in = {:.3} mm by up to {:.4} mm into the surface (θ = {:.2}°) and {:.4} mm above it, at r_out = {:.3} mm by {:.4} mm into and {:.4} mm above it. The table's linear interpolation between rows adds at most {:.2e} mm.",
+            "Machining table: the tool path of a {:.3} mm wire or cutter (radius + spark gap) is planned in the developed plane at r_p; cut on a rotary axis it departs from the intended surface at the other radii: at r_in = {:.3} mm by up to {:.4} mm into the surface (θ = {:.2}°) and {:.4} mm above it, at r_out = {:.3} mm by {:.4} mm into and {:.4} mm above it.",
             tool * 1e3,
             inner.radius * 1e3,
             inner.gouge * 1e3,
@@ -149,7 +186,6 @@ fn export_files(
             outer.radius * 1e3,
             outer.gouge * 1e3,
             outer.excess * 1e3,
-            table.interpolation_error() * 1e3
         ));
     }
     data.files.push(FileLink { label: "DXF: developed pitch curve and cam surface (exact lines and arcs), end view, parameters".into(), path: "cam.dxf".into() });
@@ -158,8 +194,16 @@ fn export_files(
         path: "cam.stl".into(),
     });
     data.files.push(FileLink {
+        label: "STEP: the cam ring as one closed solid (AP214, mm)".into(),
+        path: "cam.step".into(),
+    });
+    data.files.push(FileLink {
         label: "Machining table: θ (deg) against the wire or cutter centre (mm)".into(),
         path: "machining.csv".into(),
+    });
+    data.files.push(FileLink {
+        label: "G-code: the same path for a rotary A and an axial Z (RS-274, mm)".into(),
+        path: "machining.nc".into(),
     });
     Ok(())
 }
@@ -373,7 +417,7 @@ pub fn build(spec: &Spec, optimise: bool, progress: &dyn Fn(&str)) -> anyhow::Re
         &mut files,
     );
     data.viscoelastic = vec![kv, paper];
-    progress("exporting DXF, STL and the machining table");
+    progress("exporting DXF, STL, STEP, the machining table and G-code");
     export_files(spec, &d, &mut files, &mut data)?;
     let report = crate::report::render(&data);
     files.push(file("report.md", report.into_bytes()));

@@ -607,6 +607,11 @@ fn files_section(md: &mut Md, d: &ReportData) {
             .collect();
         md.table(&["file", "link"], &rows);
     }
+    if let Some(frame) = &d.frame {
+        md.blank();
+        md.line(&format!("Frame of the DXF, STL, STEP and G-code: {frame}"));
+        md.blank();
+    }
     if !d.plots.is_empty() {
         let links: Vec<String> = d
             .plots

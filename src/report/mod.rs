@@ -43,6 +43,9 @@ pub struct ReportData {
     pub files: Vec<FileLink>,
     /// Further notes for the caveats section, one sentence or paragraph each.
     pub notes: Vec<String>,
+    /// The frame the exported files share (origin, z datum, θ and the sense of rotation),
+    /// stated under the files; `None` when nothing was exported.
+    pub frame: Option<String>,
 }
 
 /// The kinds of plot a report places in its sections.

@@ -200,6 +200,7 @@ fn filled() -> ReportData {
         },
     ];
     d.notes = vec!["The motor figures are assumed, not from a datasheet.".into()];
+    d.frame = Some(export::frame::frame_text());
     d
 }
 
@@ -239,6 +240,8 @@ fn report_filled_has_every_section_and_link() {
     }
     assert!(md.contains("[cam.dxf](cam.dxf)") && md.contains("[cam.stl](cam.stl)"));
     assert!(md.contains("[machining table.csv](<machining table.csv>)"));
+    assert!(md.contains("Frame of the DXF, STL, STEP and G-code: frame: origin on the cam axis"));
+    assert!(md.contains("in use the cam turns clockwise seen from +z"));
     // verification: one pass, one fail, the verdict names the failure
     assert!(md.contains("| ✓ |") && md.contains("| ✗ |"));
     assert!(md.contains("≤ 70.00 °"));

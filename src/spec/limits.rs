@@ -24,6 +24,12 @@ pub const MAX_CHORDAL_TOLERANCE_MM: f64 = 1.0;
 pub const MIN_TABLE_STEP_DEG: f64 = 0.001;
 /// Coarsest machining-table step, degrees.
 pub const MAX_TABLE_STEP_DEG: f64 = 10.0;
+/// Finest path tolerance, mm: the export's [`export::toolpath::MIN_PATH_TOLERANCE`].
+pub const MIN_PATH_TOLERANCE_MM: f64 = 0.0001;
+/// Coarsest path tolerance, mm: the export's [`export::toolpath::MAX_PATH_TOLERANCE`].
+pub const MAX_PATH_TOLERANCE_MM: f64 = 0.1;
+/// Fastest feed, mm/min.
+pub const MAX_FEED_MM_PER_MIN: f64 = 100_000.0;
 
 pub(crate) fn finite_at_least(key: &str, v: f64, min: f64, unit: &str) -> Result<f64, Invalid> {
     if !v.is_finite() || v < min {

@@ -58,8 +58,15 @@ pub struct ExportSection {
     pub wire_radius_mm: f64,
     /// Spark gap, mm (default 0.02).
     pub spark_gap_mm: f64,
-    /// Machining-table step, degrees (default 0.5).
+    /// Largest step of θ between two rows of the machining table and moves of the G-code,
+    /// degrees (default 10: the path tolerance sets the spacing).
     pub table_step_deg: f64,
+    /// Largest distance of the G-code's straight moves (and the table's rows) from the exact
+    /// offset path at r_p, mm (default 0.001).
+    pub path_tolerance_mm: f64,
+    /// Feed of the G-code along the path at r_p, mm/min (default 20: a finishing pass of a
+    /// 0.25 mm EDM wire through a 6 mm ring; set it for the machine).
+    pub feed_mm_per_min: f64,
 }
 
 impl Default for ExportSection {
@@ -68,7 +75,9 @@ impl Default for ExportSection {
             chordal_tolerance_mm: 0.002,
             wire_radius_mm: 0.125,
             spark_gap_mm: 0.02,
-            table_step_deg: 0.5,
+            table_step_deg: 10.0,
+            path_tolerance_mm: 0.001,
+            feed_mm_per_min: 20.0,
         }
     }
 }
@@ -88,8 +97,12 @@ pub struct ExportSettings {
     pub wire_radius: f64,
     /// Spark gap, m.
     pub spark_gap: f64,
-    /// Table step, rad.
+    /// Largest table step, rad.
     pub table_step: f64,
+    /// Path tolerance of the table and the G-code, m.
+    pub path_tolerance: f64,
+    /// G-code feed along the path at r_p, m/s.
+    pub feed: f64,
 }
 
 /// One jump count or a list of them.

@@ -95,7 +95,9 @@ fn spec_export_settings_are_checked_at_load_in_spec_units() {
     let with = |extra: &str| format!("{K1}{BODY}{extra}");
     let d = parse(Path::new("s.toml"), &with(""), "s").unwrap();
     let ex = d.export.unwrap();
-    assert_eq!(ex.table_step, 0.5f64.to_radians());
+    assert_eq!(ex.table_step, 10f64.to_radians());
+    assert_eq!(ex.path_tolerance, 1e-6);
+    assert!((ex.feed - 20e-3 / 60.0).abs() < 1e-18);
     // the bounds pass the export's own checks
     let src = with("[export]\ntable_step_deg = 0.001\nchordal_tolerance_mm = 0.0001\n");
     let ex = parse(Path::new("s.toml"), &src, "s")
@@ -117,6 +119,16 @@ fn spec_export_settings_are_checked_at_load_in_spec_units() {
             .starts_with("1e-9 mm must lie from 0.0001 mm to 1 mm ("),
         "{e}"
     );
+    let e = err(&with("[export]\npath_tolerance_mm = 0.00001\n"));
+    assert_eq!(e.key.as_deref(), Some("export.path_tolerance_mm"));
+    assert_eq!(e.message, "1e-5 mm must lie from 0.0001 mm to 0.1 mm");
+    let e = err(&with("[export]\nfeed_mm_per_min = 0.0\n"));
+    assert_eq!(e.key.as_deref(), Some("export.feed_mm_per_min"));
+    assert!(e.message.starts_with("0 mm/min must be above 0"), "{e}");
+    let src = with("[export]\npath_tolerance_mm = 0.0001\nfeed_mm_per_min = 60\n");
+    let ex = parse(Path::new("s.toml"), &src, "s").unwrap().export.unwrap();
+    assert!(ex.path_tolerance >= export::toolpath::MIN_PATH_TOLERANCE);
+    assert!((ex.feed - 1e-3).abs() < 1e-15);
     let e = err(&with("[export]\nchordal_tolerance_mm = 1.5\n"));
     assert_eq!(e.message, "1.5 mm must lie from 0.0001 mm to 1 mm");
     let e = err(&with("").replace("base_height_mm = 4.0", "base_height_mm = 1e-9"));

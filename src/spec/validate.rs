@@ -202,6 +202,28 @@ impl SpecFile {
                 ),
             ));
         }
+        let path_tol = e.path_tolerance_mm;
+        if !(path_tol.is_finite()
+            && (MIN_PATH_TOLERANCE_MM..=MAX_PATH_TOLERANCE_MM).contains(&path_tol))
+        {
+            return Err(invalid(
+                "export.path_tolerance_mm",
+                format!(
+                    "{} mm must lie from {MIN_PATH_TOLERANCE_MM} mm to {MAX_PATH_TOLERANCE_MM} mm",
+                    show(path_tol)
+                ),
+            ));
+        }
+        let feed = e.feed_mm_per_min;
+        if !(feed.is_finite() && feed > 0.0 && feed <= MAX_FEED_MM_PER_MIN) {
+            return Err(invalid(
+                "export.feed_mm_per_min",
+                format!(
+                    "{} mm/min must be above 0 and at most {MAX_FEED_MM_PER_MIN} mm/min",
+                    show(feed)
+                ),
+            ));
+        }
         let Some(b) = &self.cam_body else {
             return Ok(None);
         };
@@ -280,6 +302,11 @@ impl SpecFile {
             wire_radius: m(wire),
             spark_gap: m(gap),
             table_step: step.to_radians().max(export::toolpath::MIN_STEP),
+            path_tolerance: m(path_tol).clamp(
+                export::toolpath::MIN_PATH_TOLERANCE,
+                export::toolpath::MAX_PATH_TOLERANCE,
+            ),
+            feed: feed * 1e-3 / 60.0,
         }))
     }
 

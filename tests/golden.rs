@@ -164,7 +164,11 @@ fn step_listing(path: &Path) -> String {
             if word.contains('.') {
                 let v: f64 = word.parse().expect("a STEP real");
                 let r = format!("{v:.9}");
-                out.push_str(if r == "-0.000000000" { "0.000000000" } else { &r });
+                out.push_str(if r == "-0.000000000" {
+                    "0.000000000"
+                } else {
+                    &r
+                });
             } else {
                 out.push_str(word);
             }

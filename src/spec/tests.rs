@@ -126,7 +126,10 @@ fn spec_export_settings_are_checked_at_load_in_spec_units() {
     assert_eq!(e.key.as_deref(), Some("export.feed_mm_per_min"));
     assert!(e.message.starts_with("0 mm/min must be above 0"), "{e}");
     let src = with("[export]\npath_tolerance_mm = 0.0001\nfeed_mm_per_min = 60\n");
-    let ex = parse(Path::new("s.toml"), &src, "s").unwrap().export.unwrap();
+    let ex = parse(Path::new("s.toml"), &src, "s")
+        .unwrap()
+        .export
+        .unwrap();
     assert!(ex.path_tolerance >= export::toolpath::MIN_PATH_TOLERANCE);
     assert!((ex.feed - 1e-3).abs() < 1e-15);
     let e = err(&with("[export]\nchordal_tolerance_mm = 1.5\n"));

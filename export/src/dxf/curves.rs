@@ -3,9 +3,9 @@
 //!
 //! # From the law's segments to entities
 //!
-//! 1. A segment that the law's re-wrap split at θ = 0 (the last and the first segment are the
-//!    same line or the same circle, one period apart) is drawn as one entity, from the last
-//!    segment's start to past `x = 2π r`.
+//! 1. Pieces of one line or one circle that the law's re-wraps split (at θ = 0, or where an
+//!    offset carried the pitch curve's seam into the surface) are drawn as one entity; one
+//!    across θ = 0 runs from the last segment's start to past `x = 2π r`.
 //! 2. In the developed plane of `r = k r_p` a line stays a line and an arc of radius `R`
 //!    becomes an elliptical arc of semi-axes `k R` (x) and `R` (y). FreeCAD's default DXF
 //!    importer draws an ELLIPSE whole, whatever its start and end parameters, so the ellipse
@@ -87,44 +87,53 @@ impl Drawn {
     }
 }
 
-/// The segments to draw: the law's, with a segment split at θ = 0 joined again.
-pub(crate) fn seam_joined(law: &CamLaw) -> Vec<Segment> {
-    let mut segs = law.segments().to_vec();
-    let n = segs.len();
-    if n < 2 {
-        return segs;
-    }
-    let p = law.period();
-    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12;
-    let joined = match (segs[n - 1], segs[0]) {
-        (Segment::Line(last), Segment::Line(first))
-            if close(last.h1, first.h0) && close(last.slope(), first.slope()) =>
+/// `b` following `a` (with `b` shifted by `shift` along s) as one segment, when they are
+/// pieces of one line or one circle that meet.
+fn join(a: &Segment, b: &Segment, shift: f64) -> Option<Segment> {
+    let close = |x: f64, y: f64| (x - y).abs() <= 1e-12;
+    match (a, b) {
+        (Segment::Line(a), Segment::Line(b))
+            if close(a.s1, b.s0 + shift) && close(a.h1, b.h0) && close(a.slope(), b.slope()) =>
         {
-            Some(Segment::Line(Line::new(
-                last.s0,
-                last.h0,
-                p + first.s1,
-                first.h1,
-            )))
+            Some(Segment::Line(Line::new(a.s0, a.h0, b.s1 + shift, b.h1)))
         }
-        (Segment::Arc(last), Segment::Arc(first))
-            if last.bend == first.bend
-                && close(last.radius, first.radius)
-                && close(last.cs, first.cs + p)
-                && close(last.ch, first.ch) =>
+        (Segment::Arc(a), Segment::Arc(b))
+            if a.bend == b.bend
+                && close(a.s1, b.s0 + shift)
+                && close(a.radius, b.radius)
+                && close(a.cs, b.cs + shift)
+                && close(a.ch, b.ch) =>
         {
             Some(Segment::Arc(Arc::new(
-                last.cs,
-                last.ch,
-                last.radius,
-                last.s0,
-                p + first.s1,
-                last.bend,
+                a.cs,
+                a.ch,
+                a.radius,
+                a.s0,
+                b.s1 + shift,
+                a.bend,
             )))
         }
         _ => None,
-    };
-    if let Some(j) = joined {
+    }
+}
+
+/// The segments to draw: the law's, with the pieces of one line or one arc joined again —
+/// where the law's re-wraps split them, at θ = 0 or where an offset carried a split of the
+/// pitch curve's seam; a piece across θ = 0 runs past the end of the period.
+pub(crate) fn seam_joined(law: &CamLaw) -> Vec<Segment> {
+    let mut segs: Vec<Segment> = Vec::with_capacity(law.segments().len());
+    for g in law.segments() {
+        match segs.last().and_then(|last| join(last, g, 0.0)) {
+            Some(j) => *segs.last_mut().expect("a last segment") = j,
+            None => segs.push(*g),
+        }
+    }
+    let p = law.period();
+    while segs.len() >= 2 {
+        let Some(j) = join(&segs[segs.len() - 1], &segs[0], p) else {
+            break;
+        };
+        let n = segs.len();
         segs[n - 1] = j;
         segs.remove(0);
     }
@@ -381,9 +390,14 @@ mod tests {
         let split = matches!((first, last), (Segment::Arc(_), Segment::Arc(_)));
         let joined = seam_joined(&surface);
         if split {
-            assert_eq!(joined.len(), surface.segments().len() - 1);
+            assert!(joined.len() < surface.segments().len());
             assert!(joined.last().unwrap().end() > surface.period());
         }
+        // no two neighbours left that are one curve
+        for w in joined.windows(2) {
+            assert!(join(&w[0], &w[1], 0.0).is_none());
+        }
+        assert!(join(&joined[joined.len() - 1], &joined[0], surface.period()).is_none());
         assert!(
             split,
             "the test law has a crest across θ = 0: {:?}",

@@ -281,7 +281,14 @@ fn dxf_arc_across_the_seam_is_one_entity() {
     let p = DxfParams::new(0.009, 0.011, BODY, 0.0002);
     let d = load(&dxf_bytes(&law, &surface, &p).unwrap());
     let n = assert_layer(&d, LAYER_SURFACE, &surface, 1.0, 1e-9);
-    assert_eq!(n, segs.len() - 1);
+    // the pieces of the valley blend (split at the surface's and at the pitch curve's seam)
+    // are one entity
+    assert_eq!(n, super::curves::seam_joined(&surface).len());
+    assert!(
+        n < segs.len() - 1,
+        "{n} entities of {} segments",
+        segs.len()
+    );
     let arcs = on(&d, LAYER_SURFACE)
         .filter(|e| {
             matches!(e, EntityType::Arc(a) if (a.radius - first.radius * 1e3).abs() < 1e-12

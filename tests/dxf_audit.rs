@@ -404,10 +404,21 @@ fn dxf_audit_filleted_polyline() {
         pairs(&text).iter().any(|(c, v)| *c == 0 && v == "ARC"),
         "fillets are true arcs"
     );
+    // FreeCAD's default importer draws an ELLIPSE whole: the arcs at r_in/r_out are ARCs
     assert!(
-        pairs(&text).iter().any(|(c, v)| *c == 0 && v == "ELLIPSE"),
-        "arcs at r_in/r_out are ellipses"
+        !pairs(&text).iter().any(|(c, v)| *c == 0 && v == "ELLIPSE"),
+        "no ELLIPSE"
     );
+    let p = pairs(&text);
+    // 3 exact arcs on each of PITCH and SURFACE, and more fitted ones at r_in and r_out
+    let arcs = p.iter().filter(|(c, v)| *c == 0 && v == "ARC").count();
+    assert!(arcs > 6 + 2 * 3, "{arcs} ARCs");
+    // every TEXT line fits 80 characters
+    for (c, v) in &p {
+        if *c == 1 {
+            assert!(v.chars().count() <= 80, "{v:?}");
+        }
+    }
 }
 
 /// The pairs written back as the `dxf` crate writes them.

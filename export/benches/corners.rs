@@ -1,6 +1,6 @@
 //! The whole export of a flat polyline law of 1000, 4000 and 10 000 corners (the spec's
 //! maximum), r_p 10 mm, a 0.12 mm tool, ring 6–12 mm, base 3 mm: machining table, the
-//! deviation at the contact radii 9 and 11 mm, the DXF, the STL at 5 µm.
+//! deviation at the contact radii 9 and 11 mm, the G-code, the DXF, the STL at 5 µm, the STEP.
 //!
 //! Speed goal (issue 10 item 3): 10 000 corners under 2 s in release.
 
@@ -9,7 +9,7 @@ use std::hint::black_box;
 
 use camdesign::{CamLaw, polyline};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use export::{CamBody, dxf, stl, toolpath};
+use export::{CamBody, dxf, gcode, step, stl, toolpath};
 
 const BODY: CamBody = CamBody {
     inner_radius: 0.006,
@@ -30,7 +30,14 @@ fn export_all(law: &CamLaw) -> usize {
     let params = dxf::DxfParams::new(0.009, 0.011, BODY, 0.0);
     let bytes = dxf::dxf_bytes(law, law, &params).unwrap();
     let mesh = stl::tessellate(law, &BODY, 5e-6).unwrap();
-    table.rows().len() + bytes.len() + mesh.triangles().len() + (dev[0].gouge > 1.0) as usize
+    let nc = gcode::program(&table, &gcode::GcodeParams::new("flat", 0.003, tool, 0.0)).unwrap();
+    let solid = step::step_string(law, &BODY, "flat").unwrap();
+    table.rows().len()
+        + bytes.len()
+        + mesh.triangles().len()
+        + nc.len()
+        + solid.len()
+        + (dev[0].gouge > 1.0) as usize
 }
 
 fn bench_corners(c: &mut Criterion) {

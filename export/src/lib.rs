@@ -1,11 +1,13 @@
-//! export: DXF drawings, STL solids and machining tables of cam laws (DESIGN.md §6).
+//! export: DXF drawings, STL and STEP solids, machining tables and G-code of cam laws
+//! (DESIGN.md §6; the files and their hand checks: docs/export.md).
 //!
 //! Everything inside is SI (metres, radians); the files are in millimetres and degrees, and
-//! say so (`$INSUNITS = 4` in the DXF, `theta_deg,axial_mm` in the CSV, mm in the STL).
+//! say so (`$INSUNITS = 4` in the DXF, `theta_deg,axial_mm` in the CSV, mm in the STL's
+//! header and the STEP's units, `G21` in the G-code), and state their frame ([`frame`]).
 //!
 //! - [`dxf`]: the developed pitch curve and cam surface as exact LINE and ARC entities (and,
-//!   at the contact radii, exact ELLIPSE arcs), an end view of the ring, and the key
-//!   parameters as text; reproducible byte for byte.
+//!   at the contact radii, ARCs fitted within 0.1 µm to the elliptical arcs), an end view of
+//!   the ring, and the key parameters as text; reproducible byte for byte.
 //! - [`stl`]: the cam ring as a closed, outward-facing 2-manifold mesh, tessellated
 //!   adaptively to a chordal tolerance.
 //! - [`step`]: the cam ring as one closed B-rep solid (STEP AP214): exact plane and

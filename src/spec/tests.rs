@@ -121,7 +121,7 @@ fn spec_export_settings_are_checked_at_load_in_spec_units() {
     );
     let e = err(&with("[export]\npath_tolerance_mm = 0.00001\n"));
     assert_eq!(e.key.as_deref(), Some("export.path_tolerance_mm"));
-    assert_eq!(e.message, "1e-5 mm must lie from 0.0001 mm to 0.1 mm");
+    assert_eq!(e.message, "0.00001 mm must lie from 0.0001 mm to 0.1 mm");
     let e = err(&with("[export]\nfeed_mm_per_min = 0.0\n"));
     assert_eq!(e.key.as_deref(), Some("export.feed_mm_per_min"));
     assert!(e.message.starts_with("0 mm/min must be above 0"), "{e}");

@@ -13,11 +13,38 @@
 //! - the circle: the Hermite remainder `f⁽⁶⁾(ξ) (t − a)³ (t − b)³ / 6!` with `|f⁽⁶⁾| ≤ 1`
 //!   bounds each component by `Δ⁶ / 46080`, so `R_out √2 Δ⁶ / 46080` (proven), kept below
 //!   1 % of the tolerance by the longest span allowed;
-//! - the lift: measured at [`CHECK_POINTS`] points inside every span and halved spans until it
-//!   is at most half the tolerance (a sampled check with a factor 2 margin; the tests measure
-//!   the result again at other, denser points).
+//! - the lift: the same remainder with a bound on `|z⁽⁶⁾|` over the span when the piece
+//!   gives one ([`sixth_derivative_bound`]: 0 on a line, closed form on an arc), plus the end
+//!   mismatch (the value basis functions of the quintic lie in [0, 1]); and, for every kind,
+//!   the error measured at [`CHECK_POINTS`] points inside every span. Spans are halved until
+//!   both are at most half the tolerance beyond the mismatch; the reported error is the proven
+//!   bound where there is one (the tests measure it again at other, denser points).
 
-use camdesign::LiftCurve;
+use camdesign::{LiftCurve, Segment};
+
+/// Bound on `|d⁶z/dθ⁶|` over `[a, b]` (rad) of `z(θ) = base + h(r_p θ)` for a segment of a law
+/// of pitch radius `rp`, or `None` if none is known.
+///
+/// A line has none (0). An arc `h = c_h ± g(s − c_s)` with `g(x) = √(R² − x²)` has
+/// `g⁽⁶⁾(x) = −45 R² (R⁴ + 12 R² x² + 8 x⁴) / (R² − x²)^{11/2}`; `−g` has non-negative Taylor
+/// coefficients at 0 (beyond the constant) and `g` is even, so `|g⁽⁶⁾|` grows with `|x|`
+/// and its largest value on the span is at the end farther from the centre. Times `r_p⁶`.
+pub fn sixth_derivative_bound(segment: &Segment, rp: f64, a: f64, b: f64) -> Option<f64> {
+    match segment {
+        Segment::Line(_) => Some(0.0),
+        Segment::Arc(arc) => {
+            let r = arc.radius;
+            let x = (rp * a - arc.cs).abs().max((rp * b - arc.cs).abs());
+            let q = r * r - x * x;
+            if !(q > 0.0) {
+                return None;
+            }
+            let (r2, x2) = (r * r, x * x);
+            let g6 = 45.0 * r2 * (r2 * r2 + 12.0 * r2 * x2 + 8.0 * x2 * x2) / q.powf(5.5);
+            Some(rp.powi(6) * g6)
+        }
+    }
+}
 
 /// Sample points inside each span at which the lift fit is checked.
 pub const CHECK_POINTS: usize = 16;
@@ -103,6 +130,7 @@ impl PieceFit {
     /// the end mismatch.
     pub(crate) fn fit<C: LiftCurve + ?Sized>(
         piece: &C,
+        sixth: &dyn Fn(f64, f64) -> Option<f64>,
         pitch_radius: f64,
         base: f64,
         start: End,
@@ -164,16 +192,19 @@ impl PieceFit {
                     (worst, at) = (e, t);
                 }
             }
+            // the proven bound, where the piece gives one
+            let proven = sixth(a, b).map(|m| m * (b - a).powi(6) / 46080.0 + mismatch);
             let mid = 0.5 * (a + b);
-            if worst <= allowed || !(mid > a && mid < b) || count >= MAX_SPANS {
-                if !(worst <= allowed) {
+            let good = worst <= allowed && proven.is_none_or(|p| p <= allowed);
+            if good || !(mid > a && mid < b) || count >= MAX_SPANS {
+                if !good {
                     return Err(Shortfall {
                         theta: at,
-                        error: worst,
+                        error: proven.map_or(worst, |p| p.max(worst)),
                         spans: count,
                     });
                 }
-                lift_error = lift_error.max(worst);
+                lift_error = lift_error.max(proven.unwrap_or(worst));
                 breaks.push(b);
             } else {
                 count += 1;
@@ -229,7 +260,8 @@ impl PieceFit {
             .collect()
     }
 
-    /// The largest lift error found at the check points, m (sampled).
+    /// The largest lift error, m: the proven bound where the segment gives one (lines, arcs),
+    /// else the largest error found at the check points.
     pub fn lift_error(&self) -> f64 {
         self.lift_error
     }
@@ -359,8 +391,10 @@ mod tests {
         let arc = Arc::new(0.004, 0.0, 0.003, 0.002, 0.006, Bend::Convex);
         let (a, b) = (0.2, 0.6);
         let rp = 0.01;
+        let seg = Segment::Arc(arc);
         let fit = PieceFit::fit(
             &arc,
+            &|a, b| sixth_derivative_bound(&seg, rp, a, b),
             rp,
             0.004,
             end(a, 0.004 + arc.h(rp * a)),
@@ -401,6 +435,7 @@ mod tests {
         let rp = 0.01;
         let fit = PieceFit::fit(
             &line,
+            &|_, _| Some(0.0),
             rp,
             0.0,
             end(0.0, 0.001),
@@ -413,8 +448,17 @@ mod tests {
         assert!(fit.lift_error() < 1e-18);
         // the swept moment of a flat disc sector of height z: z (b − a) up to the circle fit
         let flat = Line::new(0.0, 0.002, 0.05, 0.002);
-        let fit =
-            PieceFit::fit(&flat, rp, 0.0, end(0.0, 0.002), end(0.5, 0.002), 1e-9, 0.1).unwrap();
+        let fit = PieceFit::fit(
+            &flat,
+            &|_, _| Some(0.0),
+            rp,
+            0.0,
+            end(0.0, 0.002),
+            end(0.5, 0.002),
+            1e-9,
+            0.1,
+        )
+        .unwrap();
         let m = fit.swept_moment();
         // the unit circle's fit on spans of 0.1 rad is within 0.1⁶ / 46080 ≈ 2e-11
         assert!((m - 0.002 * 0.5).abs() < 0.001 * 1e-10, "{m}");
@@ -474,7 +518,17 @@ mod tests {
             lift: 0.008,
         };
         let b = c.len / rp;
-        let fit = PieceFit::fit(&c, rp, 0.003, end(0.0, 0.003), end(b, 0.011), 1e-9, 0.3).unwrap();
+        let fit = PieceFit::fit(
+            &c,
+            &|_, _| None,
+            rp,
+            0.003,
+            end(0.0, 0.003),
+            end(b, 0.011),
+            1e-9,
+            0.3,
+        )
+        .unwrap();
         for k in 0..=5000 {
             let t = b * k as f64 / 5000.0;
             assert!(
@@ -523,6 +577,7 @@ mod tests {
         let b = 1.0;
         let e = PieceFit::fit(
             &Ripple,
+            &|_, _| None,
             1.0,
             0.0,
             end(0.0, 0.0),
@@ -532,5 +587,34 @@ mod tests {
         )
         .unwrap_err();
         assert!(e.error > 0.5e-9 && e.spans == MAX_SPANS, "{e:?}");
+    }
+
+    #[test]
+    fn sixth_derivative_bound_closed_form_and_monotone() {
+        let r = 0.002;
+        let arc = Arc::new(0.01, 0.0, r, 0.01 - 0.9 * r, 0.01 + 0.9 * r, Bend::Convex);
+        let seg = Segment::Arc(arc);
+        // at the centre: 6! times the x⁶ coefficient of √(R² − x²), −1 / (16 R⁵)
+        let at_centre = sixth_derivative_bound(&seg, 1.0, 0.01, 0.01).unwrap();
+        assert!((at_centre - 720.0 / (16.0 * r.powi(5))).abs() < 1e-9 * at_centre);
+        // against a finite difference of h (step R / 200) at x = 0.6 R
+        let x0 = 0.01 + 0.6 * r;
+        let d = r / 200.0;
+        let coef = [1.0, -6.0, 15.0, -20.0, 15.0, -6.0, 1.0];
+        let fd: f64 = coef
+            .iter()
+            .enumerate()
+            .map(|(k, c)| c * arc.h(x0 + (k as f64 - 3.0) * d))
+            .sum::<f64>()
+            / d.powi(6);
+        let bound = sixth_derivative_bound(&seg, 1.0, x0, x0).unwrap();
+        assert!((fd.abs() - bound).abs() < 0.01 * bound, "{fd} vs {bound}");
+        // larger away from the centre, and the farther end decides
+        let near = sixth_derivative_bound(&seg, 1.0, 0.01, 0.01 + 0.3 * r).unwrap();
+        let far = sixth_derivative_bound(&seg, 1.0, 0.01 - 0.5 * r, 0.01 + 0.3 * r).unwrap();
+        assert!(far > near && near > at_centre);
+        assert_eq!(sixth_derivative_bound(&seg, 1.0, 0.0, 1.0), None);
+        let line = Segment::Line(Line::new(0.0, 0.0, 1.0, 1.0));
+        assert_eq!(sixth_derivative_bound(&line, 0.01, 0.0, 1.0), Some(0.0));
     }
 }

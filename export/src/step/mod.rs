@@ -147,15 +147,15 @@ impl CamSolid {
             } else {
                 joints[j + 1]
             };
-            let fit = PieceFit::fit(&segs[i], rp, base, start, end, tolerance, max_span).map_err(
-                |e| StepError::FitFailed {
+            let sixth = |a: f64, b: f64| fit::sixth_derivative_bound(&segs[i], rp, a, b);
+            let fit = PieceFit::fit(&segs[i], &sixth, rp, base, start, end, tolerance, max_span)
+                .map_err(|e| StepError::FitFailed {
                     index: i,
                     theta_deg: e.theta.to_degrees(),
                     tolerance_mm: tolerance * 1e3,
                     error_mm: e.error * 1e3,
                     spans: e.spans,
-                },
-            )?;
+                })?;
             faces.push(TopFace {
                 segment: i,
                 theta_start: start.theta,
@@ -186,8 +186,9 @@ impl CamSolid {
         self.tolerance
     }
 
-    /// The largest distance of a written top face from the exact one found by the fit, m:
-    /// the sampled lift error plus the proven bound of the circle at `R_out`.
+    /// The largest distance of a written top face from the exact one, m: the lift error
+    /// (proven on lines and arcs, [`PieceFit::lift_error`]) plus the proven bound of the circle
+    /// at `R_out`.
     pub fn fit_error(&self) -> f64 {
         self.faces
             .iter()

@@ -123,18 +123,18 @@ pub(crate) struct End {
 }
 
 impl PieceFit {
-    /// Fits `z(θ) = base + piece.h(r_p θ)` and the unit circle between `start` and `end`
-    /// (the piece's own derivatives; the end values are the shared vertices', which differ
-    /// from the piece's own by at most the law's joint tolerance). Spans are at most
-    /// `max_span` (rad) and halved until the sampled lift error is at most `tol / 2` beyond
-    /// the end mismatch.
+    /// Fits `z(θ) = base + piece.h(r_p θ)` and the unit circle between the ends
+    /// `[start, end]` (the piece's own derivatives; the end values are the shared vertices',
+    /// which differ from the piece's own by at most the law's joint tolerance). `sixth` bounds
+    /// `|z⁽⁶⁾|` over a span, if it can ([`sixth_derivative_bound`]). Spans are at most
+    /// `max_span` (rad) and halved until the lift error (proven where `sixth` gives a bound,
+    /// and sampled) is at most `tol / 2` beyond the end mismatch.
     pub(crate) fn fit<C: LiftCurve + ?Sized>(
         piece: &C,
         sixth: &dyn Fn(f64, f64) -> Option<f64>,
         pitch_radius: f64,
         base: f64,
-        start: End,
-        end: End,
+        [start, end]: [End; 2],
         tol: f64,
         max_span: f64,
     ) -> Result<PieceFit, Shortfall> {
@@ -397,8 +397,7 @@ mod tests {
             &|a, b| sixth_derivative_bound(&seg, rp, a, b),
             rp,
             0.004,
-            end(a, 0.004 + arc.h(rp * a)),
-            end(b, 0.004 + arc.h(rp * b)),
+            [end(a, 0.004 + arc.h(rp * a)), end(b, 0.004 + arc.h(rp * b))],
             1e-9,
             0.05,
         )
@@ -438,8 +437,7 @@ mod tests {
             &|_, _| Some(0.0),
             rp,
             0.0,
-            end(0.0, 0.001),
-            end(0.1, line.h(0.001)),
+            [end(0.0, 0.001), end(0.1, line.h(0.001))],
             1e-9,
             1.0,
         )
@@ -453,8 +451,7 @@ mod tests {
             &|_, _| Some(0.0),
             rp,
             0.0,
-            end(0.0, 0.002),
-            end(0.5, 0.002),
+            [end(0.0, 0.002), end(0.5, 0.002)],
             1e-9,
             0.1,
         )
@@ -523,8 +520,7 @@ mod tests {
             &|_, _| None,
             rp,
             0.003,
-            end(0.0, 0.003),
-            end(b, 0.011),
+            [end(0.0, 0.003), end(b, 0.011)],
             1e-9,
             0.3,
         )
@@ -580,8 +576,7 @@ mod tests {
             &|_, _| None,
             1.0,
             0.0,
-            end(0.0, 0.0),
-            end(b, Ripple.h(b)),
+            [end(0.0, 0.0), end(b, Ripple.h(b))],
             1e-9,
             0.3,
         )

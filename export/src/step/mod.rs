@@ -148,14 +148,22 @@ impl CamSolid {
                 joints[j + 1]
             };
             let sixth = |a: f64, b: f64| fit::sixth_derivative_bound(&segs[i], rp, a, b);
-            let fit = PieceFit::fit(&segs[i], &sixth, rp, base, start, end, tolerance, max_span)
-                .map_err(|e| StepError::FitFailed {
-                    index: i,
-                    theta_deg: e.theta.to_degrees(),
-                    tolerance_mm: tolerance * 1e3,
-                    error_mm: e.error * 1e3,
-                    spans: e.spans,
-                })?;
+            let fit = PieceFit::fit(
+                &segs[i],
+                &sixth,
+                rp,
+                base,
+                [start, end],
+                tolerance,
+                max_span,
+            )
+            .map_err(|e| StepError::FitFailed {
+                index: i,
+                theta_deg: e.theta.to_degrees(),
+                tolerance_mm: tolerance * 1e3,
+                error_mm: e.error * 1e3,
+                spans: e.spans,
+            })?;
             faces.push(TopFace {
                 segment: i,
                 theta_start: start.theta,

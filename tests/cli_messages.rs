@@ -269,3 +269,39 @@ advance_fraction = 0.085
         )
     );
 }
+
+/// Issue 10.4: a wall stiffness of 0 is valid as documented (≥ 0): both models run it and
+/// `design` reports both, with finite figures.
+#[test]
+fn zero_wall_stiffness_runs_in_both_models() {
+    let s = Scratch::new("zero-stiffness");
+    let text = std::fs::read_to_string("examples/oscar-k1.toml")
+        .unwrap()
+        .replace(
+            "loss_n = 0.0",
+            "loss_n = 0.0\nstiffness_n_per_m = 0.0",
+        );
+    let spec = s.spec("k0.toml", &text);
+    for model in ["paper", "kv-coulomb"] {
+        let v = json(&["simulate", spec.to_str().unwrap(), "--model", model, "--json"]);
+        assert_eq!(v["model"], model);
+        assert!(v["ideal_mean_n"].as_f64().unwrap().is_finite());
+        if v["converged"].as_bool().unwrap() {
+            assert!(v["mean_thrust_n"].as_f64().unwrap().is_finite(), "{v}");
+        }
+    }
+}
+
+/// Issue 10.5: a no-load speed of 5e-324 rpm is no motor: refused with its key, never a
+/// null or NaN figure.
+#[test]
+fn a_subnormal_motor_is_refused_by_its_key() {
+    let s = Scratch::new("subnormal-motor");
+    let text = std::fs::read_to_string("examples/oscar-torque.toml")
+        .unwrap()
+        .replace("no_load_rpm = 14700", "no_load_rpm = 5e-324");
+    let spec = s.spec("m.toml", &text);
+    let err = bad_input(&["torque", spec.to_str().unwrap()]);
+    assert!(err.contains("motor.no_load_rpm"), "{err}");
+    assert!(!err.contains("NaN"), "{err}");
+}

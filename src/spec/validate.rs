@@ -116,6 +116,21 @@ impl SpecFile {
                         None => f64::MAX,
                     },
                 };
+                motor.validate().map_err(|e| {
+                    use camdesign::Parameter as P;
+                    let key = match &e {
+                        camdesign::LawError::BadParameter { parameter, .. } => match parameter {
+                            P::StallTorque => "motor.stall_torque_mnm",
+                            P::NoLoadSpeed => "motor.no_load_rpm",
+                            P::GearRatio => "motor.gear_ratio",
+                            P::GearEfficiency => "motor.gear_efficiency",
+                            P::MaxOutputTorque => "motor.max_output_torque_mnm",
+                            _ => "motor",
+                        },
+                        _ => "motor",
+                    };
+                    invalid(key, e.to_string())
+                })?;
                 (
                     Some(motor),
                     finite_at_least("motor.bearing_loss_mnm", mo.bearing_loss_mnm, 0.0, "mN·m")?

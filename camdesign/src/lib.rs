@@ -55,8 +55,8 @@ pub use crate::thrust::{
     ideal_mean_thrust,
 };
 pub use crate::torque::{
-    ContactState, DriveModel, FollowerSeparation, MotorTorque, SliderLoads,
-    rocking_moment_amplitude,
+    ContactState, DriveModel, EXTREME_TOLERANCE, FollowerSeparation, MotorTorque, SliderLoads,
+    TorqueExtreme, TorqueExtremes, TorqueReport, rocking_moment_amplitude,
 };
 
 /// C0 tolerance of a law's joints and of its closure, m.

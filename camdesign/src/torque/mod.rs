@@ -26,19 +26,28 @@
 //! and what is left is the wall and guide friction `(mu_k N + F_guide) · 2H k` per slider.
 //!
 //! # Exactness
-//! The mean torque is the work per revolution over 2π, integrated per segment: in closed form
-//! on lines (where `F_c` is linear in `h` and β constant), by 24-point Gauss–Legendre on each
-//! arc piece (the integrand is analytic there). Sharp corners carry velocity jumps, whose
-//! impulses are outside a rigid kinematic model: they are excluded from the torque and
-//! reported by the separation analysis (a crest corner separates at any speed).
+//! Between its breakpoints (every slider's segment ends, arc apexes, the points where
+//! `β = −φ_c` and where contact is lost or regained, each shifted by `2πi/n`) the motor torque
+//! is smooth; the extremes are proven there by branch and bound ([`TorqueExtremes`]) and the
+//! integrals are closed form or adaptive quadrature in each segment's smooth parameter
+//! (`docs/torque.md` gives the proofs). Sharp corners carry velocity jumps, whose impulses are
+//! outside a rigid kinematic model: they are excluded from the torque and reported by the
+//! separation analysis (a crest corner separates at any speed).
+
+mod exact;
+mod pieces;
+mod quad;
 
 use std::f64::consts::TAU;
 
-use crate::Bend;
 use crate::error::LawError;
 use crate::law::CamLaw;
 use crate::segment::{LiftCurve, Segment};
 use crate::thrust::{Motion, motion_of_slope};
+
+pub use self::exact::{EXTREME_TOLERANCE, TorqueExtreme, TorqueExtremes};
+use self::exact::{TorqueSweep, piece_work};
+use self::pieces::{Forces, SliderPiece, slider_pieces};
 
 /// What loads one slider and the cam (SI).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -84,45 +93,6 @@ impl SliderLoads {
     }
 }
 
-/// 24-point Gauss–Legendre nodes and weights on [−1, 1] (positive half; symmetric).
-const GL_X: [f64; 12] = [
-    0.064_056_892_862_605_63,
-    0.191_118_867_473_616_3,
-    0.315_042_679_696_163_4,
-    0.433_793_507_626_045_1,
-    0.545_421_471_388_839_5,
-    0.648_093_651_936_975_6,
-    0.740_124_191_578_554_4,
-    0.820_001_985_973_903,
-    0.886_415_527_004_401,
-    0.938_274_552_002_732_8,
-    0.974_728_555_971_309_5,
-    0.995_187_219_997_021_4,
-];
-const GL_W: [f64; 12] = [
-    0.127_938_195_346_752_2,
-    0.125_837_456_346_828_3,
-    0.121_670_472_927_803_4,
-    0.115_505_668_053_725_6,
-    0.107_444_270_115_965_6,
-    0.097_618_652_104_113_9,
-    0.086_190_161_531_953_3,
-    0.073_346_481_411_080_3,
-    0.059_298_584_915_436_8,
-    0.044_277_438_817_419_8,
-    0.028_531_388_628_933_7,
-    0.012_341_229_799_987_2,
-];
-
-fn gauss(a: f64, b: f64, f: impl Fn(f64) -> f64) -> f64 {
-    let (c, h) = (0.5 * (a + b), 0.5 * (b - a));
-    let mut sum = 0.0;
-    for k in 0..12 {
-        sum += GL_W[k] * (f(c - h * GL_X[k]) + f(c + h * GL_X[k]));
-    }
-    sum * h
-}
-
 /// One slider's contact force and torque at a point of the law.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactState {
@@ -159,18 +129,33 @@ pub struct MotorTorque {
     pub torque: Vec<f64>,
     /// Exact mean (work per revolution / 2π), N·m.
     pub mean: f64,
-    /// Smallest sample, N·m.
+    /// Exact smallest motor torque (proven extreme), N·m.
     pub min: f64,
-    /// Largest sample (peak drive torque with the assist), N·m.
+    /// Exact largest motor torque (peak drive torque with the assist), N·m.
     pub max: f64,
-    /// Root mean square of the samples, N·m.
+    /// Exact root mean square (an integral), N·m.
     pub rms: f64,
-    /// Peak drive torque without the assist: negative slider torques clipped to 0, N·m.
+    /// Exact peak drive torque without the assist: negative slider torques clipped to 0, N·m.
     pub peak_without_assist: f64,
     /// Energy the falling sliders return to the cam per revolution, J (exact).
     pub assist_energy: f64,
     /// Work per revolution, J (exact).
     pub work_per_rev: f64,
+}
+
+/// The motor torque with its proven extremes and the error estimates of its integrals.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TorqueReport {
+    /// The sampled series and every exact figure.
+    pub series: MotorTorque,
+    /// The extremes with their angles and proven gaps.
+    pub extremes: TorqueExtremes,
+    /// Number of intervals of θ between breakpoints.
+    pub breakpoints: usize,
+    /// Error estimate of the work per revolution (quadrature on arcs with tip friction), J.
+    pub work_error: f64,
+    /// Error estimate of `∫ T² dθ`, N²·m²·rad.
+    pub square_error: f64,
 }
 
 /// The force and torque model of a capsule: `n` identical sliders on one law.
@@ -259,87 +244,18 @@ impl<'a> DriveModel<'a> {
         self.state_at(g, s, motion_of_slope(g.dh(s)), omega)
     }
 
-    /// Pieces of constant motion: every segment, arcs split at the apex and where
-    /// `β = −φ_c` (the torque's sign change), as `(segment, s0, s1, motion)`.
-    fn pieces(&self) -> Vec<(Segment, f64, f64, Motion)> {
-        let mu = self.loads.contact_friction;
-        let mut out = Vec::new();
-        for g in self.law.segments() {
-            match g {
-                Segment::Line(l) => out.push((*g, l.s0, l.s1, motion_of_slope(l.slope()))),
-                Segment::Arc(a) => {
-                    // dh/ds = −σ u / q = −μ  →  u = σ μ R / sqrt(1 + μ²)
-                    let sigma = a.bend.sign();
-                    let u_torque = sigma * mu * a.radius / (1.0 + mu * mu).sqrt();
-                    let mut cuts = vec![a.s0, a.s1];
-                    for c in [a.cs, a.cs + u_torque] {
-                        if c > a.s0 && c < a.s1 {
-                            cuts.push(c);
-                        }
-                    }
-                    cuts.sort_by(f64::total_cmp);
-                    cuts.dedup();
-                    for w in cuts.windows(2) {
-                        let mid = 0.5 * (w[0] + w[1]);
-                        let motion = match (a.bend, mid < a.cs) {
-                            (Bend::Convex, true) | (Bend::Concave, false) => Motion::Retract,
-                            _ => Motion::Advance,
-                        };
-                        out.push((*g, w[0], w[1], motion));
-                    }
-                }
-            }
-        }
-        out
-    }
-
-    /// Exact work per revolution of one slider, and the part returned by the assist (≥ 0), J.
-    fn single_work(&self, omega: f64) -> (f64, f64) {
-        let r = self.law.pitch_radius();
-        let l = &self.loads;
-        let mut work = 0.0;
-        let mut assist = 0.0;
-        for (g, s0, s1, motion) in self.pieces() {
-            let w = match g {
-                Segment::Line(line) => {
-                    // T = r (A0 + k h) tan(β+φ), h linear; integrate the positive part of F_c
-                    let t = (line.slope() + l.contact_friction)
-                        / (1.0 - l.contact_friction * line.slope());
-                    let a0 = l.preload + l.motion_force(motion);
-                    let (f0, f1) = (
-                        a0 + l.spring_rate * line.h(s0),
-                        a0 + l.spring_rate * line.h(s1),
-                    );
-                    let ds = s1 - s0;
-                    // ∫ max(f, 0) ds for f linear from f0 to f1
-                    let pos = if f0 >= 0.0 && f1 >= 0.0 {
-                        0.5 * (f0 + f1) * ds
-                    } else if f0 <= 0.0 && f1 <= 0.0 {
-                        0.0
-                    } else {
-                        let (p, q) = if f0 > 0.0 { (f0, f1) } else { (f1, f0) };
-                        0.5 * p * ds * p / (p - q)
-                    };
-                    // dθ = ds / r, T = r F tan: ∫ T dθ = ∫ F tan ds
-                    t * pos
-                }
-                Segment::Arc(_) => {
-                    gauss(s0, s1, |s| self.state_at(&g, s, motion, omega).torque) / r
-                }
-            };
-            work += w;
-            if w < 0.0 {
-                assist -= w;
-            }
-        }
-        (work, assist)
+    /// The pieces of one slider's law at speed `omega`, with its force coefficients.
+    fn slider_pieces(&self, omega: f64) -> (Vec<SliderPiece>, Forces) {
+        let f = Forces::new(&self.loads, omega, self.law.pitch_radius());
+        (slider_pieces(self.law.segments(), &f), f)
     }
 
     /// Follower separation at cam speed `omega` (rad/s), exact from the segments.
     ///
-    /// On a crest arc the balance `A + m ω² d²h/dθ²` is smallest at the piece end farthest from
-    /// the apex (the ratio `A / |d²h/dθ²|` grows with `sqrt(R² − u²)`), on a valley arc at the
-    /// apex side, on a line at an end; so every extreme is at a piece end or an apex.
+    /// On every piece (a segment cut at its apex and torque-sign points) the balance
+    /// `A + k h + m ω² r_p² h''` is monotone: on a line `h'' = 0` and `h` is linear; on a crest
+    /// arc `h = h_c + R cos α` and `h'' = −1/(R cos³ α)` both fall with `|α|`, on a valley both
+    /// rise. So its smallest value is at a piece end, and those are all evaluated.
     pub fn separation(&self, omega: f64) -> FollowerSeparation {
         let r = self.law.pitch_radius();
         let l = &self.loads;
@@ -349,22 +265,17 @@ impl<'a> DriveModel<'a> {
         let mut limit_theta = None;
         let mut reason = String::from("no crest curvature: contact holds at every speed");
         let mut at_rest_fails = false;
-        for (g, s0, s1, motion) in self.pieces() {
-            let mut pts = vec![s0, s1];
-            if let Segment::Arc(a) = g
-                && a.cs > s0
-                && a.cs < s1
-            {
-                pts.push(a.cs);
-            }
-            for &s in &pts {
-                // evaluate just inside the piece so the motion is the piece's own
-                let st = self.state_at(&g, s, motion, omega);
-                if st.balance < min_margin {
-                    min_margin = st.balance;
+        let (pieces, f) = self.slider_pieces(omega);
+        for p in &pieces {
+            let g = p.seg;
+            for s in [p.s0, p.s1] {
+                // evaluate at the piece's ends with the piece's own motion
+                let balance = f.balance(&g, s, p.motion);
+                if balance < min_margin {
+                    min_margin = balance;
                     at_theta = s / r;
                 }
-                let a_static = l.preload + l.spring_rate * g.h(s) + l.motion_force(motion);
+                let a_static = l.preload + l.spring_rate * g.h(s) + l.motion_force(p.motion);
                 if a_static < 0.0 {
                     at_rest_fails = true;
                 }
@@ -396,16 +307,32 @@ impl<'a> DriveModel<'a> {
         let max_safe_omega = omega2_limit.is_finite().then(|| omega2_limit.sqrt());
         FollowerSeparation {
             min_margin,
-            at_theta,
+            at_theta: at_theta.rem_euclid(TAU),
             max_safe_omega,
             reason,
             limit_theta,
         }
     }
 
-    /// Motor torque over one revolution at cam speed `omega`, sampled at `samples` angles;
-    /// mean and assist energy exact.
+    /// The exact extremes of the motor torque at cam speed `omega` (rad/s): minimum, maximum
+    /// and the peak without the assist, each with its angle, proven to
+    /// [`EXTREME_TOLERANCE`] (relative) by branch and bound between the breakpoints. Costs
+    /// one sweep over the `n × pieces` breakpoints plus a few evaluations on the pieces near
+    /// an extreme, each over only the sliders then on an arc.
+    pub fn torque_extremes(&self, omega: f64) -> TorqueExtremes {
+        let (pieces, f) = self.slider_pieces(omega);
+        TorqueSweep::new(&pieces, f, self.sliders, self.bearing_loss).extremes()
+    }
+
+    /// Motor torque over one revolution at cam speed `omega`: the series sampled at
+    /// `samples` angles (for plots and traces), every figure exact (see [`TorqueReport`]).
     pub fn motor_torque(&self, omega: f64, samples: usize) -> MotorTorque {
+        self.torque_report(omega, samples).series
+    }
+
+    /// Motor torque with its exact extremes and their angles; `samples` only sets the
+    /// sampled series.
+    pub fn torque_report(&self, omega: f64, samples: usize) -> TorqueReport {
         let n = self.sliders;
         let per = samples.max(1).div_ceil(n);
         let m = per * n;
@@ -413,31 +340,36 @@ impl<'a> DriveModel<'a> {
         let single: Vec<ContactState> =
             theta.iter().map(|&t| self.slider_state(t, omega)).collect();
         let mut torque = vec![self.bearing_loss; m];
-        let mut clipped = vec![self.bearing_loss; m];
         for i in 0..n {
             let shift = i * per;
             for j in 0..m {
-                let t = single[(j + m - shift) % m].torque;
-                torque[j] += t;
-                clipped[j] += t.max(0.0);
+                torque[j] += single[(j + m - shift) % m].torque;
             }
         }
-        let (work1, assist1) = self.single_work(omega);
-        let work = n as f64 * work1 + self.bearing_loss * TAU;
-        let min = torque.iter().copied().fold(f64::INFINITY, f64::min);
-        let max = torque.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let rms = (torque.iter().map(|t| t * t).sum::<f64>() / m as f64).sqrt();
-        let peak_without_assist = clipped.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        MotorTorque {
-            theta,
-            torque,
-            mean: work / TAU,
-            min,
-            max,
-            rms,
-            peak_without_assist,
-            assist_energy: n as f64 * assist1,
-            work_per_rev: work,
+        let (pieces, f) = self.slider_pieces(omega);
+        let (work, work_error) = piece_work(&pieces, &f);
+        let work1: f64 = work.iter().sum();
+        let assist1: f64 = work.iter().map(|w| (-w).max(0.0)).sum();
+        let sweep = TorqueSweep::new(&pieces, f, n, self.bearing_loss);
+        let extremes = sweep.extremes();
+        let (square, square_error) = sweep.square_integral();
+        let work_per_rev = n as f64 * work1 + self.bearing_loss * TAU;
+        TorqueReport {
+            series: MotorTorque {
+                theta,
+                torque,
+                mean: work_per_rev / TAU,
+                min: extremes.min.value,
+                max: extremes.max.value,
+                rms: (square.max(0.0) / TAU).sqrt(),
+                peak_without_assist: extremes.peak_without_assist.value,
+                assist_energy: n as f64 * assist1,
+                work_per_rev,
+            },
+            extremes,
+            breakpoints: sweep.len(),
+            work_error: n as f64 * work_error,
+            square_error,
         }
     }
 
@@ -510,20 +442,6 @@ mod tests {
             guide_friction: 0.0,
             contact_friction: 0.0,
         }
-    }
-
-    #[test]
-    fn gauss_integrates_polynomials_exactly() {
-        assert_relative_eq!(
-            gauss(0.0, 2.0, |x| x.powi(20)),
-            2f64.powi(21) / 21.0,
-            max_relative = 1e-13
-        );
-        assert_relative_eq!(
-            gauss(-1.0, 3.0, |x| x.cos()),
-            3f64.sin() + 1f64.sin(),
-            max_relative = 1e-14
-        );
     }
 
     #[test]
@@ -613,20 +531,40 @@ mod tests {
         let stored = 12.0
             * (0.5 * 5000.0 * (x0 + 0.01f64.min(lw.stroke())).powi(2) - 0.5 * 5000.0 * x0 * x0);
         assert_relative_eq!(t.assist_energy, stored, max_relative = 1e-9);
-        // without the assist the peak is the rising sliders' alone: recompute it directly
-        let direct = (0..3600)
-            .map(|j| {
-                let th = TAU * j as f64 / 3600.0;
-                (0..12)
-                    .map(|i| {
-                        m.slider_state(th - crate::slider_phase(i, 12), 1.0)
-                            .torque
-                            .max(0.0)
-                    })
-                    .sum::<f64>()
-            })
-            .fold(f64::NEG_INFINITY, f64::max);
-        assert_relative_eq!(t.peak_without_assist, direct, max_relative = 1e-12);
+        // without the assist the peak is the rising sliders' alone: a brute force (dense
+        // samples, then a golden-section refinement around the best) meets the exact figure
+        let clipped = |th: f64| -> f64 {
+            (0..12)
+                .map(|i| {
+                    m.slider_state(th - crate::slider_phase(i, 12), 1.0)
+                        .torque
+                        .max(0.0)
+                })
+                .sum()
+        };
+        let steps = 36_000;
+        let w = TAU / steps as f64;
+        let best = (0..steps)
+            .map(|j| j as f64 * w)
+            .max_by(|a, b| clipped(*a).total_cmp(&clipped(*b)))
+            .unwrap();
+        let (mut lo, mut hi) = (best - w, best + w);
+        let g = 0.5 * (5f64.sqrt() - 1.0);
+        for _ in 0..80 {
+            let (x1, x2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+            if clipped(x1) < clipped(x2) {
+                lo = x1;
+            } else {
+                hi = x2;
+            }
+        }
+        let direct = clipped(best).max(clipped(0.5 * (lo + hi)));
+        assert!(
+            t.peak_without_assist >= direct * (1.0 - 1e-12),
+            "{} < {direct}",
+            t.peak_without_assist
+        );
+        assert_relative_eq!(t.peak_without_assist, direct, max_relative = 1e-9);
         assert!(
             t.peak_without_assist > t.max + 0.01,
             "the assist lowers the peak"

@@ -1,0 +1,394 @@
+//! The motor torque between its breakpoints: a sweep over every slider's pieces, proven
+//! extremes (branch and bound with a bound of the second derivative) and exact integrals.
+
+use std::f64::consts::TAU;
+
+use super::pieces::{Forces, SliderPiece};
+use super::quad::{adaptive_gauss_kronrod, gauss_kronrod};
+
+/// Relative tolerance to which an extreme is proven (the gap between the reported value,
+/// which is attained, and the proven bound of the true extreme).
+pub const EXTREME_TOLERANCE: f64 = 2e-10;
+
+/// An extreme of the motor torque, proven to `EXTREME_TOLERANCE`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TorqueExtreme {
+    /// The value, N·m: attained at (or, at a jump, approached towards) `at_theta`.
+    pub value: f64,
+    /// Cam angle of it, rad, in `[0, 2π)`.
+    pub at_theta: f64,
+    /// Proven bound of `|true extreme − value|`, N·m.
+    pub gap: f64,
+}
+
+/// The exact extremes of the motor torque over a revolution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TorqueExtremes {
+    /// Smallest motor torque (most negative: the springs drive the cam), N·m.
+    pub min: TorqueExtreme,
+    /// Largest motor torque (peak drive torque with the assist), N·m.
+    pub max: TorqueExtreme,
+    /// Largest drive torque without the assist (slider torques clipped at 0), N·m.
+    pub peak_without_assist: TorqueExtreme,
+}
+
+/// The slider on a curved piece during one θ-piece: its piece and offset (`s = r_p θ − off`).
+#[derive(Debug, Clone, Copy)]
+struct OnCurve {
+    piece: usize,
+    off: f64,
+}
+
+/// An interval of θ on which every slider stays on one piece.
+#[derive(Debug, Clone)]
+struct ThetaPiece {
+    a: f64,
+    b: f64,
+    /// Affine part (lines, bearing loss): `lin0 + lin1 θ`; and its clipped counterpart.
+    lin: [f64; 2],
+    clin: [f64; 2],
+    curved: Vec<OnCurve>,
+}
+
+/// The motor torque of `n` sliders on one set of pieces, between its breakpoints.
+pub(crate) struct TorqueSweep<'a> {
+    pieces: &'a [SliderPiece],
+    forces: Forces,
+    pieces_theta: Vec<ThetaPiece>,
+}
+
+impl<'a> TorqueSweep<'a> {
+    /// Builds every θ-piece: the breakpoints are the starts of every slider's pieces shifted by
+    /// its phase `2πi/n`. Lines enter as running affine sums (re-summed every 64 events to
+    /// keep round-off at the level of one evaluation); sliders on curves are listed.
+    pub(crate) fn new(
+        pieces: &'a [SliderPiece],
+        forces: Forces,
+        sliders: usize,
+        bearing: f64,
+    ) -> TorqueSweep<'a> {
+        let r = forces.r;
+        let period = TAU * r;
+        let n = sliders.max(1);
+        let mut events: Vec<(f64, usize, usize)> = Vec::with_capacity(n * pieces.len());
+        for i in 0..n {
+            let phi = crate::slider_phase(i, n);
+            for (j, p) in pieces.iter().enumerate() {
+                let mut t = (p.s0 / r + phi).rem_euclid(TAU);
+                if t >= TAU {
+                    t = 0.0;
+                }
+                events.push((t, i, j));
+            }
+        }
+        events.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let starts: Vec<f64> = pieces.iter().map(|p| p.s0).collect();
+        // per slider: (c0, c1) of the full and clipped affine parts, and the curve slot
+        let mut line = vec![[0.0f64; 4]; n];
+        let mut slot: Vec<Option<usize>> = vec![None; n];
+        let mut curved: Vec<(usize, OnCurve)> = Vec::new();
+        let set = |i: usize,
+                   j: usize,
+                   off: f64,
+                   line: &mut Vec<[f64; 4]>,
+                   slot: &mut Vec<Option<usize>>,
+                   curved: &mut Vec<(usize, OnCurve)>| {
+            if let Some(k) = slot[i].take() {
+                curved.swap_remove(k);
+                if k < curved.len() {
+                    slot[curved[k].0] = Some(k);
+                }
+            }
+            let p = &pieces[j];
+            line[i] = [0.0; 4];
+            if !p.contact {
+                return;
+            }
+            if p.straight {
+                // τ(θ) = τ(s(θ)) is affine: two evaluations give it
+                let (t0, ts) = forces.torque(p, -off);
+                let c = [t0, ts * r];
+                line[i] = if p.drives {
+                    [c[0], c[1], c[0], c[1]]
+                } else {
+                    [c[0], c[1], 0.0, 0.0]
+                };
+            } else {
+                slot[i] = Some(curved.len());
+                curved.push((i, OnCurve { piece: j, off }));
+            }
+        };
+        for i in 0..n {
+            let s = (-crate::slider_phase(i, n) * r).rem_euclid(period);
+            let s = if s >= period { 0.0 } else { s };
+            let j = starts.partition_point(|&st| st <= s).saturating_sub(1);
+            set(i, j, -s, &mut line, &mut slot, &mut curved);
+        }
+        let resum = |line: &[[f64; 4]]| {
+            let mut acc = [bearing, 0.0, bearing, 0.0];
+            for l in line {
+                for k in 0..4 {
+                    acc[k] += l[k];
+                }
+            }
+            acc
+        };
+        let mut acc = resum(&line);
+        let mut out = Vec::new();
+        let mut cur = 0.0;
+        let mut applied = 0usize;
+        let mut e = 0;
+        while e <= events.len() {
+            let next = events.get(e).map_or(TAU, |ev| ev.0);
+            if next > cur {
+                out.push(ThetaPiece {
+                    a: cur,
+                    b: next,
+                    lin: [acc[0], acc[1]],
+                    clin: [acc[2], acc[3]],
+                    curved: curved.iter().map(|c| c.1).collect(),
+                });
+                cur = next;
+            }
+            if e == events.len() {
+                break;
+            }
+            // apply every event at this angle
+            while e < events.len() && events[e].0 <= cur {
+                let (t, i, j) = events[e];
+                let old = line[i];
+                set(
+                    i,
+                    j,
+                    r * t - pieces[j].s0,
+                    &mut line,
+                    &mut slot,
+                    &mut curved,
+                );
+                for k in 0..4 {
+                    acc[k] += line[i][k] - old[k];
+                }
+                applied += 1;
+                if applied % 64 == 0 {
+                    acc = resum(&line);
+                }
+                e += 1;
+            }
+        }
+        TorqueSweep {
+            pieces,
+            forces,
+            pieces_theta: out,
+        }
+    }
+
+    /// Number of θ-pieces.
+    pub(crate) fn len(&self) -> usize {
+        self.pieces_theta.len()
+    }
+
+    /// Torque and `dT/dθ` on a θ-piece at θ (clipped: only driving sliders).
+    fn eval(&self, tp: &ThetaPiece, theta: f64, clip: bool) -> (f64, f64) {
+        let lin = if clip { tp.clin } else { tp.lin };
+        let r = self.forces.r;
+        let mut t = lin[0] + lin[1] * theta;
+        let mut d = lin[1];
+        for c in &tp.curved {
+            let p = &self.pieces[c.piece];
+            if clip && !p.drives {
+                continue;
+            }
+            let s = (r * theta - c.off).clamp(p.s0, p.s1);
+            let (v, dv) = self.forces.torque(p, s);
+            t += v;
+            d += r * dv;
+        }
+        (t, d)
+    }
+
+    /// Bound of `|d²T/dθ²|` over `[x, y]` of a θ-piece.
+    fn curvature_bound(&self, tp: &ThetaPiece, x: f64, y: f64, clip: bool) -> f64 {
+        let r = self.forces.r;
+        let mut m = 0.0;
+        for c in &tp.curved {
+            let p = &self.pieces[c.piece];
+            if clip && !p.drives {
+                continue;
+            }
+            m += r
+                * r
+                * self
+                    .forces
+                    .torque_curvature_bound(p, r * x - c.off, r * y - c.off);
+        }
+        m
+    }
+
+    /// The largest of `sign · T` (clipped or not), proven: every θ-piece's ends are evaluated;
+    /// on a piece with sliders on curves an interval `[x, y]` is discarded once
+    /// `max(g(x), g(y)) + M (y − x)²/8 ≤ best + tol` (the interpolation error bound of a
+    /// function with `|g''| ≤ M`), or once `g` is monotone on it (`g'(x) ≥ M (y − x)` or
+    /// `g'(y) ≤ −M (y − x)`), and bisected otherwise.
+    fn extreme(&self, sign: f64, clip: bool) -> TorqueExtreme {
+        let mut best = f64::NEG_INFINITY;
+        let mut at = 0.0;
+        let mut scale: f64 = 0.0;
+        for tp in &self.pieces_theta {
+            for th in [tp.a, tp.b] {
+                let v = sign * self.eval(tp, th, clip).0;
+                scale = scale.max(v.abs());
+                if v > best {
+                    best = v;
+                    at = th;
+                }
+            }
+        }
+        let tol_of = |best: f64| EXTREME_TOLERANCE * best.abs() + 1e-14 * scale;
+        let mut gap: f64 = 0.0;
+        for tp in self.pieces_theta.iter().filter(|tp| !tp.curved.is_empty()) {
+            let ev = |th: f64| {
+                let (v, d) = self.eval(tp, th, clip);
+                (sign * v, sign * d)
+            };
+            let (fa, da) = ev(tp.a);
+            let (fb, db) = ev(tp.b);
+            let mut stack = vec![(tp.a, fa, da, tp.b, fb, db)];
+            while let Some((x, fx, dx, y, fy, dy)) = stack.pop() {
+                let w = y - x;
+                let m = self.curvature_bound(tp, x, y, clip);
+                let ub = if dx >= m * w {
+                    fy
+                } else if dy <= -m * w {
+                    fx
+                } else {
+                    fx.max(fy) + m * w * w / 8.0
+                };
+                if ub <= best + tol_of(best) {
+                    gap = gap.max(ub - best);
+                    continue;
+                }
+                let mid = 0.5 * (x + y);
+                if mid <= x || mid >= y {
+                    gap = gap.max(ub - best);
+                    continue;
+                }
+                let (fm, dm) = ev(mid);
+                if fm > best {
+                    best = fm;
+                    at = mid;
+                }
+                stack.push((x, fx, dx, mid, fm, dm));
+                stack.push((mid, fm, dm, y, fy, dy));
+            }
+        }
+        TorqueExtreme {
+            value: sign * best,
+            at_theta: if at >= TAU { 0.0 } else { at },
+            gap: gap.max(0.0),
+        }
+    }
+
+    /// Proven minimum, maximum and clipped maximum.
+    pub(crate) fn extremes(&self) -> TorqueExtremes {
+        TorqueExtremes {
+            min: self.extreme(-1.0, false),
+            max: self.extreme(1.0, false),
+            peak_without_assist: self.extreme(1.0, true),
+        }
+    }
+
+    /// `∫_0^{2π} T² dθ`: closed form on affine θ-pieces (`w (f_a² + f_a f_b + f_b²)/3`),
+    /// adaptive Gauss–Kronrod on the others with a summed error estimate below `1e-13` of a
+    /// first estimate of the whole integral. Returns the value and the error estimate.
+    pub(crate) fn square_integral(&self) -> (f64, f64) {
+        let mut affine = 0.0;
+        let mut rough = 0.0;
+        for tp in &self.pieces_theta {
+            if tp.curved.is_empty() {
+                let fa = self.eval(tp, tp.a, false).0;
+                let fb = self.eval(tp, tp.b, false).0;
+                affine += (tp.b - tp.a) * (fa * fa + fa * fb + fb * fb) / 3.0;
+            } else {
+                let f = |th: f64| self.eval(tp, th, false).0.powi(2);
+                rough += gauss_kronrod(&f, tp.a, tp.b).0;
+            }
+        }
+        let budget = 1e-13 * (affine + rough).abs();
+        let mut curved = 0.0;
+        let mut err = 0.0;
+        for tp in self.pieces_theta.iter().filter(|tp| !tp.curved.is_empty()) {
+            let f = |th: f64| self.eval(tp, th, false).0.powi(2);
+            let (v, e) = adaptive_gauss_kronrod(&f, tp.a, tp.b, budget * (tp.b - tp.a) / TAU);
+            curved += v;
+            err += e;
+        }
+        (affine + curved, err)
+    }
+}
+
+/// Work of one slider over its pieces, `∫ τ dθ = ∫ B tan(β + φ) ds` per piece, J. Without tip
+/// friction in closed form for any kind (`∫ B h' ds = A Δh + k Δ(h²)/2 + c Δ(h'²)/2` while in
+/// contact); with it closed form on lines and adaptive quadrature in each kind's smooth
+/// parameter elsewhere, the summed error estimate below `1e-13` of the gross work `Σ |W|`.
+/// Returns the work of every piece and the summed error estimate.
+pub(crate) fn piece_work(pieces: &[SliderPiece], f: &Forces) -> (Vec<f64>, f64) {
+    use crate::segment::LiftCurve;
+
+    use super::pieces::TorquePiece;
+    let closed = |p: &SliderPiece| -> Option<f64> {
+        if !p.contact {
+            return Some(0.0);
+        }
+        let g = &p.seg;
+        let a = f.a0(p.motion);
+        if f.mu == 0.0 {
+            let (h0, h1) = (g.h(p.s0), g.h(p.s1));
+            let (d0, d1) = (g.dh(p.s0), g.dh(p.s1));
+            return Some(
+                a * (h1 - h0) + 0.5 * f.k * (h1 * h1 - h0 * h0) + 0.5 * f.c * (d1 * d1 - d0 * d0),
+            );
+        }
+        if p.straight {
+            let t = f.tan_friction(g.dh(p.s0));
+            let b0 = f.balance(g, p.s0, p.motion);
+            let b1 = f.balance(g, p.s1, p.motion);
+            return Some(t * 0.5 * (b0 + b1) * (p.s1 - p.s0));
+        }
+        None
+    };
+    let integrand = |p: &SliderPiece| {
+        let p = *p;
+        move |s: f64| f.torque(&p, s).0 / f.r
+    };
+    let mut gross = 0.0;
+    for p in pieces {
+        gross += match closed(p) {
+            Some(w) => w.abs(),
+            None => gauss_kronrod(&integrand(p), p.s0, p.s1).0.abs(),
+        };
+    }
+    let budget = 1e-13 * gross;
+    let total_len: f64 = pieces
+        .iter()
+        .map(|p| p.s1 - p.s0)
+        .sum::<f64>()
+        .max(f64::MIN_POSITIVE);
+    let mut err = 0.0;
+    let work = pieces
+        .iter()
+        .map(|p| match closed(p) {
+            Some(w) => w,
+            None => {
+                let (v, e) = p.seg.integrate(
+                    p.s0,
+                    p.s1,
+                    &integrand(p),
+                    budget * (p.s1 - p.s0) / total_len,
+                );
+                err += e;
+                v
+            }
+        })
+        .collect();
+    (work, err)
+}

@@ -1,0 +1,306 @@
+//! The pieces of one slider's law on which its force balance and torque are smooth, and what
+//! each segment kind must answer about them (cuts, derivative bounds, integration).
+
+use crate::segment::{LiftCurve, Segment};
+use crate::thrust::{Motion, motion_of_slope};
+use crate::{Arc, Line};
+
+use super::SliderLoads;
+use super::quad::adaptive_gauss_kronrod;
+
+/// Rigorous bounds of a segment's lift and derivatives over a sub-span `[a, b]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct DerivativeBounds {
+    /// `sup |h|`, m.
+    pub h: f64,
+    /// `sup h'` (signed: the steepest rise), for the friction denominator `1 − μ h'`.
+    pub d1_max: f64,
+    /// `sup |h'|`.
+    pub d1: f64,
+    /// `sup |h''|`, 1/m.
+    pub d2: f64,
+    /// `sup |h'''|`, 1/m².
+    pub d3: f64,
+    /// `sup |h''''|`, 1/m³.
+    pub d4: f64,
+}
+
+/// What the exact torque analysis needs of a segment kind beyond [`LiftCurve`].
+///
+/// A new segment kind implements this next to its [`LiftCurve`] impl and adds one arm to the
+/// `Segment` impl below; nothing else in the torque analysis depends on the kind.
+pub(crate) trait TorquePiece: LiftCurve {
+    /// Abscissae strictly inside the span at which it must be cut so that, between cuts,
+    /// `h'` has one sign (one motion), `h' + μ` has one sign (one torque sign) and `h` and `h''`
+    /// are monotone in the same sense, so that the force balance `A + k h + c h''` is monotone
+    /// for every `k, c ≥ 0` (it then has at most one root, found by bisection).
+    fn cuts(&self, mu: f64) -> Vec<f64>;
+    /// Bounds of `|h|`, `h'`, `|h'|`, … `|h''''|` over `[a, b]` (inside the span).
+    fn bounds(&self, a: f64, b: f64) -> DerivativeBounds;
+    /// `∫_a^b f(s) ds` with an error estimate below `tol` (absolute), in the parameter in which
+    /// the kind is smooth; returns the value and the error estimate.
+    fn integrate(&self, a: f64, b: f64, f: &dyn Fn(f64) -> f64, tol: f64) -> (f64, f64);
+}
+
+impl TorquePiece for Line {
+    fn cuts(&self, _mu: f64) -> Vec<f64> {
+        Vec::new()
+    }
+    fn bounds(&self, a: f64, b: f64) -> DerivativeBounds {
+        let m = self.slope();
+        DerivativeBounds {
+            h: self.h(a).abs().max(self.h(b).abs()),
+            d1_max: m,
+            d1: m.abs(),
+            d2: 0.0,
+            d3: 0.0,
+            d4: 0.0,
+        }
+    }
+    fn integrate(&self, a: f64, b: f64, f: &dyn Fn(f64) -> f64, tol: f64) -> (f64, f64) {
+        adaptive_gauss_kronrod(f, a, b, tol)
+    }
+}
+
+impl TorquePiece for Arc {
+    /// The apex (`h' = 0`) and the point where `h' = −μ` (`u = σ μ R / √(1 + μ²)`). On either
+    /// side of the apex `h` and `h''` both fall away from it on a crest and both rise on a
+    /// valley: `h = h_c + σ R cos α`, `h'' = −σ / (R cos³ α)` with `u = R sin α`.
+    fn cuts(&self, mu: f64) -> Vec<f64> {
+        let sigma = self.bend.sign();
+        let u_torque = sigma * mu * self.radius / (1.0 + mu * mu).sqrt();
+        [self.cs, self.cs + u_torque]
+            .into_iter()
+            .filter(|&c| c > self.s0 && c < self.s1)
+            .collect()
+    }
+    /// Every `|h^(j)|`, `j ≥ 1`, grows with `|u| = |s − s_c|` (`|h'| = |u|/q`, `|h''| = R²/q³`,
+    /// `|h'''| = 3R²|u|/q⁵`, `|h''''| = 3R²(q² + 5u²)/q⁷`, `q = √(R² − u²)`), so its sup is at
+    /// the end of `[a, b]` farthest from the centre; `h'` is monotone, `h` monotone on each side
+    /// of the apex.
+    fn bounds(&self, a: f64, b: f64) -> DerivativeBounds {
+        let r2 = self.radius * self.radius;
+        let u = (a - self.cs).abs().max((b - self.cs).abs());
+        let q = {
+            let v = (self.radius - u) * (self.radius + u);
+            v.max(0.0).sqrt()
+        };
+        let mut h = self.h(a).abs().max(self.h(b).abs());
+        if self.cs > a && self.cs < b {
+            h = h.max(self.h(self.cs).abs());
+        }
+        DerivativeBounds {
+            h,
+            d1_max: self.dh(a).max(self.dh(b)),
+            d1: u / q,
+            d2: r2 / (q * q * q),
+            d3: 3.0 * r2 * u / q.powi(5),
+            d4: 3.0 * r2 * (q * q + 5.0 * u * u) / q.powi(7),
+        }
+    }
+    /// In the angle `α` (`s = s_c + R sin α`, `ds = R cos α dα`), in which the arc is analytic
+    /// and its derivatives stay bounded up to the steepest end.
+    fn integrate(&self, a: f64, b: f64, f: &dyn Fn(f64) -> f64, tol: f64) -> (f64, f64) {
+        let r = self.radius;
+        let alpha = |s: f64| ((s - self.cs) / r).clamp(-1.0, 1.0).asin();
+        let (a0, a1) = (alpha(a), alpha(b));
+        adaptive_gauss_kronrod(
+            &|t: f64| {
+                let s = (self.cs + r * t.sin()).clamp(a, b);
+                f(s) * r * t.cos()
+            },
+            a0,
+            a1,
+            tol,
+        )
+    }
+}
+
+impl TorquePiece for Segment {
+    fn cuts(&self, mu: f64) -> Vec<f64> {
+        match self {
+            Segment::Line(g) => g.cuts(mu),
+            Segment::Arc(g) => g.cuts(mu),
+        }
+    }
+    fn bounds(&self, a: f64, b: f64) -> DerivativeBounds {
+        match self {
+            Segment::Line(g) => g.bounds(a, b),
+            Segment::Arc(g) => g.bounds(a, b),
+        }
+    }
+    fn integrate(&self, a: f64, b: f64, f: &dyn Fn(f64) -> f64, tol: f64) -> (f64, f64) {
+        match self {
+            Segment::Line(g) => g.integrate(a, b, f, tol),
+            Segment::Arc(g) => g.integrate(a, b, f, tol),
+        }
+    }
+}
+
+/// A piece of one slider's law: one segment between two cuts, with one motion, one torque
+/// sign, and contact either everywhere or nowhere on it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SliderPiece {
+    /// The segment.
+    pub seg: Segment,
+    /// Span start, m.
+    pub s0: f64,
+    /// Span end, m.
+    pub s1: f64,
+    /// The motion (sets the wall and guide friction's sign).
+    pub motion: Motion,
+    /// True where the force balance is ≥ 0 on the whole piece.
+    pub contact: bool,
+    /// True where the slider's torque is ≥ 0 (counted by the clipped "without assist" sum).
+    pub drives: bool,
+    /// True on a line: the torque is affine in `s`.
+    pub straight: bool,
+}
+
+/// The fixed coefficients of one slider's force balance and torque at one speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Forces {
+    /// Preload, N.
+    pub preload: f64,
+    /// Wall plus guide friction, N.
+    pub friction: f64,
+    /// Spring rate, N/m.
+    pub k: f64,
+    /// `m ω² r_p²`, N·m (multiplies `h''` in 1/m).
+    pub c: f64,
+    /// Tip friction `μ_c`.
+    pub mu: f64,
+    /// Pitch radius, m.
+    pub r: f64,
+}
+
+impl Forces {
+    pub(crate) fn new(loads: &SliderLoads, omega: f64, r: f64) -> Forces {
+        Forces {
+            preload: loads.preload,
+            friction: loads.wall_friction + loads.guide_friction,
+            k: loads.spring_rate,
+            c: loads.mass * omega * omega * r * r,
+            mu: loads.contact_friction,
+            r,
+        }
+    }
+
+    /// `F0 + F_friction sign(v)` of a motion, N.
+    pub(crate) fn a0(&self, m: Motion) -> f64 {
+        self.preload + self.friction * m.sign()
+    }
+
+    /// The force balance of a segment at `s` for a motion, N.
+    pub(crate) fn balance(&self, g: &Segment, s: f64, m: Motion) -> f64 {
+        self.a0(m) + self.k * g.h(s) + self.c * g.d2h(s)
+    }
+
+    /// `tan(β + φ_c) = (h' + μ)/(1 − μ h')`.
+    pub(crate) fn tan_friction(&self, slope: f64) -> f64 {
+        (slope + self.mu) / (1.0 - self.mu * slope)
+    }
+
+    /// Torque `τ = r_p B tan(β + φ)` of a piece at `s` and its derivative `dτ/ds`, N·m and N.
+    pub(crate) fn torque(&self, p: &SliderPiece, s: f64) -> (f64, f64) {
+        if !p.contact {
+            return (0.0, 0.0);
+        }
+        let g = &p.seg;
+        let (h1, h2, h3) = (g.dh(s), g.d2h(s), g.d3h(s));
+        let b = self.a0(p.motion) + self.k * g.h(s) + self.c * h2;
+        let bs = self.k * h1 + self.c * h3;
+        let den = 1.0 - self.mu * h1;
+        let t = (h1 + self.mu) / den;
+        let dt = (1.0 + self.mu * self.mu) / (den * den);
+        (self.r * b * t, self.r * (bs * t + b * dt * h2))
+    }
+
+    /// A bound of `|d²τ/ds²|` of a piece over `[a, b]`, N/m, from the kind's derivative bounds:
+    /// `τ_ss = r (B_ss g + 2 B_s g' h'' + B g'' h''² + B g' h''')` with `g = tan(β + φ)` as a
+    /// function of `h'`, `g' = (1 + μ²)/(1 − μh')²`, `g'' = 2μ(1 + μ²)/(1 − μh')³`.
+    pub(crate) fn torque_curvature_bound(&self, p: &SliderPiece, a: f64, b: f64) -> f64 {
+        if !p.contact || p.straight {
+            return 0.0;
+        }
+        let d = p.seg.bounds(a.max(p.s0), b.min(p.s1));
+        let bmax = self.a0(p.motion).abs() + self.k * d.h + self.c * d.d2;
+        let bs = self.k * d.d1 + self.c * d.d3;
+        let bss = self.k * d.d2 + self.c * d.d4;
+        let den = 1.0 - self.mu * d.d1_max.max(0.0);
+        if !(den > 0.0) {
+            return f64::INFINITY;
+        }
+        let mu1 = 1.0 + self.mu * self.mu;
+        let g0 = (d.d1 + self.mu) / den;
+        let g1 = mu1 / (den * den);
+        let g2 = 2.0 * self.mu * mu1 / (den * den * den);
+        self.r * (bss * g0 + 2.0 * bs * g1 * d.d2 + bmax * g2 * d.d2 * d.d2 + bmax * g1 * d.d3)
+    }
+}
+
+/// The motion of a segment between two cuts, from its slope at `s` (lines: a slope within
+/// [`crate::FLAT_SLOPE`] is a dwell; curves change sign only at their cuts).
+fn motion_of(g: &Segment, s: f64) -> Motion {
+    let m = g.dh(s);
+    match g {
+        Segment::Line(_) => motion_of_slope(m),
+        _ if m > 0.0 => Motion::Retract,
+        _ if m < 0.0 => Motion::Advance,
+        _ => Motion::Dwell,
+    }
+}
+
+/// Every piece of one slider's law, in order of `s` over `[0, 2π r_p)`: each segment cut by
+/// [`TorquePiece::cuts`] and where the force balance changes sign (contact lost or regained;
+/// the balance is monotone on a cut piece, so one bisection to round-off finds the root).
+pub(crate) fn slider_pieces(segments: &[Segment], f: &Forces) -> Vec<SliderPiece> {
+    let mut out = Vec::new();
+    for g in segments {
+        let mut cuts = g.cuts(f.mu);
+        cuts.push(g.start());
+        cuts.push(g.end());
+        cuts.sort_by(f64::total_cmp);
+        cuts.dedup();
+        let straight = matches!(g, Segment::Line(_));
+        for w in cuts.windows(2) {
+            let (x, y) = (w[0], w[1]);
+            if !(y > x) {
+                continue;
+            }
+            let mid = 0.5 * (x + y);
+            let motion = motion_of(g, mid);
+            let drives = f.tan_friction(g.dh(mid)) >= 0.0;
+            let piece = |s0, s1, contact| SliderPiece {
+                seg: *g,
+                s0,
+                s1,
+                motion,
+                contact,
+                drives,
+                straight,
+            };
+            let (bx, by) = (f.balance(g, x, motion), f.balance(g, y, motion));
+            if (bx >= 0.0) == (by >= 0.0) {
+                out.push(piece(x, y, bx >= 0.0));
+                continue;
+            }
+            // one root: bisect to round-off
+            let (mut lo, mut hi) = (x, y);
+            for _ in 0..200 {
+                let m = 0.5 * (lo + hi);
+                if m <= lo || m >= hi {
+                    break;
+                }
+                if (f.balance(g, m, motion) >= 0.0) == (bx >= 0.0) {
+                    lo = m;
+                } else {
+                    hi = m;
+                }
+            }
+            out.push(piece(x, hi, bx >= 0.0));
+            out.push(piece(hi, y, by >= 0.0));
+        }
+    }
+    out
+}

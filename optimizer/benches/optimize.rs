@@ -54,6 +54,7 @@ fn problem(family: Family, torque: Option<f64>) -> Problem {
             preload_min: 0.5,
             preload_max: 10.0,
             max_motor_torque: torque,
+            max_brake_torque: None,
             max_ripple_cv: None,
             min_separation_margin: Some(0.1),
         },

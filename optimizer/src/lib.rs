@@ -14,18 +14,25 @@
 //! - **Nonlinear layer** ([`search`]): a Nelder–Mead search (argmin) over what the LP cannot
 //!   see — the fall's shape (its slope relative to the limit for `oscar`, the exponent `p` of
 //!   the spring-balancing profile `(F0 + k h)^(−p)` for `fall-chain`) and the spring preload —
-//!   scoring each point by building the law, analysing it (peak motor torque, separation,
-//!   ripple, viscoelastic thrust) and keeping the best point that meets every limit. It is
-//!   deterministic (two fixed start simplexes, a fixed iteration budget) and stops with a reason.
-//! - **Verification**: the winner is rebuilt from its corners and fillets as a polyline law
-//!   (exactly what `--emit-spec` writes), re-analysed from scratch, and every limit checked with
-//!   a stated tolerance; an unverified design is never reported.
+//!   scoring each point by building the law, analysing it (the exact peak drive and brake
+//!   torques, separation, ripple, viscoelastic thrust) and keeping the best point that meets
+//!   every limit. It is deterministic (two fixed start simplexes, a fixed iteration budget) and
+//!   stops with a typed reason ([`SearchStop`]).
+//! - **Verification** ([`verify`]): the winner is rebuilt from its corners and fillets as a
+//!   polyline law (exactly what `--emit-spec` writes), re-analysed from scratch, and every limit
+//!   checked with a stated tolerance (on the torque limits a negative one: the proven error
+//!   bound of the exact extreme, so a ✓ holds for the true extreme); an unverified design is
+//!   never reported.
 
 mod error;
 pub mod lp;
+mod outcome;
 mod problem;
 pub mod search;
+mod verify;
 
 pub use crate::error::OptimizeError;
+pub use crate::outcome::{JumpStatus, SearchStop};
 pub use crate::problem::{Capsule, Family, Limits, Objective, Problem};
 pub use crate::search::{Binding, Check, JumpResult, OptimizeResult, optimize};
+pub use crate::verify::verify;

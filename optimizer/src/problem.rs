@@ -66,8 +66,12 @@ pub struct Limits {
     pub preload_min: f64,
     /// Preload range, N.
     pub preload_max: f64,
-    /// Largest peak drive torque at the cam, N·m (`None` = no limit).
+    /// Largest peak drive torque at the cam, N·m (`None` = no limit): the exact maximum of
+    /// the motor torque over a revolution ([`camdesign::DriveModel::peak_drive_and_brake`]).
     pub max_motor_torque: Option<f64>,
+    /// Largest brake torque at the cam, N·m (`None` = no limit): the magnitude of the most
+    /// negative motor torque, where the springs drive the cam back through the gearhead.
+    pub max_brake_torque: Option<f64>,
     /// Largest ideal ripple cv (`None` = no limit).
     pub max_ripple_cv: Option<f64>,
     /// Smallest follower contact margin at the operating speed, N (`None` = no check).
@@ -158,6 +162,16 @@ impl Problem {
                 l.preload_min,
                 "needs 0 ≤ preload_min ≤ preload_max",
             );
+        }
+        for (name, v) in [
+            ("max_motor_torque_mnm", l.max_motor_torque),
+            ("max_brake_torque_mnm", l.max_brake_torque),
+        ] {
+            if let Some(t) = v
+                && !(t.is_finite() && t > 0.0)
+            {
+                return bad(name, t * 1e3, "must be a finite number > 0");
+            }
         }
         if self.jumps.is_empty() || self.jumps.iter().any(|&k| k == 0 || k > 360) {
             return bad("jumps", 0.0, "give jump counts from 1 to 360");

@@ -7,35 +7,22 @@ use std::f64::consts::TAU;
 use argmin::core::{CostFunction, Error as ArgminError, Executor, State};
 use argmin::solver::neldermead::NelderMead;
 use camdesign::stickslip::{StickSlipSettings, WallModel, simulate_capsule};
-use camdesign::{CamLaw, DriveModel, IdealThrust, SliderLoads, polyline};
+use camdesign::{CamLaw, DriveModel, IdealThrust, SliderLoads, TorqueExtreme, polyline};
 use serde::Serialize;
 
 use crate::error::OptimizeError;
 use crate::lp::{Angles, JumpLp, JumpSolution, LpOutcome, RowKind, solve_sequential};
+use crate::outcome::{JumpStatus, SearchStop, all_converged};
 use crate::problem::{Family, Objective, Problem};
+pub use crate::verify::{Check, verify};
 
-/// Samples per revolution of the torque analysis during the search (as in the verification:
-/// a coarser search lets narrow torque peaks through).
-const SEARCH_SAMPLES: usize = 3600;
-/// Samples per revolution when verifying.
-const VERIFY_SAMPLES: usize = 3600;
 /// Nelder–Mead iteration budget per jump count.
 const MAX_ITERS: u64 = 300;
-
-/// One verified limit.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Check {
-    /// Spec key of the limit.
-    pub limit: String,
-    /// The design's value, in the key's unit.
-    pub value: f64,
-    /// The bound, in the key's unit.
-    pub bound: f64,
-    /// Tolerance allowed in the comparison, in the key's unit.
-    pub tolerance: f64,
-    /// Whether it holds.
-    pub ok: bool,
-}
+/// Relative slack by which the search keeps the exact torque extremes inside their limits, so
+/// that the law rebuilt from the spec's rounded corners verifies against the bound itself.
+const TORQUE_SLACK: f64 = 1e-9;
+/// Slack by which the search keeps the exact separation margin above its limit, N.
+const MARGIN_SLACK: f64 = 1e-9;
 
 /// A limit that binds and what relaxing it buys.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -54,7 +41,10 @@ pub struct Binding {
 pub struct JumpResult {
     /// Jump count.
     pub jumps: u32,
-    /// `optimal`, `infeasible` or `no-verified-design`.
+    /// The status.
+    pub outcome: JumpStatus,
+    /// The status as its report name (`outcome.as_str()`).
+    #[deprecated(note = "use `outcome` (typed); `outcome.as_str()` gives this name")]
     pub status: &'static str,
     /// Objective value (its natural unit: Δd, N, cv or N·m).
     pub value: Option<f64>,
@@ -78,7 +68,14 @@ pub struct JumpResult {
     pub verified: bool,
     /// Points the outer search evaluated.
     pub evaluations: usize,
-    /// Why the outer search stopped.
+    /// Why each run of the outer search stopped (one per start simplex), from argmin's
+    /// termination status.
+    pub stops: Vec<SearchStop>,
+    /// True when at least one search ran and every run converged; false on an error, at the
+    /// iteration budget, or when no search ran (an infeasible jump count).
+    pub search_converged: bool,
+    /// The stops in words, joined by `; `.
+    #[deprecated(note = "use `stops` (typed) and `search_converged`")]
     pub termination: String,
 }
 
@@ -96,7 +93,10 @@ struct Metrics {
     asymmetry: f64,
     ideal_mean: f64,
     ripple_cv: f64,
-    peak_torque: Option<f64>,
+    /// Exact peak drive torque, N·m.
+    peak_torque: Option<TorqueExtreme>,
+    /// Exact brake torque (magnitude of the most negative motor torque, ≥ 0), N·m.
+    brake_torque: Option<TorqueExtreme>,
     min_margin: Option<f64>,
     visco: Option<f64>,
 }
@@ -242,7 +242,7 @@ impl<'a> Search<'a> {
             ),
         };
         let bound = |a_force: f64, cos_a: f64| {
-            let avail = a_force - margin;
+            let avail = a_force - margin - MARGIN_SLACK;
             (avail > 0.0).then(|| mm(inertia / (cos_a.powi(3) * avail)))
         };
         // the crest: both tangent points (rise side retracting, fall side advancing)
@@ -300,23 +300,43 @@ impl<'a> Search<'a> {
         (corners, fillets)
     }
 
-    fn metrics(&self, law: &CamLaw, preload: f64, samples: usize, steps_check: bool) -> Metrics {
+    fn metrics(&self, law: &CamLaw, preload: f64, steps_check: bool) -> Metrics {
         let p = self.problem;
         let c = &p.capsule;
         let duty = law.duty();
         let ideal = IdealThrust::new(law, c.sliders, c.loads.wall_friction, c.wall_loss);
         let loads = SliderLoads { preload, ..c.loads };
-        let need_torque =
+        let need_drive =
             p.limits.max_motor_torque.is_some() || p.objective == Objective::MinPeakTorque;
+        let need_brake = p.limits.max_brake_torque.is_some();
         let need_sep = p.limits.min_separation_margin.is_some();
-        let (peak_torque, min_margin) =
+        let unbounded = TorqueExtreme {
+            value: f64::INFINITY,
+            at_theta: 0.0,
+            gap: 0.0,
+        };
+        let (peak_torque, brake_torque, min_margin) =
             match DriveModel::new(law, c.sliders, loads, c.bearing_loss, c.inner_radius) {
-                Ok(model) => (
-                    need_torque.then(|| model.motor_torque(c.omega, samples).max),
-                    need_sep.then(|| model.separation(c.omega).min_margin),
-                ),
+                Ok(model) => {
+                    let (drive, brake) = if need_drive || need_brake {
+                        let (d, b) = model.peak_drive_and_brake(c.omega);
+                        let b = TorqueExtreme {
+                            value: (-b.value).max(0.0),
+                            ..b
+                        };
+                        (need_drive.then_some(d), need_brake.then_some(b))
+                    } else {
+                        (None, None)
+                    };
+                    (
+                        drive,
+                        brake,
+                        need_sep.then(|| model.separation(c.omega).min_margin),
+                    )
+                }
                 Err(_) => (
-                    need_torque.then_some(f64::INFINITY),
+                    need_drive.then_some(unbounded),
+                    need_brake.then_some(unbounded),
                     need_sep.then_some(f64::NEG_INFINITY),
                 ),
             };
@@ -334,6 +354,7 @@ impl<'a> Search<'a> {
             ideal_mean: ideal.mean,
             ripple_cv: ideal.ripple_cv().unwrap_or(f64::INFINITY),
             peak_torque,
+            brake_torque,
             min_margin,
             visco,
         }
@@ -345,7 +366,7 @@ impl<'a> Search<'a> {
             Objective::IdealThrust => m.ideal_mean,
             Objective::ViscoelasticThrust => m.visco.unwrap_or(f64::NEG_INFINITY),
             Objective::MinRipple => -m.ripple_cv,
-            Objective::MinPeakTorque => -m.peak_torque.unwrap_or(f64::INFINITY),
+            Objective::MinPeakTorque => -m.peak_torque.map_or(f64::INFINITY, |t| t.value),
         };
         // ties go to the lower preload (less torque, same geometry)
         base - 1e-9 * preload / self.problem.limits.preload_max.max(1.0)
@@ -356,11 +377,18 @@ impl<'a> Search<'a> {
         let l = &self.problem.limits;
         let mut v = 0.0;
         let mut names = Vec::new();
-        if let (Some(max), Some(t)) = (l.max_motor_torque, m.peak_torque)
-            && t > max
-        {
-            v += (t - max) / max.max(1e-6);
-            names.push("max_motor_torque_mnm".to_string());
+        for (key, max, t) in [
+            ("max_motor_torque_mnm", l.max_motor_torque, m.peak_torque),
+            ("max_brake_torque_mnm", l.max_brake_torque, m.brake_torque),
+        ] {
+            if let (Some(max), Some(t)) = (max, t) {
+                // the proven bound of the true extreme, against the limit less a slack
+                let over = t.value + t.gap - max * (1.0 - TORQUE_SLACK);
+                if over > 0.0 {
+                    v += (over / max.max(1e-6)).min(1e6);
+                    names.push(key.to_string());
+                }
+            }
         }
         if let Some(max) = l.max_ripple_cv
             && m.ripple_cv > max
@@ -369,9 +397,9 @@ impl<'a> Search<'a> {
             names.push("max_ripple_cv".to_string());
         }
         if let (Some(min), Some(g)) = (l.min_separation_margin, m.min_margin)
-            && g < min
+            && g < min + MARGIN_SLACK
         {
-            v += (min - g).min(1e6);
+            v += (min + MARGIN_SLACK - g).min(1e6);
             names.push("min_separation_margin_n".to_string());
         }
         (v, names)
@@ -424,7 +452,7 @@ impl<'a> Search<'a> {
         else {
             return 1e3 + outside;
         };
-        let m = self.metrics(&law, preload, SEARCH_SAMPLES, false);
+        let m = self.metrics(&law, preload, false);
         let score = self.score(&m, preload);
         let (viol, names) = self.violations(&m);
         if viol == 0.0 && outside == 0.0 && score.is_finite() {
@@ -510,158 +538,6 @@ fn explain_infeasible(problem: &Problem, jumps: u32, rows: &[RowKind]) -> String
     )
 }
 
-/// Verifies a law from scratch against every limit.
-pub fn verify(
-    problem: &Problem,
-    corners: &[(f64, f64)],
-    fillets: &[f64],
-    preload: f64,
-) -> (Option<CamLaw>, Vec<Check>) {
-    let c = &problem.capsule;
-    let l = &problem.limits;
-    let mut checks = Vec::new();
-    let law = match polyline(c.pitch_radius, corners, fillets) {
-        Ok(law) => law,
-        Err(e) => {
-            checks.push(Check {
-                limit: format!("law builds ({e})"),
-                value: 0.0,
-                bound: 0.0,
-                tolerance: 0.0,
-                ok: false,
-            });
-            return (None, checks);
-        }
-    };
-    let mut push = |limit: &str, value: f64, bound: f64, tolerance: f64, ok: bool| {
-        checks.push(Check {
-            limit: limit.to_string(),
-            value,
-            bound,
-            tolerance,
-            ok,
-        });
-    };
-    let stroke = mm(law.stroke());
-    if l.stroke_min == l.stroke_max {
-        push(
-            "stroke_mm",
-            stroke,
-            mm(l.stroke_min),
-            1e-6,
-            (stroke - mm(l.stroke_min)).abs() <= 1e-6,
-        );
-    } else {
-        push(
-            "stroke_min_mm",
-            stroke,
-            mm(l.stroke_min),
-            1e-6,
-            stroke >= mm(l.stroke_min) - 1e-6,
-        );
-        push(
-            "stroke_max_mm",
-            stroke,
-            mm(l.stroke_max),
-            1e-6,
-            stroke <= mm(l.stroke_max) + 1e-6,
-        );
-    }
-    let fall = law.max_fall_angle(c.inner_radius).to_degrees();
-    push(
-        "max_fall_angle_deg",
-        fall,
-        l.max_fall_angle.to_degrees(),
-        1e-6,
-        fall <= l.max_fall_angle.to_degrees() + 1e-6,
-    );
-    let rise = law.max_rise_angle(c.inner_radius).to_degrees();
-    push(
-        "max_rise_angle_deg",
-        rise,
-        l.max_rise_angle.to_degrees(),
-        1e-6,
-        rise <= l.max_rise_angle.to_degrees() + 1e-6,
-    );
-    let radii = law.radii();
-    let smallest = radii
-        .min_convex
-        .unwrap_or(f64::INFINITY)
-        .min(radii.min_concave.unwrap_or(f64::INFINITY));
-    let smallest = if smallest.is_finite() {
-        mm(smallest)
-    } else {
-        f64::INFINITY
-    };
-    push(
-        "min_blend_mm",
-        smallest,
-        mm(l.min_blend),
-        1e-6,
-        smallest >= mm(l.min_blend) - 1e-6,
-    );
-    if c.tip_radius > 0.0 {
-        let crest = radii.min_convex.map_or(f64::INFINITY, mm);
-        let followed = law.surface(c.tip_radius).is_ok();
-        push(
-            "follower.tip_radius_mm",
-            crest,
-            mm(c.tip_radius),
-            1e-6,
-            followed && crest >= mm(c.tip_radius) - 1e-6,
-        );
-    }
-    let dwell = law.duty().dwell;
-    push(
-        "min_dwell_fraction",
-        dwell,
-        l.min_dwell_fraction,
-        1e-9,
-        dwell >= l.min_dwell_fraction - 1e-9,
-    );
-    push(
-        "preload_min_n",
-        preload,
-        l.preload_min,
-        0.0,
-        preload >= l.preload_min,
-    );
-    push(
-        "preload_max_n",
-        preload,
-        l.preload_max,
-        0.0,
-        preload <= l.preload_max,
-    );
-    let loads = SliderLoads { preload, ..c.loads };
-    match DriveModel::new(&law, c.sliders, loads, c.bearing_loss, c.inner_radius) {
-        Ok(model) => {
-            if let Some(min) = l.min_separation_margin {
-                let g = model.separation(c.omega).min_margin;
-                push("min_separation_margin_n", g, min, 1e-9, g >= min - 1e-9);
-            }
-            if let Some(max) = l.max_motor_torque {
-                let t = model.motor_torque(c.omega, VERIFY_SAMPLES).max;
-                push(
-                    "max_motor_torque_mnm",
-                    t * 1e3,
-                    max * 1e3,
-                    1e-6,
-                    t <= max + 1e-9,
-                );
-            }
-        }
-        Err(e) => push(&format!("drive model ({e})"), 0.0, 0.0, 0.0, false),
-    }
-    if let Some(max) = l.max_ripple_cv {
-        let cv = IdealThrust::new(&law, c.sliders, c.loads.wall_friction, c.wall_loss)
-            .ripple_cv()
-            .unwrap_or(f64::INFINITY);
-        push("max_ripple_cv", cv, max, 1e-9, cv <= max + 1e-9);
-    }
-    (Some(law), checks)
-}
-
 /// Gains of the linear limits from the LP's duals, in the objective's unit per limit unit.
 fn dual_gains(problem: &Problem, s: &JumpSolution, objective_scale: f64) -> Vec<Binding> {
     let c = &problem.capsule;
@@ -705,30 +581,46 @@ fn jump_period(s: &JumpSolution) -> f64 {
 
 fn optimize_jumps(problem: &Problem, jumps: u32) -> JumpResult {
     let search = Search::new(problem, jumps);
-    let empty = |status, message: Option<String>, termination: String, evaluations| JumpResult {
-        jumps,
-        status,
-        value: None,
-        message,
-        law: None,
-        corners: Vec::new(),
-        fillets: Vec::new(),
-        preload: problem.limits.preload_min,
-        asymmetry: None,
-        binding: Vec::new(),
-        checks: Vec::new(),
-        verified: false,
-        evaluations,
-        termination,
+    let result = |outcome: JumpStatus, stops: Vec<SearchStop>| -> JumpResult {
+        #[allow(deprecated)]
+        JumpResult {
+            jumps,
+            outcome,
+            status: outcome.as_str(),
+            value: None,
+            message: None,
+            law: None,
+            corners: Vec::new(),
+            fillets: Vec::new(),
+            preload: problem.limits.preload_min,
+            asymmetry: None,
+            binding: Vec::new(),
+            checks: Vec::new(),
+            verified: false,
+            evaluations: 0,
+            search_converged: all_converged(&stops),
+            termination: stops
+                .iter()
+                .map(SearchStop::text)
+                .collect::<Vec<_>>()
+                .join("; "),
+            stops,
+        }
     };
+    let empty =
+        |outcome, message: Option<String>, stops: Vec<SearchStop>, evaluations| JumpResult {
+            message,
+            evaluations,
+            ..result(outcome, stops)
+        };
     // the most permissive point first: if its LP is infeasible, the limits conflict
     if let Err(out) = search.design(1.0, problem.limits.preload_max, 0.0)
         && let LpOutcome::Infeasible(rows) = *out
     {
         return empty(
-            "infeasible",
+            JumpStatus::Infeasible,
             Some(explain_infeasible(problem, jumps, &rows)),
-            "LP infeasible".into(),
+            vec![SearchStop::LpInfeasible],
             1,
         );
     }
@@ -758,17 +650,13 @@ fn optimize_jumps(problem: &Problem, jumps: u32) -> JumpResult {
                 .configure(|s| s.max_iters(MAX_ITERS))
                 .run()
             {
-                Ok(res) => res
-                    .state()
-                    .get_termination_reason()
-                    .map_or("stopped".to_string(), |r| r.to_string()),
-                Err(e) => format!("search error: {e}"),
+                Ok(res) => SearchStop::from_status(res.state().get_termination_status()),
+                Err(e) => SearchStop::Error(e.to_string()),
             },
-            Err(e) => format!("search setup error: {e}"),
+            Err(e) => SearchStop::Error(format!("setup: {e}")),
         };
         stops.push(stop);
     }
-    let termination = stops.join("; ");
     let evaluations = *search.evaluations.borrow();
     let Some(best) = search.best.borrow().clone() else {
         let names = search
@@ -779,11 +667,11 @@ fn optimize_jumps(problem: &Problem, jumps: u32) -> JumpResult {
             .filter(|n| !n.is_empty())
             .unwrap_or_else(|| "no point even built a law (the stroke, angle, fillet and dwell limits leave no room)".into());
         return empty(
-            "no-verified-design",
+            JumpStatus::NoVerifiedDesign,
             Some(format!(
                 "no point of the search met every limit for k = {jumps}; the closest still broke: {names}"
             )),
-            termination,
+            stops,
             evaluations,
         );
     };
@@ -813,17 +701,22 @@ fn optimize_jumps(problem: &Problem, jumps: u32) -> JumpResult {
     // nonlinear limits close to their bound
     let m = law
         .as_ref()
-        .map(|law| search.metrics(law, best.preload, VERIFY_SAMPLES, true));
+        .map(|law| search.metrics(law, best.preload, true));
     if let Some(m) = &m {
         let l = &problem.limits;
-        if let (Some(max), Some(t)) = (l.max_motor_torque, m.peak_torque)
-            && t > 0.97 * max
-        {
-            binding.push(Binding {
-                limit: "max_motor_torque_mnm".into(),
-                gain_per_unit: f64::NAN,
-                source: "finite-difference",
-            });
+        for (key, max, t) in [
+            ("max_motor_torque_mnm", l.max_motor_torque, m.peak_torque),
+            ("max_brake_torque_mnm", l.max_brake_torque, m.brake_torque),
+        ] {
+            if let (Some(max), Some(t)) = (max, t)
+                && t.value > 0.97 * max
+            {
+                binding.push(Binding {
+                    limit: key.into(),
+                    gain_per_unit: f64::NAN,
+                    source: "finite-difference",
+                });
+            }
         }
         if let Some(max) = l.max_ripple_cv
             && m.ripple_cv > 0.97 * max
@@ -840,13 +733,12 @@ fn optimize_jumps(problem: &Problem, jumps: u32) -> JumpResult {
         Objective::MinRipple | Objective::MinPeakTorque => -v,
         _ => v,
     });
+    let outcome = if verified {
+        JumpStatus::Optimal
+    } else {
+        JumpStatus::NoVerifiedDesign
+    };
     JumpResult {
-        jumps,
-        status: if verified {
-            "optimal"
-        } else {
-            "no-verified-design"
-        },
         value: if verified { value } else { None },
         message: (!verified).then(|| {
             let failed: Vec<String> = checks
@@ -868,7 +760,7 @@ fn optimize_jumps(problem: &Problem, jumps: u32) -> JumpResult {
         checks,
         verified,
         evaluations,
-        termination,
+        ..result(outcome, stops)
     }
 }
 
@@ -889,21 +781,19 @@ pub fn optimize(problem: &Problem) -> Result<OptimizeResult, OptimizeError> {
             .filter(|b| b.source == "finite-difference")
         {
             let mut relaxed = problem.clone();
+            let l = &mut relaxed.limits;
             let step = match b.limit.as_str() {
-                "max_motor_torque_mnm" => {
-                    let max = problem
-                        .limits
-                        .max_motor_torque
-                        .expect("binding torque limit");
-                    relaxed.limits.max_motor_torque = Some(max * 1.02);
-                    max * 0.02 * 1e3
-                }
-                _ => {
-                    let max = problem.limits.max_ripple_cv.expect("binding ripple limit");
-                    relaxed.limits.max_ripple_cv = Some(max * 1.02);
-                    max * 0.02
-                }
-            };
+                "max_motor_torque_mnm" => l.max_motor_torque.as_mut().map(|m| (m, 1e3)),
+                "max_brake_torque_mnm" => l.max_brake_torque.as_mut().map(|m| (m, 1e3)),
+                "max_ripple_cv" => l.max_ripple_cv.as_mut().map(|m| (m, 1.0)),
+                _ => None,
+            }
+            .map(|(max, unit)| {
+                let step = *max * 0.02;
+                *max += step;
+                step * unit
+            });
+            let Some(step) = step else { continue };
             if let Some(v1) = optimize_jumps(&relaxed, r.jumps).value {
                 b.gain_per_unit = (v1 - v0) / step;
             }
@@ -913,438 +803,19 @@ pub fn optimize(problem: &Problem) -> Result<OptimizeResult, OptimizeError> {
         Objective::MinRipple | Objective::MinPeakTorque => a < b,
         _ => a > b,
     };
-    let mut best: Option<usize> = None;
+    let mut best: Option<(usize, f64)> = None;
     for (i, r) in per_jumps.iter().enumerate() {
         if let Some(v) = r.value
-            && best.is_none_or(|b| better(v, per_jumps[b].value.expect("best has a value")))
+            && best.is_none_or(|(_, b)| better(v, b))
         {
-            best = Some(i);
+            best = Some((i, v));
         }
     }
-    Ok(OptimizeResult { per_jumps, best })
+    Ok(OptimizeResult {
+        per_jumps,
+        best: best.map(|(i, _)| i),
+    })
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::problem::{Capsule, Limits};
-    use camdesign::stickslip::WallParams;
-    use camdesign::{OscarParams, oscar};
-
-    fn capsule(spring: f64, mass: f64) -> Capsule {
-        Capsule {
-            sliders: 12,
-            pitch_radius: 0.010,
-            inner_radius: 0.009,
-            tip_radius: 0.0,
-            loads: SliderLoads {
-                mass,
-                spring_rate: spring,
-                preload: 2.0,
-                wall_friction: 0.14,
-                guide_friction: 0.02,
-                contact_friction: 0.0,
-            },
-            bearing_loss: 0.0,
-            wall_loss: 0.0,
-            omega: 10.0 * TAU / 60.0,
-            wall: WallParams::PAPER,
-        }
-    }
-
-    fn limits() -> Limits {
-        Limits {
-            stroke_min: 0.010,
-            stroke_max: 0.010,
-            max_fall_angle: 80f64.to_radians(),
-            max_rise_angle: 45f64.to_radians(),
-            min_blend: 0.0,
-            min_dwell_fraction: 0.0,
-            preload_min: 0.5,
-            preload_max: 10.0,
-            max_motor_torque: None,
-            max_ripple_cv: None,
-            min_separation_margin: None,
-        }
-    }
-
-    fn problem(limits: Limits, jumps: Vec<u32>) -> Problem {
-        Problem {
-            capsule: capsule(5000.0, 0.0015),
-            limits,
-            objective: Objective::Asymmetry,
-            family: Family::Oscar,
-            jumps,
-        }
-    }
-
-    #[test]
-    fn optimize_loose_limits_give_the_analytic_straight_fall_optimum() {
-        // sharp corners allowed, no dwell: Δd = 1 − 2 k L_f / (2π r_p), L_f = H / m_max
-        let p = problem(limits(), vec![1, 2, 3]);
-        let r = optimize(&p).unwrap();
-        for j in &r.per_jumps {
-            let k = j.jumps as f64;
-            let m_max = 0.009 * 80f64.to_radians().tan() / 0.010;
-            let expected = 1.0 - 2.0 * k * (0.010 / m_max) / (TAU * 0.010);
-            let v = j.value.unwrap();
-            assert!(j.verified, "{:?}", j.checks);
-            assert!((v - expected).abs() < 1e-6, "k = {k}: {v} vs {expected}");
-        }
-        assert_eq!(r.best, Some(0));
-    }
-
-    #[test]
-    fn optimize_with_blends_and_dwell_beats_brute_force() {
-        let mut l = limits();
-        l.min_blend = 0.0002;
-        l.min_dwell_fraction = 0.004;
-        let p = problem(l.clone(), vec![1]);
-        let r = optimize(&p).unwrap();
-        let best = &r.per_jumps[0];
-        assert!(best.verified, "{:?}", best.checks);
-        let v = best.value.unwrap();
-        // brute force over the oscar family: advance, dwell, one blend
-        let advances: Vec<f64> = (0..30).map(|i| 0.02 + 0.003 * i as f64).collect();
-        let dwells: Vec<f64> = (0..8).map(|i| 0.004 + 0.001 * i as f64).collect();
-        let (brute, _) = brute_force(&p, &advances, &dwells, &[0.0002, 0.0003, 0.0005], &[0.5]);
-        assert!(brute > 0.0, "the grid found nothing feasible");
-        assert!(v >= brute - 1e-6, "optimiser {v} < brute force {brute}");
-    }
-
-    /// The best oscar law of a grid (advance, dwell, blend, preload) meeting every limit, and
-    /// every grid design's peak torque; the sharp height is bisected so the filleted law has
-    /// exactly the stroke asked.
-    fn brute_force(
-        p: &Problem,
-        advances: &[f64],
-        dwells: &[f64],
-        blends: &[f64],
-        preloads: &[f64],
-    ) -> (f64, Vec<f64>) {
-        let mut best = f64::NEG_INFINITY;
-        let mut peaks = Vec::new();
-        for &a in advances {
-            for &w in dwells {
-                for &blend in blends {
-                    let params = |h: f64| OscarParams {
-                        jumps: 1,
-                        stroke: h,
-                        advance_fraction: a,
-                        dwell_fraction: w,
-                        blend,
-                    };
-                    let stroke_at = |h: f64| {
-                        oscar(0.010, &params(h))
-                            .map(|l| l.stroke())
-                            .unwrap_or(f64::NAN)
-                    };
-                    let (mut lo, mut hi) = (0.010, 0.0105);
-                    if !(stroke_at(hi) >= 0.010) {
-                        continue;
-                    }
-                    for _ in 0..60 {
-                        let mid = 0.5 * (lo + hi);
-                        if stroke_at(mid) < 0.010 {
-                            lo = mid
-                        } else {
-                            hi = mid
-                        }
-                    }
-                    let corners = params(hi).corners();
-                    for &f0 in preloads {
-                        let (law, checks) = verify(p, &corners, &vec![blend; corners.len()], f0);
-                        let Some(law) = law else { continue };
-                        let loads = SliderLoads {
-                            preload: f0,
-                            ..p.capsule.loads
-                        };
-                        if let Ok(m) = DriveModel::new(&law, 12, loads, 0.0, 0.009) {
-                            peaks.push(m.motor_torque(p.capsule.omega, 3600).max);
-                        }
-                        if checks.iter().all(|c| c.ok) {
-                            best = best.max(law.duty().asymmetry());
-                        }
-                    }
-                }
-            }
-        }
-        (best, peaks)
-    }
-
-    #[test]
-    fn optimize_beats_brute_force_when_torque_binds() {
-        let mut l = limits();
-        l.min_blend = 0.0002;
-        l.min_dwell_fraction = 0.004;
-        l.min_separation_margin = Some(0.1);
-        let preloads = [0.5, 2.0, 5.0];
-        let advances: Vec<f64> = (0..24).map(|i| 0.03 + 0.004 * i as f64).collect();
-        let (dwells, blends) = ([0.004, 0.006, 0.01], [0.0002, 0.0004]);
-        // a torque limit that half of the grid's designs break
-        let (_, mut peaks) = brute_force(
-            &problem(l.clone(), vec![1]),
-            &advances,
-            &dwells,
-            &blends,
-            &preloads,
-        );
-        peaks.sort_by(f64::total_cmp);
-        l.max_motor_torque = Some(peaks[peaks.len() / 2]);
-        let p = problem(l, vec![1]);
-        let (brute, _) = brute_force(&p, &advances, &dwells, &blends, &preloads);
-        assert!(brute > 0.0, "the grid found nothing feasible");
-        let j = &optimize(&p).unwrap().per_jumps[0];
-        assert!(j.verified, "{:?}", j.checks);
-        let t = j
-            .checks
-            .iter()
-            .find(|c| c.limit == "max_motor_torque_mnm")
-            .unwrap();
-        assert!(t.ok);
-        assert!(
-            j.value.unwrap() >= brute - 1e-6,
-            "optimiser {:?} < brute force {brute}",
-            j.value
-        );
-    }
-
-    #[test]
-    fn fall_chain_search_beats_a_grid_of_its_outer_space() {
-        // as examples/oscar-torque-limited.toml: the torque limit binds and the best fall is a
-        // chain; the two Nelder–Mead starts must reach the best point of a 25 × 25 grid over
-        // the same outer space (fall shape, preload), every point meeting every limit
-        let mut l = limits();
-        l.min_blend = 0.0003;
-        l.min_separation_margin = Some(0.1);
-        l.max_motor_torque = Some(0.300);
-        for k in [1, 2] {
-            let p = Problem {
-                family: Family::FallChain { segments: 3 },
-                ..problem(l.clone(), vec![k])
-            };
-            let j = &optimize(&p).unwrap().per_jumps[0];
-            assert!(j.verified, "k = {k}: {:?}", j.checks);
-            let grid = Search::new(&p, k);
-            for a in 0..25 {
-                for b in 0..25 {
-                    grid.evaluate(&[a as f64 / 24.0, b as f64 / 24.0]);
-                }
-            }
-            let best = grid.best.borrow().as_ref().map(|c| c.score);
-            let brute = best.expect("the grid found a feasible point");
-            let v = j.value.unwrap();
-            assert!(v >= brute - 1e-6, "k = {k}: search {v} < grid {brute}");
-        }
-    }
-
-    #[test]
-    fn optimize_rounds_every_crest_to_the_tip() {
-        let mut l = limits();
-        l.min_blend = 0.0002;
-        l.min_dwell_fraction = 0.004;
-        let mut p = problem(l, vec![1, 2]);
-        p.capsule.tip_radius = 0.0005;
-        for j in optimize(&p).unwrap().per_jumps {
-            assert!(j.verified, "{:?}", j.checks);
-            let law = j.law.unwrap();
-            assert!(law.radii().min_convex.unwrap() >= 0.0005 - 1e-12);
-            assert!(law.surface(0.0005).is_ok());
-            assert!(
-                j.checks
-                    .iter()
-                    .any(|c| c.limit == "follower.tip_radius_mm" && c.ok)
-            );
-        }
-    }
-
-    #[test]
-    fn min_ripple_beats_a_grid_of_advance_and_dwell() {
-        // min-ripple is not served by the LP's longest rise: the outer search also chooses the
-        // dwell, and must reach the least ripple of a grid over the oscar family's advance and
-        // dwell (sharp corners, so every grid law has exactly the stroke)
-        let mut l = limits();
-        l.min_dwell_fraction = 0.004;
-        let mut p = problem(l, vec![1]);
-        p.objective = Objective::MinRipple;
-        let j = optimize(&p).unwrap().per_jumps[0].clone();
-        assert!(j.verified, "{:?}", j.checks);
-        let v = j.value.unwrap();
-        let mut grid = f64::INFINITY;
-        for ai in 0..60 {
-            for wi in 0..40 {
-                let (a, w) = (0.02 + 0.0025 * ai as f64, 0.004 + 0.0025 * wi as f64);
-                let params = OscarParams {
-                    jumps: 1,
-                    stroke: 0.010,
-                    advance_fraction: a,
-                    dwell_fraction: w,
-                    blend: 0.0,
-                };
-                let corners = params.corners();
-                let (law, checks) = verify(&p, &corners, &vec![0.0; corners.len()], 0.5);
-                if let Some(law) = law
-                    && checks.iter().all(|c| c.ok)
-                {
-                    let cv = IdealThrust::new(&law, 12, 0.14, 0.0).ripple_cv().unwrap();
-                    grid = grid.min(cv);
-                }
-            }
-        }
-        assert!(grid.is_finite(), "the grid found nothing feasible");
-        assert!(v <= grid + 1e-9, "search cv {v} > grid {grid}");
-    }
-
-    #[test]
-    fn optimize_other_objectives_are_consistent() {
-        let mut l = limits();
-        l.min_blend = 0.0002;
-        l.min_dwell_fraction = 0.004;
-        let base = problem(l, vec![1]);
-        let asym = optimize(&base).unwrap().per_jumps[0].clone();
-        let law_a = asym.law.clone().unwrap();
-        let cv_a = IdealThrust::new(&law_a, 12, 0.14, 0.0).ripple_cv().unwrap();
-        // min-ripple: never more ripple than the asymmetry optimum, and its value is the cv
-        let mut p = base.clone();
-        p.objective = Objective::MinRipple;
-        let j = optimize(&p).unwrap().per_jumps[0].clone();
-        assert!(j.verified);
-        let cv = IdealThrust::new(j.law.as_ref().unwrap(), 12, 0.14, 0.0)
-            .ripple_cv()
-            .unwrap();
-        assert!(
-            (j.value.unwrap() - cv).abs() < 1e-12 && cv <= cv_a + 1e-12,
-            "{cv} vs {cv_a}"
-        );
-        // ideal thrust: the same law as the asymmetry optimum, in newtons
-        p.objective = Objective::IdealThrust;
-        let j = optimize(&p).unwrap().per_jumps[0].clone();
-        assert!((j.value.unwrap() - 12.0 * 0.14 * asym.value.unwrap()).abs() < 1e-9);
-        // viscoelastic thrust: its value is the kv-coulomb mean of the verified law, re-simulated
-        p.objective = Objective::ViscoelasticThrust;
-        let j = optimize(&p).unwrap().per_jumps[0].clone();
-        assert!(j.verified);
-        let mut s = StickSlipSettings::new(WallModel::KvCoulomb, 12, p.capsule.omega);
-        s.steps_per_rev = 3600;
-        let run = simulate_capsule(j.law.as_ref().unwrap(), &p.capsule.wall, &s).unwrap();
-        assert!(run.summary.converged);
-        assert!(
-            (j.value.unwrap() - run.summary.mean_thrust_n).abs() < 1e-6,
-            "{:?} vs {}",
-            j.value,
-            run.summary.mean_thrust_n
-        );
-        assert!(
-            j.value.unwrap() < 12.0 * 0.14 * j.asymmetry.unwrap(),
-            "the wall lowers the ideal thrust"
-        );
-    }
-
-    #[test]
-    fn optimize_reports_named_conflict_when_infeasible() {
-        let mut l = limits();
-        l.max_fall_angle = 30f64.to_radians();
-        l.max_rise_angle = 10f64.to_radians();
-        let p = problem(l, vec![3]);
-        let r = optimize(&p).unwrap();
-        let j = &r.per_jumps[0];
-        assert_eq!(j.status, "infeasible");
-        let msg = j.message.as_ref().unwrap();
-        assert!(
-            msg.contains("stroke 10 mm cannot be reached with max_fall_angle_deg = 30"),
-            "{msg}"
-        );
-        assert!(msg.contains("max_rise_angle_deg"), "{msg}");
-        assert!(r.best.is_none());
-    }
-
-    #[test]
-    fn optimize_fall_angle_gain_matches_finite_difference() {
-        let mut l = limits();
-        l.min_blend = 0.0002;
-        l.min_dwell_fraction = 0.004;
-        let p = problem(l.clone(), vec![1]);
-        let r = optimize(&p).unwrap();
-        let j = &r.per_jumps[0];
-        let g = j
-            .binding
-            .iter()
-            .find(|b| b.limit == "max_fall_angle_deg")
-            .expect("the fall angle binds")
-            .gain_per_unit;
-        let mut l2 = l.clone();
-        l2.max_fall_angle += 0.01f64.to_radians();
-        let v2 = optimize(&problem(l2, vec![1])).unwrap().per_jumps[0]
-            .value
-            .unwrap();
-        let fd = (v2 - j.value.unwrap()) / 0.01;
-        // the duals hold the fillet coefficients at the converged angles: agreement to 5 %
-        assert!(
-            (g - fd).abs() < 0.05 * fd.abs() + 1e-6,
-            "dual {g} vs fd {fd}"
-        );
-        let gb = j
-            .binding
-            .iter()
-            .find(|b| b.limit == "min_blend_mm")
-            .expect("min blend binds")
-            .gain_per_unit;
-        let mut l3 = l.clone();
-        l3.min_blend += 0.00001;
-        let v3 = optimize(&problem(l3, vec![1])).unwrap().per_jumps[0]
-            .value
-            .unwrap();
-        let fdb = (v3 - j.value.unwrap()) / 0.01;
-        assert!(
-            gb < 0.0 && (gb - fdb).abs() < 0.05 * fdb.abs() + 1e-6,
-            "dual {gb} vs fd {fdb}"
-        );
-    }
-
-    #[test]
-    fn optimize_torque_limit_is_met_and_verified() {
-        let mut l = limits();
-        l.min_blend = 0.0002;
-        l.min_dwell_fraction = 0.004;
-        l.min_separation_margin = Some(0.1);
-        let free = optimize(&problem(l.clone(), vec![1])).unwrap().per_jumps[0].clone();
-        // ask for 80 % of the unconstrained design's peak torque
-        let model_peak = {
-            let law = free.law.as_ref().unwrap();
-            let loads = SliderLoads {
-                preload: free.preload,
-                ..capsule(5000.0, 0.0015).loads
-            };
-            DriveModel::new(law, 12, loads, 0.0, 0.009)
-                .unwrap()
-                .motor_torque(10.0 * TAU / 60.0, 3600)
-                .max
-        };
-        l.max_motor_torque = Some(0.8 * model_peak);
-        for family in [Family::Oscar, Family::FallChain { segments: 3 }] {
-            let mut p = problem(l.clone(), vec![1]);
-            p.family = family;
-            let r = optimize(&p).unwrap();
-            let j = &r.per_jumps[0];
-            if j.status == "optimal" {
-                assert!(j.verified);
-                let t = j
-                    .checks
-                    .iter()
-                    .find(|c| c.limit == "max_motor_torque_mnm")
-                    .unwrap();
-                assert!(t.ok && t.value <= t.bound + 1e-6);
-                assert!(
-                    j.value.unwrap() <= free.value.unwrap() + 1e-9,
-                    "a limit cannot help"
-                );
-            } else {
-                assert!(
-                    j.message.as_ref().unwrap().contains("max_motor_torque_mnm"),
-                    "{:?}",
-                    j.message
-                );
-            }
-        }
-    }
-}
+mod tests;

@@ -4,7 +4,7 @@
 use std::f64::consts::TAU;
 
 use super::pieces::{Forces, SliderPiece};
-use super::quad::{adaptive_gauss_kronrod, gauss_kronrod};
+use super::quad::integrate_all;
 
 /// Relative tolerance to which an extreme is proven (the gap between the reported value,
 /// which is attained, and the proven bound of the true extreme).
@@ -44,10 +44,20 @@ struct OnCurve {
 struct ThetaPiece {
     a: f64,
     b: f64,
-    /// Affine part (lines, bearing loss): `lin0 + lin1 θ`; and its clipped counterpart.
+    /// Affine part (sliders on lines, bearing loss) as value at `a` and slope: `T(θ) =
+    /// lin[0] + lin[1] (θ − a)`; `clin` the same over the driving sliders only.
     lin: [f64; 2],
     clin: [f64; 2],
     curved: Vec<OnCurve>,
+}
+
+/// One slider on a line piece: its torque `v + d (θ − t)` (and the clipped counterpart).
+#[derive(Debug, Clone, Copy, Default)]
+struct OnLine {
+    t: f64,
+    v: f64,
+    d: f64,
+    clipped: bool,
 }
 
 /// The motor torque of `n` sliders on one set of pieces, between its breakpoints.
@@ -59,8 +69,10 @@ pub(crate) struct TorqueSweep<'a> {
 
 impl<'a> TorqueSweep<'a> {
     /// Builds every θ-piece: the breakpoints are the starts of every slider's pieces shifted by
-    /// its phase `2πi/n`. Lines enter as running affine sums (re-summed every 64 events to
-    /// keep round-off at the level of one evaluation); sliders on curves are listed.
+    /// its phase `2πi/n`. Each slider on a line contributes an affine term referred to the
+    /// angle where it entered the line (so no extrapolation over the revolution cancels
+    /// digits); the affine part of a θ-piece is summed afresh at its start (`O(n)` per piece).
+    /// Sliders on curves are listed.
     pub(crate) fn new(
         pieces: &'a [SliderPiece],
         forces: Forces,
@@ -83,16 +95,16 @@ impl<'a> TorqueSweep<'a> {
         }
         events.sort_by(|x, y| x.0.total_cmp(&y.0));
         let starts: Vec<f64> = pieces.iter().map(|p| p.s0).collect();
-        // per slider: (c0, c1) of the full and clipped affine parts, and the curve slot
-        let mut line = vec![[0.0f64; 4]; n];
-        let mut slot: Vec<Option<usize>> = vec![None; n];
-        let mut curved: Vec<(usize, OnCurve)> = Vec::new();
+        let mut line: Vec<Option<OnLine>> = vec![None; n];
+        let mut slots: Slots = (vec![None; n], Vec::new());
+        // slider i enters piece j at angle t with s(θ) = r θ − off
+        type Slots = (Vec<Option<usize>>, Vec<(usize, OnCurve)>);
         let set = |i: usize,
                    j: usize,
+                   t: f64,
                    off: f64,
-                   line: &mut Vec<[f64; 4]>,
-                   slot: &mut Vec<Option<usize>>,
-                   curved: &mut Vec<(usize, OnCurve)>| {
+                   line: &mut Vec<Option<OnLine>>,
+                   (slot, curved): &mut Slots| {
             if let Some(k) = slot[i].take() {
                 curved.swap_remove(k);
                 if k < curved.len() {
@@ -100,19 +112,19 @@ impl<'a> TorqueSweep<'a> {
                 }
             }
             let p = &pieces[j];
-            line[i] = [0.0; 4];
+            line[i] = None;
             if !p.contact {
                 return;
             }
             if p.straight {
-                // τ(θ) = τ(s(θ)) is affine: two evaluations give it
-                let (t0, ts) = forces.torque(p, -off);
-                let c = [t0, ts * r];
-                line[i] = if p.drives {
-                    [c[0], c[1], c[0], c[1]]
-                } else {
-                    [c[0], c[1], 0.0, 0.0]
-                };
+                let s = (r * t - off).clamp(p.s0, p.s1);
+                let (v, ds) = forces.torque(p, s);
+                line[i] = Some(OnLine {
+                    t,
+                    v,
+                    d: ds * r,
+                    clipped: p.drives,
+                });
             } else {
                 slot[i] = Some(curved.len());
                 curved.push((i, OnCurve { piece: j, off }));
@@ -122,31 +134,34 @@ impl<'a> TorqueSweep<'a> {
             let s = (-crate::slider_phase(i, n) * r).rem_euclid(period);
             let s = if s >= period { 0.0 } else { s };
             let j = starts.partition_point(|&st| st <= s).saturating_sub(1);
-            set(i, j, -s, &mut line, &mut slot, &mut curved);
+            set(i, j, 0.0, -s, &mut line, &mut slots);
         }
-        let resum = |line: &[[f64; 4]]| {
+        let affine = |line: &[Option<OnLine>], a: f64| {
             let mut acc = [bearing, 0.0, bearing, 0.0];
-            for l in line {
-                for k in 0..4 {
-                    acc[k] += l[k];
+            for l in line.iter().flatten() {
+                let v = l.v + l.d * (a - l.t);
+                acc[0] += v;
+                acc[1] += l.d;
+                if l.clipped {
+                    acc[2] += v;
+                    acc[3] += l.d;
                 }
             }
             acc
         };
-        let mut acc = resum(&line);
         let mut out = Vec::new();
         let mut cur = 0.0;
-        let mut applied = 0usize;
         let mut e = 0;
-        while e <= events.len() {
+        loop {
             let next = events.get(e).map_or(TAU, |ev| ev.0);
             if next > cur {
+                let acc = affine(&line, cur);
                 out.push(ThetaPiece {
                     a: cur,
                     b: next,
                     lin: [acc[0], acc[1]],
                     clin: [acc[2], acc[3]],
-                    curved: curved.iter().map(|c| c.1).collect(),
+                    curved: slots.1.iter().map(|c| c.1).collect(),
                 });
                 cur = next;
             }
@@ -156,22 +171,7 @@ impl<'a> TorqueSweep<'a> {
             // apply every event at this angle
             while e < events.len() && events[e].0 <= cur {
                 let (t, i, j) = events[e];
-                let old = line[i];
-                set(
-                    i,
-                    j,
-                    r * t - pieces[j].s0,
-                    &mut line,
-                    &mut slot,
-                    &mut curved,
-                );
-                for k in 0..4 {
-                    acc[k] += line[i][k] - old[k];
-                }
-                applied += 1;
-                if applied % 64 == 0 {
-                    acc = resum(&line);
-                }
+                set(i, j, t, r * t - pieces[j].s0, &mut line, &mut slots);
                 e += 1;
             }
         }
@@ -191,7 +191,7 @@ impl<'a> TorqueSweep<'a> {
     fn eval(&self, tp: &ThetaPiece, theta: f64, clip: bool) -> (f64, f64) {
         let lin = if clip { tp.clin } else { tp.lin };
         let r = self.forces.r;
-        let mut t = lin[0] + lin[1] * theta;
+        let mut t = lin[0] + lin[1] * (theta - tp.a);
         let mut d = lin[1];
         for c in &tp.curved {
             let p = &self.pieces[c.piece];
@@ -288,6 +288,11 @@ impl<'a> TorqueSweep<'a> {
         }
     }
 
+    /// Proven maximum (peak drive) and minimum (the most negative: brake).
+    pub(crate) fn drive_and_brake(&self) -> (TorqueExtreme, TorqueExtreme) {
+        (self.extreme(1.0, false), self.extreme(-1.0, false))
+    }
+
     /// Proven minimum, maximum and clipped maximum.
     pub(crate) fn extremes(&self) -> TorqueExtremes {
         TorqueExtremes {
@@ -298,38 +303,33 @@ impl<'a> TorqueSweep<'a> {
     }
 
     /// `∫_0^{2π} T² dθ`: closed form on affine θ-pieces (`w (f_a² + f_a f_b + f_b²)/3`),
-    /// adaptive Gauss–Kronrod on the others with a summed error estimate below `1e-13` of a
-    /// first estimate of the whole integral. Returns the value and the error estimate.
+    /// global adaptive Gauss–Kronrod on the others, refined until the summed error estimate is
+    /// below `1e-13` of their gross `∫ T²`. Returns the value and the error estimate.
     pub(crate) fn square_integral(&self) -> (f64, f64) {
         let mut affine = 0.0;
-        let mut rough = 0.0;
+        let mut spans = Vec::new();
+        let mut which = Vec::new();
         for tp in &self.pieces_theta {
             if tp.curved.is_empty() {
                 let fa = self.eval(tp, tp.a, false).0;
                 let fb = self.eval(tp, tp.b, false).0;
                 affine += (tp.b - tp.a) * (fa * fa + fa * fb + fb * fb) / 3.0;
             } else {
-                let f = |th: f64| self.eval(tp, th, false).0.powi(2);
-                rough += gauss_kronrod(&f, tp.a, tp.b).0;
+                spans.push((tp.a, tp.b));
+                which.push(tp);
             }
         }
-        let budget = 1e-13 * (affine + rough).abs();
-        let mut curved = 0.0;
-        let mut err = 0.0;
-        for tp in self.pieces_theta.iter().filter(|tp| !tp.curved.is_empty()) {
-            let f = |th: f64| self.eval(tp, th, false).0.powi(2);
-            let (v, e) = adaptive_gauss_kronrod(&f, tp.a, tp.b, budget * (tp.b - tp.a) / TAU);
-            curved += v;
-            err += e;
-        }
-        (affine + curved, err)
+        let f = |i: usize, th: f64| self.eval(which[i], th, false).0.powi(2);
+        let (values, err) = integrate_all(&spans, &f, 1e-13);
+        (affine + values.iter().sum::<f64>(), err)
     }
 }
 
 /// Work of one slider over its pieces, `∫ τ dθ = ∫ B tan(β + φ) ds` per piece, J. Without tip
 /// friction in closed form for any kind (`∫ B h' ds = A Δh + k Δ(h²)/2 + c Δ(h'²)/2` while in
-/// contact); with it closed form on lines and adaptive quadrature in each kind's smooth
-/// parameter elsewhere, the summed error estimate below `1e-13` of the gross work `Σ |W|`.
+/// contact); with it closed form on lines and global adaptive Gauss–Kronrod in each kind's
+/// smooth parameter elsewhere (an arc's angle), the summed error estimate below `1e-13` of the
+/// gross work `Σ ∫|τ| dθ` of those pieces.
 /// Returns the work of every piece and the summed error estimate.
 pub(crate) fn piece_work(pieces: &[SliderPiece], f: &Forces) -> (Vec<f64>, f64) {
     use crate::segment::LiftCurve;
@@ -356,39 +356,26 @@ pub(crate) fn piece_work(pieces: &[SliderPiece], f: &Forces) -> (Vec<f64>, f64) 
         }
         None
     };
-    let integrand = |p: &SliderPiece| {
-        let p = *p;
-        move |s: f64| f.torque(&p, s).0 / f.r
-    };
-    let mut gross = 0.0;
-    for p in pieces {
-        gross += match closed(p) {
-            Some(w) => w.abs(),
-            None => gauss_kronrod(&integrand(p), p.s0, p.s1).0.abs(),
-        };
-    }
-    let budget = 1e-13 * gross;
-    let total_len: f64 = pieces
-        .iter()
-        .map(|p| p.s1 - p.s0)
-        .sum::<f64>()
-        .max(f64::MIN_POSITIVE);
-    let mut err = 0.0;
-    let work = pieces
-        .iter()
-        .map(|p| match closed(p) {
-            Some(w) => w,
+    let mut work: Vec<f64> = Vec::with_capacity(pieces.len());
+    let mut open = Vec::new();
+    for (i, p) in pieces.iter().enumerate() {
+        match closed(p) {
+            Some(w) => work.push(w),
             None => {
-                let (v, e) = p.seg.integrate(
-                    p.s0,
-                    p.s1,
-                    &integrand(p),
-                    budget * (p.s1 - p.s0) / total_len,
-                );
-                err += e;
-                v
+                work.push(0.0);
+                open.push((i, p.seg.smooth_param(p.s0, p.s1)));
             }
-        })
-        .collect();
+        }
+    }
+    let spans: Vec<(f64, f64)> = open.iter().map(|(_, m)| (m.t0, m.t1)).collect();
+    let integrand = |k: usize, t: f64| {
+        let (i, m) = &open[k];
+        let (s, ds) = m.map(t);
+        f.torque(&pieces[*i], s).0 / f.r * ds
+    };
+    let (values, err) = integrate_all(&spans, &integrand, 1e-13);
+    for ((i, _), v) in open.iter().zip(values) {
+        work[*i] = v;
+    }
     (work, err)
 }

@@ -324,6 +324,14 @@ impl<'a> DriveModel<'a> {
         TorqueSweep::new(&pieces, f, self.sliders, self.bearing_loss).extremes()
     }
 
+    /// The exact peak drive torque (the maximum of the motor torque) and the exact brake torque
+    /// (its minimum: negative where the springs drive the cam) at cam speed `omega`, each
+    /// proven to [`EXTREME_TOLERANCE`]; what a torque limit needs, without the clipped peak.
+    pub fn peak_drive_and_brake(&self, omega: f64) -> (TorqueExtreme, TorqueExtreme) {
+        let (pieces, f) = self.slider_pieces(omega);
+        TorqueSweep::new(&pieces, f, self.sliders, self.bearing_loss).drive_and_brake()
+    }
+
     /// Motor torque over one revolution at cam speed `omega`: the series sampled at
     /// `samples` angles (for plots and traces), every figure exact (see [`TorqueReport`]).
     pub fn motor_torque(&self, omega: f64, samples: usize) -> MotorTorque {

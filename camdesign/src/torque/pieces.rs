@@ -6,7 +6,6 @@ use crate::thrust::{Motion, motion_of_slope};
 use crate::{Arc, Line};
 
 use super::SliderLoads;
-use super::quad::adaptive_gauss_kronrod;
 
 /// Rigorous bounds of a segment's lift and derivatives over a sub-span `[a, b]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -37,9 +36,48 @@ pub(crate) trait TorquePiece: LiftCurve {
     fn cuts(&self, mu: f64) -> Vec<f64>;
     /// Bounds of `|h|`, `h'`, `|h'|`, … `|h''''|` over `[a, b]` (inside the span).
     fn bounds(&self, a: f64, b: f64) -> DerivativeBounds;
-    /// `∫_a^b f(s) ds` with an error estimate below `tol` (absolute), in the parameter in which
-    /// the kind is smooth; returns the value and the error estimate.
-    fn integrate(&self, a: f64, b: f64, f: &dyn Fn(f64) -> f64, tol: f64) -> (f64, f64);
+    /// The parameter in which the kind is smooth over `[a, b]` (inside the span), for
+    /// quadrature: `∫_a^b f(s) ds = ∫_{t0}^{t1} f(s(t)) s'(t) dt`.
+    fn smooth_param(&self, a: f64, b: f64) -> SmoothParam;
+}
+
+/// A change of variable `s = s(t)` on `[t0, t1]` in which an integrand is smooth.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SmoothParam {
+    /// Parameter range.
+    pub t0: f64,
+    /// Parameter range.
+    pub t1: f64,
+    /// The map.
+    pub kind: ParamKind,
+}
+
+/// The maps of [`SmoothParam`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum ParamKind {
+    /// `s = t`.
+    Identity,
+    /// `s = c + R sin t` (an arc's angle from its apex).
+    Angle {
+        /// Centre abscissa, m.
+        c: f64,
+        /// Radius, m.
+        r: f64,
+        /// Span, clamped to, m.
+        lo: f64,
+        /// Span, clamped to, m.
+        hi: f64,
+    },
+}
+
+impl SmoothParam {
+    /// `(s(t), s'(t))`.
+    pub(crate) fn map(&self, t: f64) -> (f64, f64) {
+        match self.kind {
+            ParamKind::Identity => (t, 1.0),
+            ParamKind::Angle { c, r, lo, hi } => ((c + r * t.sin()).clamp(lo, hi), r * t.cos()),
+        }
+    }
 }
 
 impl TorquePiece for Line {
@@ -57,8 +95,12 @@ impl TorquePiece for Line {
             d4: 0.0,
         }
     }
-    fn integrate(&self, a: f64, b: f64, f: &dyn Fn(f64) -> f64, tol: f64) -> (f64, f64) {
-        adaptive_gauss_kronrod(f, a, b, tol)
+    fn smooth_param(&self, a: f64, b: f64) -> SmoothParam {
+        SmoothParam {
+            t0: a,
+            t1: b,
+            kind: ParamKind::Identity,
+        }
     }
 }
 
@@ -98,21 +140,21 @@ impl TorquePiece for Arc {
             d4: 3.0 * r2 * (q * q + 5.0 * u * u) / q.powi(7),
         }
     }
-    /// In the angle `α` (`s = s_c + R sin α`, `ds = R cos α dα`), in which the arc is analytic
+    /// The angle `α` (`s = s_c + R sin α`, `ds = R cos α dα`), in which the arc is analytic
     /// and its derivatives stay bounded up to the steepest end.
-    fn integrate(&self, a: f64, b: f64, f: &dyn Fn(f64) -> f64, tol: f64) -> (f64, f64) {
+    fn smooth_param(&self, a: f64, b: f64) -> SmoothParam {
         let r = self.radius;
         let alpha = |s: f64| ((s - self.cs) / r).clamp(-1.0, 1.0).asin();
-        let (a0, a1) = (alpha(a), alpha(b));
-        adaptive_gauss_kronrod(
-            &|t: f64| {
-                let s = (self.cs + r * t.sin()).clamp(a, b);
-                f(s) * r * t.cos()
+        SmoothParam {
+            t0: alpha(a),
+            t1: alpha(b),
+            kind: ParamKind::Angle {
+                c: self.cs,
+                r,
+                lo: a,
+                hi: b,
             },
-            a0,
-            a1,
-            tol,
-        )
+        }
     }
 }
 
@@ -129,10 +171,10 @@ impl TorquePiece for Segment {
             Segment::Arc(g) => g.bounds(a, b),
         }
     }
-    fn integrate(&self, a: f64, b: f64, f: &dyn Fn(f64) -> f64, tol: f64) -> (f64, f64) {
+    fn smooth_param(&self, a: f64, b: f64) -> SmoothParam {
         match self {
-            Segment::Line(g) => g.integrate(a, b, f, tol),
-            Segment::Arc(g) => g.integrate(a, b, f, tol),
+            Segment::Line(g) => g.smooth_param(a, b),
+            Segment::Arc(g) => g.smooth_param(a, b),
         }
     }
 }

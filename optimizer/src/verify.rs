@@ -1,0 +1,193 @@
+//! Verification of a design from scratch: the law rebuilt from its corners and fillets (what a
+//! spec carries), re-analysed, and every limit checked on the exact figures.
+
+use camdesign::{CamLaw, DriveModel, IdealThrust, SliderLoads, polyline};
+use serde::Serialize;
+
+use crate::problem::Problem;
+
+fn mm(v: f64) -> f64 {
+    v * 1e3
+}
+
+/// One verified limit.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Check {
+    /// Spec key of the limit.
+    pub limit: String,
+    /// The design's value, in the key's unit.
+    pub value: f64,
+    /// The bound, in the key's unit.
+    pub bound: f64,
+    /// Allowance of the comparison, in the key's unit: an upper bound holds when
+    /// `value ≤ bound + tolerance`, a lower bound when `value ≥ bound − tolerance`. Negative
+    /// where the check is stricter than the bound: the torque checks subtract the proven error
+    /// bound of the exact extreme, so a ✓ means the true extreme meets the bound.
+    pub tolerance: f64,
+    /// Whether it holds.
+    pub ok: bool,
+}
+
+/// Verifies a law from scratch against every limit.
+pub fn verify(
+    problem: &Problem,
+    corners: &[(f64, f64)],
+    fillets: &[f64],
+    preload: f64,
+) -> (Option<CamLaw>, Vec<Check>) {
+    let c = &problem.capsule;
+    let l = &problem.limits;
+    let mut checks = Vec::new();
+    let law = match polyline(c.pitch_radius, corners, fillets) {
+        Ok(law) => law,
+        Err(e) => {
+            checks.push(Check {
+                limit: format!("law builds ({e})"),
+                value: 0.0,
+                bound: 0.0,
+                tolerance: 0.0,
+                ok: false,
+            });
+            return (None, checks);
+        }
+    };
+    let mut push = |limit: &str, value: f64, bound: f64, tolerance: f64, ok: bool| {
+        checks.push(Check {
+            limit: limit.to_string(),
+            value,
+            bound,
+            tolerance,
+            ok,
+        });
+    };
+    let stroke = mm(law.stroke());
+    if l.stroke_min == l.stroke_max {
+        push(
+            "stroke_mm",
+            stroke,
+            mm(l.stroke_min),
+            1e-6,
+            (stroke - mm(l.stroke_min)).abs() <= 1e-6,
+        );
+    } else {
+        push(
+            "stroke_min_mm",
+            stroke,
+            mm(l.stroke_min),
+            1e-6,
+            stroke >= mm(l.stroke_min) - 1e-6,
+        );
+        push(
+            "stroke_max_mm",
+            stroke,
+            mm(l.stroke_max),
+            1e-6,
+            stroke <= mm(l.stroke_max) + 1e-6,
+        );
+    }
+    let fall = law.max_fall_angle(c.inner_radius).to_degrees();
+    push(
+        "max_fall_angle_deg",
+        fall,
+        l.max_fall_angle.to_degrees(),
+        1e-6,
+        fall <= l.max_fall_angle.to_degrees() + 1e-6,
+    );
+    let rise = law.max_rise_angle(c.inner_radius).to_degrees();
+    push(
+        "max_rise_angle_deg",
+        rise,
+        l.max_rise_angle.to_degrees(),
+        1e-6,
+        rise <= l.max_rise_angle.to_degrees() + 1e-6,
+    );
+    let radii = law.radii();
+    let smallest = radii
+        .min_convex
+        .unwrap_or(f64::INFINITY)
+        .min(radii.min_concave.unwrap_or(f64::INFINITY));
+    let smallest = if smallest.is_finite() {
+        mm(smallest)
+    } else {
+        f64::INFINITY
+    };
+    push(
+        "min_blend_mm",
+        smallest,
+        mm(l.min_blend),
+        1e-6,
+        smallest >= mm(l.min_blend) - 1e-6,
+    );
+    if c.tip_radius > 0.0 {
+        let crest = radii.min_convex.map_or(f64::INFINITY, mm);
+        let followed = law.surface(c.tip_radius).is_ok();
+        push(
+            "follower.tip_radius_mm",
+            crest,
+            mm(c.tip_radius),
+            1e-6,
+            followed && crest >= mm(c.tip_radius) - 1e-6,
+        );
+    }
+    let dwell = law.duty().dwell;
+    push(
+        "min_dwell_fraction",
+        dwell,
+        l.min_dwell_fraction,
+        1e-9,
+        dwell >= l.min_dwell_fraction - 1e-9,
+    );
+    push(
+        "preload_min_n",
+        preload,
+        l.preload_min,
+        0.0,
+        preload >= l.preload_min,
+    );
+    push(
+        "preload_max_n",
+        preload,
+        l.preload_max,
+        0.0,
+        preload <= l.preload_max,
+    );
+    let loads = SliderLoads { preload, ..c.loads };
+    match DriveModel::new(&law, c.sliders, loads, c.bearing_loss, c.inner_radius) {
+        Ok(model) => {
+            if let Some(min) = l.min_separation_margin {
+                let g = model.separation(c.omega).min_margin;
+                push("min_separation_margin_n", g, min, 0.0, g >= min);
+            }
+            if l.max_motor_torque.is_some() || l.max_brake_torque.is_some() {
+                let (drive, brake) = model.peak_drive_and_brake(c.omega);
+                if let Some(max) = l.max_motor_torque {
+                    push(
+                        "max_motor_torque_mnm",
+                        drive.value * 1e3,
+                        max * 1e3,
+                        -drive.gap * 1e3,
+                        drive.value + drive.gap <= max,
+                    );
+                }
+                if let Some(max) = l.max_brake_torque {
+                    let b = (-brake.value).max(0.0);
+                    push(
+                        "max_brake_torque_mnm",
+                        b * 1e3,
+                        max * 1e3,
+                        -brake.gap * 1e3,
+                        b + brake.gap <= max,
+                    );
+                }
+            }
+        }
+        Err(e) => push(&format!("drive model ({e})"), 0.0, 0.0, 0.0, false),
+    }
+    if let Some(max) = l.max_ripple_cv {
+        let cv = IdealThrust::new(&law, c.sliders, c.loads.wall_friction, c.wall_loss)
+            .ripple_cv()
+            .unwrap_or(f64::INFINITY);
+        push("max_ripple_cv", cv, max, 1e-9, cv <= max + 1e-9);
+    }
+    (Some(law), checks)
+}

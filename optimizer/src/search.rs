@@ -2,6 +2,7 @@
 //! the spring preload around the convex core, then verification of the winner from scratch.
 
 use std::cell::RefCell;
+use std::collections::HashMap;
 use std::f64::consts::TAU;
 
 use argmin::core::{CostFunction, Error as ArgminError, Executor, State};
@@ -110,6 +111,16 @@ struct Candidate {
     fillets: Vec<f64>,
 }
 
+/// A scored design of the outer space.
+#[derive(Debug, Clone)]
+struct Scored {
+    score: f64,
+    violation: f64,
+    broken: Vec<String>,
+    /// The design, when it meets every limit.
+    candidate: Option<Candidate>,
+}
+
 /// A jump solution built into a law.
 struct Built {
     solution: JumpSolution,
@@ -125,6 +136,11 @@ struct Search<'a> {
     best: RefCell<Option<Candidate>>,
     least_violating: RefCell<Option<(f64, Vec<String>)>>,
     evaluations: RefCell<usize>,
+    /// Every design evaluated, by the bits of its clamped outer point.
+    memo: RefCell<HashMap<Vec<u64>, Option<Scored>>>,
+    /// The slope angles the last solved LP converged to: the next point's sequential LP
+    /// starts there (neighbouring points of the search have nearly the same angles).
+    angles: RefCell<Option<Angles>>,
 }
 
 fn mm(v: f64) -> f64 {
@@ -162,6 +178,8 @@ impl<'a> Search<'a> {
             best: RefCell::new(None),
             least_violating: RefCell::new(None),
             evaluations: RefCell::new(0),
+            angles: RefCell::new(None),
+            memo: RefCell::new(HashMap::new()),
         }
     }
 
@@ -318,16 +336,20 @@ impl<'a> Search<'a> {
         let (peak_torque, brake_torque, min_margin) =
             match DriveModel::new(law, c.sliders, loads, c.bearing_loss, c.inner_radius) {
                 Ok(model) => {
-                    let (drive, brake) = if need_drive || need_brake {
-                        let (d, b) = model.peak_drive_and_brake(c.omega);
-                        let b = TorqueExtreme {
-                            value: (-b.value).max(0.0),
-                            ..b
-                        };
-                        (need_drive.then_some(d), need_brake.then_some(b))
-                    } else {
-                        (None, None)
+                    let (drive, brake) = match (need_drive, need_brake) {
+                        (true, true) => {
+                            let (d, b) = model.peak_drive_and_brake(c.omega);
+                            (Some(d), Some(b))
+                        }
+                        (true, false) => (Some(model.peak_drive(c.omega)), None),
+                        (false, true) => (None, Some(model.peak_brake(c.omega))),
+                        (false, false) => (None, None),
                     };
+                    // the brake as a magnitude
+                    let brake = brake.map(|b| TorqueExtreme {
+                        value: (-b.value).max(0.0),
+                        ..b
+                    });
                     (
                         drive,
                         brake,
@@ -408,7 +430,7 @@ impl<'a> Search<'a> {
     /// Solves the LP for an outer point and builds its law.
     fn design(&self, shape: f64, preload: f64, dwell: f64) -> Result<Built, Box<LpOutcome>> {
         let mut lp = self.lp_for(shape, preload, dwell);
-        let start = Angles {
+        let cold = Angles {
             rise: (lp.stroke.0 / (0.8 * lp.period)).atan(),
             falls: lp
                 .fall_ratio
@@ -416,12 +438,20 @@ impl<'a> Search<'a> {
                 .map(|r| (r * lp.fall_slope_max).atan())
                 .collect(),
         };
+        let start = match self.angles.borrow().as_ref() {
+            Some(a) if a.falls.len() == cold.falls.len() && a.rise.is_finite() => a.clone(),
+            _ => cold,
+        };
         let lp_for_bounds = lp.clone();
         let (out, _) = solve_sequential(&mut lp, start, |s, a| {
             self.separation_bounds(preload, s, a, &lp_for_bounds)
         });
         match out {
             LpOutcome::Solved(s) => {
+                *self.angles.borrow_mut() = Some(Angles {
+                    rise: (s.h / s.lr).atan(),
+                    falls: s.l.iter().zip(&s.hj).map(|(l, h)| (h / l).atan()).collect(),
+                });
                 let (corners, fillets) = self.law_of(&s);
                 match polyline(self.problem.capsule.pitch_radius, &corners, &fillets) {
                     Ok(law) => Ok(Built {
@@ -440,44 +470,74 @@ impl<'a> Search<'a> {
     fn evaluate(&self, u: &[f64]) -> f64 {
         *self.evaluations.borrow_mut() += 1;
         let outside: f64 = u.iter().map(|&x| (x - x.clamp(0.0, 1.0)).abs()).sum();
-        let (shape, pu) = (u[0], u[1]);
-        let dwell = u.get(2).copied().unwrap_or(0.0);
-        let preload = self.preload_of(pu);
-        let Ok(Built {
-            solution: sol,
-            corners,
-            fillets,
-            law,
-        }) = self.design(shape, preload, dwell)
-        else {
+        // the design depends on the point clamped into the unit box only: points outside it
+        // (the simplex steps out at the bounds) repeat designs, which are looked up
+        let key: Vec<u64> = u.iter().map(|&x| x.clamp(0.0, 1.0).to_bits()).collect();
+        let known = self.memo.borrow().get(&key).cloned();
+        let point = match known {
+            Some(p) => p,
+            None => {
+                let p = self.evaluate_design(u);
+                self.memo.borrow_mut().insert(key, p.clone());
+                p
+            }
+        };
+        let Some(point) = point else {
             return 1e3 + outside;
         };
-        let m = self.metrics(&law, preload, false);
-        let score = self.score(&m, preload);
-        let (viol, names) = self.violations(&m);
-        if viol == 0.0 && outside == 0.0 && score.is_finite() {
-            let better = self.best.borrow().as_ref().is_none_or(|b| score > b.score);
-            if better {
-                *self.best.borrow_mut() = Some(Candidate {
-                    score,
-                    preload,
-                    solution: sol,
-                    corners,
-                    fillets,
-                });
+        if point.violation == 0.0 && outside == 0.0 && point.score.is_finite() {
+            let better = self
+                .best
+                .borrow()
+                .as_ref()
+                .is_none_or(|b| point.score > b.score);
+            if let (true, Some(c)) = (better, point.candidate) {
+                *self.best.borrow_mut() = Some(c);
             }
         } else {
             let lv = self
                 .least_violating
                 .borrow()
                 .as_ref()
-                .is_none_or(|(v, _)| viol < *v);
+                .is_none_or(|(v, _)| point.violation < *v);
             if lv {
-                *self.least_violating.borrow_mut() = Some((viol, names));
+                *self.least_violating.borrow_mut() = Some((point.violation, point.broken));
             }
         }
-        let s = if score.is_finite() { score } else { -1e2 };
-        -s + 10.0 * viol + 10.0 * outside
+        let s = if point.score.is_finite() {
+            point.score
+        } else {
+            -1e2
+        };
+        -s + 10.0 * point.violation + 10.0 * outside
+    }
+
+    /// Designs and scores the clamped point `u` (`None` when no law is built).
+    fn evaluate_design(&self, u: &[f64]) -> Option<Scored> {
+        let (shape, pu) = (u[0], u[1]);
+        let dwell = u.get(2).copied().unwrap_or(0.0);
+        let preload = self.preload_of(pu);
+        let Built {
+            solution,
+            corners,
+            fillets,
+            law,
+        } = self.design(shape, preload, dwell).ok()?;
+        let m = self.metrics(&law, preload, false);
+        let score = self.score(&m, preload);
+        let (violation, broken) = self.violations(&m);
+        Some(Scored {
+            score,
+            violation,
+            broken,
+            candidate: (violation == 0.0 && score.is_finite()).then_some(Candidate {
+                score,
+                preload,
+                solution,
+                corners,
+                fillets,
+            }),
+        })
     }
 }
 
@@ -579,6 +639,7 @@ fn jump_period(s: &JumpSolution) -> f64 {
     s.lw + s.lr + s.l.iter().sum::<f64>()
 }
 
+/// Optimises one jump count from the two fixed start simplexes.
 fn optimize_jumps(problem: &Problem, jumps: u32) -> JumpResult {
     let search = Search::new(problem, jumps);
     let result = |outcome: JumpStatus, stops: Vec<SearchStop>| -> JumpResult {
@@ -629,7 +690,7 @@ fn optimize_jumps(problem: &Problem, jumps: u32) -> JumpResult {
     // shapes live); the best point meeting every limit over both runs wins.
     // Where the dwell is searched too, each simplex gains that coordinate (from the least
     // dwell, and from a quarter of the room) and a vertex that moves it.
-    let mut starts = [
+    let mut starts = vec![
         vec![vec![1.0, 0.0], vec![0.8, 0.0], vec![1.0, 0.25]],
         vec![vec![0.5, 0.5], vec![0.3, 0.5], vec![0.5, 0.75]],
     ];
@@ -738,7 +799,7 @@ fn optimize_jumps(problem: &Problem, jumps: u32) -> JumpResult {
     } else {
         JumpStatus::NoVerifiedDesign
     };
-    JumpResult {
+    let result = JumpResult {
         value: if verified { value } else { None },
         message: (!verified).then(|| {
             let failed: Vec<String> = checks
@@ -761,7 +822,8 @@ fn optimize_jumps(problem: &Problem, jumps: u32) -> JumpResult {
         verified,
         evaluations,
         ..result(outcome, stops)
-    }
+    };
+    result
 }
 
 /// Optimises every jump count of the problem. Finite-difference gains of binding nonlinear

@@ -229,7 +229,7 @@ impl<'a> TorqueSweep<'a> {
     /// `max(g(x), g(y)) + M (y − x)²/8 ≤ best + tol` (the interpolation error bound of a
     /// function with `|g''| ≤ M`), or once `g` is monotone on it (`g'(x) ≥ M (y − x)` or
     /// `g'(y) ≤ −M (y − x)`), and bisected otherwise.
-    fn extreme(&self, sign: f64, clip: bool) -> TorqueExtreme {
+    pub(crate) fn extreme(&self, sign: f64, clip: bool) -> TorqueExtreme {
         let mut best = f64::NEG_INFINITY;
         let mut at = 0.0;
         let mut scale: f64 = 0.0;

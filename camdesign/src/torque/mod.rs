@@ -332,6 +332,19 @@ impl<'a> DriveModel<'a> {
         TorqueSweep::new(&pieces, f, self.sliders, self.bearing_loss).drive_and_brake()
     }
 
+    /// The exact peak drive torque alone (see [`DriveModel::peak_drive_and_brake`]).
+    pub fn peak_drive(&self, omega: f64) -> TorqueExtreme {
+        let (pieces, f) = self.slider_pieces(omega);
+        TorqueSweep::new(&pieces, f, self.sliders, self.bearing_loss).extreme(1.0, false)
+    }
+
+    /// The exact brake torque alone: the minimum of the motor torque (see
+    /// [`DriveModel::peak_drive_and_brake`]).
+    pub fn peak_brake(&self, omega: f64) -> TorqueExtreme {
+        let (pieces, f) = self.slider_pieces(omega);
+        TorqueSweep::new(&pieces, f, self.sliders, self.bearing_loss).extreme(-1.0, false)
+    }
+
     /// Motor torque over one revolution at cam speed `omega`: the series sampled at
     /// `samples` angles (for plots and traces), every figure exact (see [`TorqueReport`]).
     pub fn motor_torque(&self, omega: f64, samples: usize) -> MotorTorque {

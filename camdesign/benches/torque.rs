@@ -1,4 +1,6 @@
-//! Benchmark of the torque analysis: 3600 samples, n = 12, with exact mean and assist energy.
+//! Benchmarks of the torque analysis (n = 12, paper cam): the sampled series with every exact
+//! figure, the exact extremes alone (what a torque limit needs), the separation, and the exact
+//! figures of issue 9's steep law (13 sliders, falls of about 86°, 24 µm fillets).
 
 use std::hint::black_box;
 
@@ -19,8 +21,29 @@ fn bench_torque(c: &mut Criterion) {
     c.bench_function("torque_3600_samples_n12", |b| {
         b.iter(|| model.motor_torque(black_box(1.047), 3600).mean)
     });
+    c.bench_function("torque_exact_drive_and_brake_n12", |b| {
+        b.iter(|| model.peak_drive_and_brake(black_box(1.047)).0.value)
+    });
+    c.bench_function("torque_exact_peak_drive_n12", |b| {
+        b.iter(|| model.peak_drive(black_box(1.047)).value)
+    });
     c.bench_function("separation_exact_n12", |b| {
         b.iter(|| model.separation(black_box(1.047)).min_margin)
+    });
+    let steep = oscar(
+        6.913278e-3,
+        &OscarParams {
+            jumps: 6,
+            stroke: 10.052689e-3,
+            advance_fraction: 0.0110387,
+            dwell_fraction: 0.00101339,
+            blend: 0.0244053e-3,
+        },
+    )
+    .unwrap();
+    let steep_model = DriveModel::new(&steep, 13, loads, 0.0, 4.542816e-3).unwrap();
+    c.bench_function("torque_exact_report_issue9_n13_k6", |b| {
+        b.iter(|| steep_model.torque_report(black_box(1.047), 360).series.rms)
     });
 }
 

@@ -138,9 +138,6 @@ struct Search<'a> {
     evaluations: RefCell<usize>,
     /// Every design evaluated, by the bits of its clamped outer point.
     memo: RefCell<HashMap<Vec<u64>, Option<Scored>>>,
-    /// The slope angles the last solved LP converged to: the next point's sequential LP
-    /// starts there (neighbouring points of the search have nearly the same angles).
-    angles: RefCell<Option<Angles>>,
 }
 
 fn mm(v: f64) -> f64 {
@@ -178,7 +175,6 @@ impl<'a> Search<'a> {
             best: RefCell::new(None),
             least_violating: RefCell::new(None),
             evaluations: RefCell::new(0),
-            angles: RefCell::new(None),
             memo: RefCell::new(HashMap::new()),
         }
     }
@@ -438,20 +434,17 @@ impl<'a> Search<'a> {
                 .map(|r| (r * lp.fall_slope_max).atan())
                 .collect(),
         };
-        let start = match self.angles.borrow().as_ref() {
-            Some(a) if a.falls.len() == cold.falls.len() && a.rise.is_finite() => a.clone(),
-            _ => cold,
-        };
+        // always the same start: the sequential LP can settle on different fixed points from
+        // different starts, and a point of the outer space must give one design whatever was
+        // evaluated before it (a warm start from the last point halves the LP rounds but makes
+        // the design depend on the search's history)
+        let start = cold;
         let lp_for_bounds = lp.clone();
         let (out, _) = solve_sequential(&mut lp, start, |s, a| {
             self.separation_bounds(preload, s, a, &lp_for_bounds)
         });
         match out {
             LpOutcome::Solved(s) => {
-                *self.angles.borrow_mut() = Some(Angles {
-                    rise: (s.h / s.lr).atan(),
-                    falls: s.l.iter().zip(&s.hj).map(|(l, h)| (h / l).atan()).collect(),
-                });
                 let (corners, fillets) = self.law_of(&s);
                 match polyline(self.problem.capsule.pitch_radius, &corners, &fillets) {
                     Ok(law) => Ok(Built {

@@ -792,7 +792,7 @@ fn optimize_jumps(problem: &Problem, jumps: u32) -> JumpResult {
     } else {
         JumpStatus::NoVerifiedDesign
     };
-    let result = JumpResult {
+    JumpResult {
         value: if verified { value } else { None },
         message: (!verified).then(|| {
             let failed: Vec<String> = checks
@@ -815,8 +815,7 @@ fn optimize_jumps(problem: &Problem, jumps: u32) -> JumpResult {
         verified,
         evaluations,
         ..result(outcome, stops)
-    };
-    result
+    }
 }
 
 /// Optimises every jump count of the problem. Finite-difference gains of binding nonlinear

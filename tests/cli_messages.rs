@@ -277,13 +277,16 @@ fn zero_wall_stiffness_runs_in_both_models() {
     let s = Scratch::new("zero-stiffness");
     let text = std::fs::read_to_string("examples/oscar-k1.toml")
         .unwrap()
-        .replace(
-            "loss_n = 0.0",
-            "loss_n = 0.0\nstiffness_n_per_m = 0.0",
-        );
+        .replace("loss_n = 0.0", "loss_n = 0.0\nstiffness_n_per_m = 0.0");
     let spec = s.spec("k0.toml", &text);
     for model in ["paper", "kv-coulomb"] {
-        let v = json(&["simulate", spec.to_str().unwrap(), "--model", model, "--json"]);
+        let v = json(&[
+            "simulate",
+            spec.to_str().unwrap(),
+            "--model",
+            model,
+            "--json",
+        ]);
         assert_eq!(v["model"], model);
         assert!(v["ideal_mean_n"].as_f64().unwrap().is_finite());
         if v["converged"].as_bool().unwrap() {

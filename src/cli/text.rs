@@ -187,9 +187,11 @@ pub fn torque(r: &TorqueReport) -> String {
         mn(t.mean_nm)
     );
     o += &format!(
-        "                           min {}, max {}, rms {}\n",
+        "                           min {} at θ = {:.3}°, max {} at θ = {:.3}°, rms {} (exact)\n",
         mn(t.min_nm),
+        t.min_at_deg,
         mn(t.max_nm),
+        t.max_at_deg,
         mn(t.rms_nm)
     );
     o += &format!(
@@ -244,9 +246,18 @@ pub fn torque(r: &TorqueReport) -> String {
             None => o += "  stalls even on the mean demand\n",
         }
         o += &format!(
-            "  available at {} rpm: {}\n",
+            "  available at {} rpm: {} against a peak drive of {}\n",
             r.rpm,
-            mn(m.available_at_speed_nm)
+            mn(m.available_at_speed_nm),
+            mn(r.torque.max_nm)
+        );
+        o += &format!(
+            "  brake torque (the springs driving the cam): {}{}\n",
+            mn(m.brake_nm),
+            m.gearhead_limit_nm.map_or(String::new(), |l| format!(
+                " against the gearhead's {}",
+                mn(l)
+            ))
         );
     }
     o += &format!(

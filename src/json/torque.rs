@@ -7,14 +7,21 @@ use serde::Serialize;
 pub struct TorqueSummary {
     /// Exact mean motor torque (work per revolution / 2π), N·m.
     pub mean_nm: f64,
-    /// Smallest sampled torque, N·m.
+    /// Smallest motor torque (exact; negative: the springs drive the cam, its magnitude the
+    /// brake torque), N·m.
     pub min_nm: f64,
-    /// Largest sampled torque (peak drive with the assist), N·m.
+    /// Where, degrees.
+    pub min_at_deg: f64,
+    /// Largest motor torque (exact: the peak drive with the assist), N·m.
     pub max_nm: f64,
-    /// Root mean square, N·m.
+    /// Where, degrees.
+    pub max_at_deg: f64,
+    /// Root mean square (exact: an integral), N·m.
     pub rms_nm: f64,
-    /// Peak drive torque if the falling sliders gave nothing back, N·m.
+    /// Peak drive torque if the falling sliders gave nothing back (exact), N·m.
     pub peak_without_assist_nm: f64,
+    /// Where, degrees.
+    pub peak_without_assist_at_deg: f64,
     /// Energy returned by the falling sliders per revolution, J.
     pub assist_energy_j: f64,
     /// Motor work per revolution, J.
@@ -53,6 +60,11 @@ pub struct MotorReport {
     pub stalls_mean: bool,
     /// Available output torque at the spec's speed, N·m.
     pub available_at_speed_nm: f64,
+    /// The gearhead's limit on its output torque, N·m; null when `[motor]` gives none.
+    pub gearhead_limit_nm: Option<f64>,
+    /// The largest torque the springs drive the cam with (the most negative motor torque, as a
+    /// magnitude; 0 when the motor always drives), exact, N·m.
+    pub brake_nm: f64,
 }
 
 /// Rocking summary.

@@ -92,7 +92,7 @@ fn pareto_metric(p: &Problem, j: &JumpResult, which: ParetoLimit) -> Option<f64>
             };
             camdesign::DriveModel::new(law, c.sliders, loads, c.bearing_loss, c.inner_radius)
                 .ok()
-                .map(|m| m.motor_torque(c.omega, 3600).max)
+                .map(|m| m.peak_drive(c.omega).value)
         }
     }
 }
@@ -202,13 +202,18 @@ pub fn report(problem: &Problem, r: &OptimizeResult) -> OptimizeReport {
             .iter()
             .map(|j| PerJumps {
                 jumps: j.jumps,
-                status: j.status,
+                status: j.outcome.as_str(),
                 value: j.value,
                 asymmetry: j.asymmetry,
                 message: j.message.clone(),
                 evaluations: j.evaluations,
-                termination: j.termination.clone(),
-                search_converged: !j.termination.contains("Maximum number of iterations"),
+                termination: j
+                    .stops
+                    .iter()
+                    .map(|s| s.text())
+                    .collect::<Vec<_>>()
+                    .join("; "),
+                search_converged: j.search_converged,
             })
             .collect(),
     }

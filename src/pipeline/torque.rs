@@ -75,10 +75,12 @@ pub fn analyse(
     let omega = rpm * std::f64::consts::TAU / 60.0;
     let model = DriveModel::new(&d.law, d.sliders, loads, d.bearing_loss, d.inner_radius)
         .map_err(|e| drive_error(spec, &e))?;
-    let t = model.motor_torque(omega, samples);
+    let exact = model.torque_report(omega, samples);
+    let t = &exact.series;
+    let x = &exact.extremes;
     let sep = model.separation(omega);
     let motor = d.motor.map(|m| {
-        let peak = m.operating_point(|w| model.motor_torque(w, samples).max);
+        let peak = m.operating_point(|w| model.peak_drive(w).value);
         let mean = m.operating_point(|w| model.motor_torque(w, 12).mean);
         MotorReport {
             operating_rpm: peak.speed.map(rpm_of),
@@ -89,6 +91,8 @@ pub fn analyse(
             operating_rpm_mean: mean.speed.map(rpm_of),
             stalls_mean: mean.stalls,
             available_at_speed_nm: m.available(omega),
+            gearhead_limit_nm: (m.max_output_torque < f64::MAX).then_some(m.max_output_torque),
+            brake_nm: (-x.min.value).max(0.0),
         }
     });
     let rocking = rocking_moment_amplitude(&d.law, d.sliders, loads.mass, omega, samples);
@@ -114,10 +118,13 @@ pub fn analyse(
         samples: t.theta.len(),
         torque: TorqueSummary {
             mean_nm: t.mean,
-            min_nm: t.min,
-            max_nm: t.max,
+            min_nm: x.min.value,
+            min_at_deg: x.min.at_theta.to_degrees(),
+            max_nm: x.max.value,
+            max_at_deg: x.max.at_theta.to_degrees(),
             rms_nm: t.rms,
-            peak_without_assist_nm: t.peak_without_assist,
+            peak_without_assist_nm: x.peak_without_assist.value,
+            peak_without_assist_at_deg: x.peak_without_assist.at_theta.to_degrees(),
             assist_energy_j: t.assist_energy,
             work_per_rev_j: t.work_per_rev,
         },

@@ -177,7 +177,9 @@ fn torque_svg_with_and_without_assist() {
     let law = paper_k1(0.0005);
     let (t, without) = torque_model(&law);
     let peak = without.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    assert!((peak - t.peak_without_assist).abs() <= 1e-9 * peak.abs());
+    // the exact peak bounds the sampled one from above, and 3600 samples come close to it
+    assert!(peak <= t.peak_without_assist * (1.0 + 1e-12));
+    assert!(t.peak_without_assist - peak <= 1e-2 * peak.abs());
     let svg = torque_svg(&t, Some(&without)).unwrap();
     assert_eq!(check(&svg, "Motor torque over one revolution"), 6);
     assert!(svg.contains("mN·m (exact)"));

@@ -145,7 +145,7 @@ fn summary(md: &mut Md, d: &ReportData) {
     }
     if let Some(t) = &d.torque {
         items.push(format!(
-            "mean motor torque {} mN·m (exact), peak {} mN·m (sampled)",
+            "mean motor torque {} mN·m, peak {} mN·m (exact)",
             fx(t.torque.mean_nm * 1e3, 2),
             fx(t.torque.max_nm * 1e3, 2)
         ));
@@ -411,7 +411,8 @@ fn torque_section(md: &mut Md, d: &ReportData) {
 fn torque_tables(md: &mut Md, r: &TorqueReport) {
     let t = &r.torque;
     md.line(&format!(
-        "At {} rpm, {} samples per revolution.",
+        "At {} rpm; the extremes and integrals are exact (between the breakpoints of every \
+         slider's law, with a proven error bound), the plotted series has {} samples per revolution.",
         sig(r.rpm),
         r.samples
     ));
@@ -424,17 +425,27 @@ fn torque_tables(md: &mut Md, r: &TorqueReport) {
             "exact (work per revolution / 2π)",
         ]),
         row(&[
-            "min … max",
-            &format!("{} … {}", mnm(t.min_nm), mnm(t.max_nm)),
+            "peak drive torque",
+            &format!("{} at θ = {}°", mnm(t.max_nm), fx(t.max_at_deg, 2)),
             "mN·m",
-            "sampled",
+            "exact",
         ]),
-        row(&["rms", &mnm(t.rms_nm), "mN·m", "sampled"]),
+        row(&[
+            "least torque (negative: the springs drive the cam, through the gearhead)",
+            &format!("{} at θ = {}°", mnm(t.min_nm), fx(t.min_at_deg, 2)),
+            "mN·m",
+            "exact",
+        ]),
+        row(&["rms", &mnm(t.rms_nm), "mN·m", "exact"]),
         row(&[
             "peak without the springs' assist",
-            &mnm(t.peak_without_assist_nm),
+            &format!(
+                "{} at θ = {}°",
+                mnm(t.peak_without_assist_nm),
+                fx(t.peak_without_assist_at_deg, 2)
+            ),
             "mN·m",
-            "sampled",
+            "exact",
         ]),
         row(&[
             "energy returned by the falling sliders",
@@ -502,7 +513,24 @@ fn torque_tables(md: &mut Md, r: &TorqueReport) {
                 ],
                 vec![
                     "available output torque at the spec's speed".into(),
-                    format!("{} mN·m", fx(m.available_at_speed_nm * 1e3, 2)),
+                    format!(
+                        "{} mN·m against a peak drive of {} mN·m",
+                        fx(m.available_at_speed_nm * 1e3, 2),
+                        fx(r.torque.max_nm * 1e3, 2)
+                    ),
+                ],
+                vec![
+                    "brake torque (the springs driving the cam)".into(),
+                    match m.gearhead_limit_nm {
+                        Some(l) => format!(
+                            "{} mN·m against the gearhead's {} mN·m",
+                            fx(m.brake_nm * 1e3, 2),
+                            fx(l * 1e3, 2)
+                        ),
+                        None => {
+                            format!("{} mN·m (no gearhead limit given)", fx(m.brake_nm * 1e3, 2))
+                        }
+                    },
                 ],
             ],
         );

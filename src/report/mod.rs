@@ -236,6 +236,16 @@ impl ReportData {
             } else if m.stalls_mean {
                 out.push("Even the mean torque demand stalls the motor.".into());
             }
+            if let Some(limit) = m.gearhead_limit_nm
+                && m.brake_nm > limit
+            {
+                out.push(format!(
+                    "The springs drive the cam back through the gearhead with up to {} mN·m, \
+                     above its {} mN·m limit: a one-way drive or a brake must take it.",
+                    fx(m.brake_nm * 1e3, 2),
+                    fx(limit * 1e3, 2)
+                ));
+            }
         }
         for c in self.failed_checks() {
             if c.relation == Relation::Condition {

@@ -117,9 +117,12 @@ fn filled() -> ReportData {
         torque: TorqueSummary {
             mean_nm: 0.0061,
             min_nm: -0.529,
+            min_at_deg: 330.0,
             max_nm: 0.489,
+            max_at_deg: 320.0,
             rms_nm: 0.2,
             peak_without_assist_nm: 0.6,
+            peak_without_assist_at_deg: 310.0,
             assist_energy_j: 3.2,
             work_per_rev_j: 0.038,
         },
@@ -138,6 +141,8 @@ fn filled() -> ReportData {
             operating_rpm_mean: Some(50.0),
             stalls_mean: false,
             available_at_speed_nm: 0.1,
+            gearhead_limit_nm: Some(0.1),
+            brake_nm: 0.529,
         }),
         rocking: RockingReport {
             amplitude_nm: 0.001,
@@ -253,7 +258,9 @@ fn report_filled_has_every_section_and_link() {
     assert!(md.contains("1.0819"));
     // exact vs sampled
     assert!(md.contains("exact (work per revolution / 2π)") && md.contains("| sampled |"));
-    assert!(md.contains("6.10") && md.contains("-529.00 … 489.00"));
+    assert!(md.contains("6.10") && md.contains("| -529.00 at θ = 330.00° |"));
+    assert!(md.contains("| 489.00 at θ = 320.00° |"));
+    assert!(md.contains("| 529.00 mN·m against the gearhead's 100.00 mN·m |"));
     // caveats
     assert!(md.contains("3 sharp corners (radius 0)"));
     assert!(md.contains("One is a crest"));
@@ -406,7 +413,7 @@ fn report_from_the_commands_reports() {
     clean(&md);
     assert!(md.contains("## Torque and motor") && md.contains("### Motor"));
     assert!(md.contains("### Follower separation (exact)"));
-    assert!(md.contains("At 10.00 rpm, 720 samples per revolution."));
+    assert!(md.contains("the plotted series has 720 samples per revolution."));
     assert!(md.contains("| rocking moment amplitude |"));
     // a sharp law: its crest corner is counted for the caveats
     let path = std::path::Path::new("examples/oscar-k1.toml");

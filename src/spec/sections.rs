@@ -171,6 +171,9 @@ pub struct LimitsSection {
     pub speed_rpm: Option<f64>,
     /// Peak drive torque at the cam, mN·m (default: what the `[motor]` offers at the speed).
     pub max_motor_torque_mnm: Option<f64>,
+    /// Largest torque the springs may drive the cam with (the most negative motor torque, as a
+    /// magnitude), mN·m (default: the gearhead's `max_output_torque_mnm`, else none).
+    pub max_brake_torque_mnm: Option<f64>,
     /// Largest ideal ripple cv.
     pub max_ripple_cv: Option<f64>,
     /// Smallest follower contact margin at the speed, N.

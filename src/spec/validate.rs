@@ -464,6 +464,14 @@ impl SpecFile {
             Some(t) => Some(positive("limits.max_motor_torque_mnm", t, "mN·m")? / 1000.0),
             None => d.motor.map(|mo| mo.available(omega)),
         };
+        let brake = match l.max_brake_torque_mnm {
+            Some(t) => Some(positive("limits.max_brake_torque_mnm", t, "mN·m")? / 1000.0),
+            // a motor without a gearhead limit stores it as f64::MAX: no brake limit then
+            None => d
+                .motor
+                .map(|mo| mo.max_output_torque)
+                .filter(|t| *t < f64::MAX),
+        };
         let ripple = match l.max_ripple_cv {
             Some(v) => Some(positive("limits.max_ripple_cv", v, "")?),
             None => None,
@@ -479,6 +487,7 @@ impl SpecFile {
             None => None,
         };
         let needs_spring = torque.is_some()
+            || brake.is_some()
             || margin.is_some()
             || objective == optimizer::Objective::MinPeakTorque;
         if needs_spring && d.loads.is_none() {
@@ -517,6 +526,7 @@ impl SpecFile {
                 preload_min: pmin,
                 preload_max: pmax,
                 max_motor_torque: torque,
+                max_brake_torque: brake,
                 max_ripple_cv: ripple,
                 min_separation_margin: margin,
             },

@@ -65,11 +65,16 @@ pub(crate) struct TorqueSweep<'a> {
     pieces: &'a [SliderPiece],
     forces: Forces,
     pieces_theta: Vec<ThetaPiece>,
+    /// Periods of the motor torque per revolution (the slider count).
+    periods: usize,
 }
 
 impl<'a> TorqueSweep<'a> {
-    /// Builds every θ-piece: the breakpoints are the starts of every slider's pieces shifted by
-    /// its phase `2πi/n`. Each slider on a line contributes an affine term referred to the
+    /// Builds every θ-piece of one period `[0, 2π/n)`: the motor torque of `n` identical
+    /// sliders at the phases `2πi/n` repeats every `2π/n` exactly, so its extremes over a
+    /// revolution are those of one period (where each of the law's breakpoints is crossed by
+    /// exactly one slider), found at their first occurrence. The breakpoints are the starts of
+    /// every slider's pieces shifted by its phase `2πi/n`. Each slider on a line contributes an affine term referred to the
     /// angle where it entered the line (so no extrapolation over the revolution cancels
     /// digits); the affine part of a θ-piece is summed afresh at its start (`O(n)` per piece).
     /// Sliders on curves are listed.
@@ -152,8 +157,9 @@ impl<'a> TorqueSweep<'a> {
         let mut out = Vec::new();
         let mut cur = 0.0;
         let mut e = 0;
+        let end = TAU / n as f64;
         loop {
-            let next = events.get(e).map_or(TAU, |ev| ev.0);
+            let next = events.get(e).map_or(end, |ev| ev.0).min(end);
             if next > cur {
                 let acc = affine(&line, cur);
                 out.push(ThetaPiece {
@@ -165,7 +171,7 @@ impl<'a> TorqueSweep<'a> {
                 });
                 cur = next;
             }
-            if e == events.len() {
+            if e == events.len() || cur >= end {
                 break;
             }
             // apply every event at this angle
@@ -179,6 +185,7 @@ impl<'a> TorqueSweep<'a> {
             pieces,
             forces,
             pieces_theta: out,
+            periods: n,
         }
     }
 
@@ -302,7 +309,7 @@ impl<'a> TorqueSweep<'a> {
         }
     }
 
-    /// `∫_0^{2π} T² dθ`: closed form on affine θ-pieces (`w (f_a² + f_a f_b + f_b²)/3`),
+    /// `∫_0^{2π} T² dθ` (`n` times the integral over the period): closed form on affine θ-pieces (`w (f_a² + f_a f_b + f_b²)/3`),
     /// global adaptive Gauss–Kronrod on the others, refined until the summed error estimate is
     /// below `1e-13` of their gross `∫ T²`. Returns the value and the error estimate.
     pub(crate) fn square_integral(&self) -> (f64, f64) {
@@ -321,7 +328,8 @@ impl<'a> TorqueSweep<'a> {
         }
         let f = |i: usize, th: f64| self.eval(which[i], th, false).0.powi(2);
         let (values, err) = integrate_all(&spans, &f, 1e-13);
-        (affine + values.iter().sum::<f64>(), err)
+        let k = self.periods as f64;
+        (k * (affine + values.iter().sum::<f64>()), k * err)
     }
 }
 

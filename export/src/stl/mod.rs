@@ -413,13 +413,41 @@ impl Across {
     }
 }
 
+/// Whether `a` and `b` are lines of the same slope (the joint between them is no corner).
+fn collinear(a: &Segment, b: &Segment) -> bool {
+    match (a, b) {
+        (Segment::Line(p), Segment::Line(q)) => (p.slope() - q.slope()).abs() <= 1e-12,
+        _ => false,
+    }
+}
+
 /// Chooses the angles of the vertex lines and the vertices on each.
 fn plan(surface: &CamLaw, body: &CamBody, tol: f64) -> Result<Vec<LinePlan>, ExportError> {
     let (ri, ro) = (body.inner_radius, body.outer_radius);
     let steps = Steps::new(surface.pitch_radius(), ri, ro, tol);
     let mut theta = Vec::new();
-    for g in surface.segments() {
-        steps.subdivide(g, &mut theta);
+    // a joint between two lines of one slope is no corner: a run of such lines is planned as
+    // the one line it is (a polyline of many collinear corners would otherwise pay a vertex
+    // line for each)
+    let segments = surface.segments();
+    let mut i = 0;
+    while i < segments.len() {
+        let mut j = i;
+        while j + 1 < segments.len() && collinear(&segments[j], &segments[j + 1]) {
+            j += 1;
+        }
+        match (&segments[i], &segments[j]) {
+            (Segment::Line(a), Segment::Line(b)) if j > i => {
+                let run = camdesign::Line::new(a.s0, a.h0, b.s1, b.h1);
+                steps.subdivide(&Segment::Line(run), &mut theta);
+            }
+            _ => {
+                for g in &segments[i..=j] {
+                    steps.subdivide(g, &mut theta);
+                }
+            }
+        }
+        i = j + 1;
     }
     theta.push(TAU);
     merge_tiny(

@@ -162,6 +162,22 @@ pub fn drive_error_key(e: &LawError) -> Option<SpecKey> {
     }
 }
 
+/// The spec key of a builder or motor parameter a `LawError::BadParameter` names; `None`
+/// for a parameter the spec does not give.
+pub fn parameter_key(p: camdesign::Parameter) -> Option<&'static str> {
+    use camdesign::Parameter as P;
+    Some(match p {
+        P::StallTorque => "motor.stall_torque_mnm",
+        P::NoLoadSpeed => "motor.no_load_rpm",
+        P::GearRatio => "motor.gear_ratio",
+        P::GearEfficiency => "motor.gear_efficiency",
+        P::MaxOutputTorque => "motor.max_output_torque_mnm",
+        P::AdvanceFraction => "law.advance_fraction",
+        P::DwellFraction => "law.dwell_fraction",
+        _ => return None,
+    })
+}
+
 /// The spec key a stick–slip error comes from: the wall parameter it names, or `[wall]` for
 /// any other error of the run.
 pub fn wall_error_key(e: &LawError) -> SpecKey {

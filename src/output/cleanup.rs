@@ -32,6 +32,18 @@ pub fn temp_path(dir: &Path, name: &str, kind: &str) -> PathBuf {
     dir.join(format!(".{name}.{kind}-{}", std::process::id()))
 }
 
+/// [`temp_path`] for a new output, after removing the stale temporaries of `name` in `dir`
+/// ([`remove_stale`]).
+pub fn fresh_temp(dir: &Path, name: &str, kind: &str) -> PathBuf {
+    remove_stale(dir, name);
+    temp_path(dir, name, kind)
+}
+
+/// The error of an output refused because a signal is being handled.
+fn stopping() -> std::io::Error {
+    std::io::Error::new(std::io::ErrorKind::Interrupted, "stopped by a signal")
+}
+
 /// Creates the temporary `path` with `create`, registered so that a signal removes it. The
 /// creation runs under the registry's lock, so a signal cannot slip between creating and
 /// registering; once a signal is being handled nothing new is created (an interrupted error).
@@ -41,10 +53,7 @@ pub fn create<T>(
 ) -> std::io::Result<T> {
     let mut r = registry();
     if r.stopping {
-        return Err(std::io::Error::new(
-            std::io::ErrorKind::Interrupted,
-            "stopped by a signal",
-        ));
+        return Err(stopping());
     }
     let made = create(path)?;
     r.paths.push(path.to_path_buf());
@@ -58,10 +67,7 @@ pub fn create<T>(
 pub fn commit(path: &Path, rename: impl FnOnce() -> std::io::Result<()>) -> std::io::Result<()> {
     let mut r = registry();
     if r.stopping {
-        return Err(std::io::Error::new(
-            std::io::ErrorKind::Interrupted,
-            "stopped by a signal",
-        ));
+        return Err(stopping());
     }
     let done = rename();
     r.paths.retain(|p| p != path);

@@ -70,11 +70,10 @@ pub fn write_dir(out: &Path, files: &[OutputFile], force: bool) -> anyhow::Resul
         .file_name()
         .ok_or_else(|| OutputError(format!("--out {}: not a directory name", out.display())))?;
     let name = name.to_string_lossy();
-    let tmp = super::cleanup::temp_path(&parent, &name, "tmp");
+    let tmp = super::cleanup::fresh_temp(&parent, &name, "tmp");
     let result = (|| -> std::io::Result<()> {
         // missing parents are made, like `mkdir -p` (the README's `--out out/NAME` needs it)
         std::fs::create_dir_all(&parent)?;
-        super::cleanup::remove_stale(&parent, &name);
         if tmp.exists() {
             std::fs::remove_dir_all(&tmp)?;
         }

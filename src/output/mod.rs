@@ -25,8 +25,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
         .file_name()
         .with_context(|| format!("{} is not a file path", path.display()))?;
     let name = name.to_string_lossy();
-    cleanup::remove_stale(&dir, &name);
-    let tmp = cleanup::temp_path(&dir, &name, "tmp");
+    let tmp = cleanup::fresh_temp(&dir, &name, "tmp");
     let result = (|| -> std::io::Result<()> {
         let mut f = cleanup::create(&tmp, |p| std::fs::File::create(p))?;
         f.write_all(bytes)?;

@@ -52,8 +52,7 @@ impl Sink {
         };
         // not `write_atomic`'s temporary name: the two must never meet
         let name = name.to_string_lossy();
-        super::cleanup::remove_stale(&dir, &name);
-        let tmp = super::cleanup::temp_path(&dir, &name, "sweep");
+        let tmp = super::cleanup::fresh_temp(&dir, &name, "sweep");
         let file = super::cleanup::create(&tmp, |p| File::create(p)).map_err(cannot)?;
         Ok(Sink {
             inner: SinkKind::File {

@@ -1,6 +1,6 @@
 //! The `[law]` section: the OSCAR family or a polyline, built into a [`CamLaw`].
 
-use camdesign::{CamLaw, LawError, OscarParams, Parameter};
+use camdesign::{CamLaw, LawError, OscarParams};
 
 use super::error::{Invalid, invalid};
 use super::limits::*;
@@ -173,6 +173,11 @@ impl LawSection {
 
 /// Attaches a builder error to the spec key it comes from.
 fn law_error(e: LawError, blend_key: &str, points_key: Option<&str>) -> Invalid {
+    if let LawError::BadParameter { parameter, .. } = &e
+        && let Some(key) = crate::keys::parameter_key(*parameter)
+    {
+        return invalid(key, e.to_string());
+    }
     let key = match (&e, points_key) {
         (
             LawError::FilletTooLarge {
@@ -195,20 +200,6 @@ fn law_error(e: LawError, blend_key: &str, points_key: Option<&str>) -> Invalid 
             }
         }
         (LawError::BadCorner { corner, .. }, Some(p)) => format!("{p}[{corner}]"),
-        (
-            LawError::BadParameter {
-                parameter: Parameter::AdvanceFraction,
-                ..
-            },
-            _,
-        ) => "law.advance_fraction".to_string(),
-        (
-            LawError::BadParameter {
-                parameter: Parameter::DwellFraction,
-                ..
-            },
-            _,
-        ) => "law.dwell_fraction".to_string(),
         (_, Some(p)) => p.to_string(),
         (_, None) => "law".to_string(),
     };

@@ -117,16 +117,10 @@ impl SpecFile {
                     },
                 };
                 motor.validate().map_err(|e| {
-                    use camdesign::Parameter as P;
                     let key = match &e {
-                        camdesign::LawError::BadParameter { parameter, .. } => match parameter {
-                            P::StallTorque => "motor.stall_torque_mnm",
-                            P::NoLoadSpeed => "motor.no_load_rpm",
-                            P::GearRatio => "motor.gear_ratio",
-                            P::GearEfficiency => "motor.gear_efficiency",
-                            P::MaxOutputTorque => "motor.max_output_torque_mnm",
-                            _ => "motor",
-                        },
+                        camdesign::LawError::BadParameter { parameter, .. } => {
+                            crate::keys::parameter_key(*parameter).unwrap_or("motor")
+                        }
                         _ => "motor",
                     };
                     invalid(key, e.to_string())

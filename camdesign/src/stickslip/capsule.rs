@@ -216,9 +216,7 @@ impl WallBank for PaperBank {
     }
 
     fn peak_elastic(&self, k: f64) -> f64 {
-        self.x_wall
-            .iter()
-            .fold(0.0, |m: f64, &x| m.max((k * x).abs()))
+        peak_elastic(&self.x_wall, k)
     }
 
     fn walls(&self, x: &[f64]) -> Vec<Wall> {
@@ -234,6 +232,11 @@ impl WallBank for PaperBank {
             })
             .collect()
     }
+}
+
+/// The largest elastic force `|k x_wall|` over the sliders' wall displacements.
+fn peak_elastic(x_wall: &[f64], k: f64) -> f64 {
+    x_wall.iter().fold(0.0, |m: f64, &x| m.max((k * x).abs()))
 }
 
 /// The Kelvin–Voigt–Coulomb walls of every slider: the shared constants and the state as
@@ -270,9 +273,7 @@ impl WallBank for KvBank {
     }
 
     fn peak_elastic(&self, k: f64) -> f64 {
-        self.x_wall
-            .iter()
-            .fold(0.0, |m: f64, &x| m.max((k * x).abs()))
+        peak_elastic(&self.x_wall, k)
     }
 
     fn walls(&self, x: &[f64]) -> Vec<Wall> {

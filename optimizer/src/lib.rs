@@ -8,8 +8,10 @@
 //!
 //! - **Convex core** ([`lp`]): with the slope angles fixed, lengths, heights and fillet radii
 //!   enter the duty fractions, stroke, slope limits, fillet fits, dwell and separation bounds
-//!   linearly; Clarabel solves that LP, and the angles are updated from its solution until they
-//!   settle (sequential LP). Its duals give `d objective / d limit` of each linear
+//!   linearly; a small dense simplex method ([`simplex`]) solves that LP to an exact,
+//!   KKT-checked vertex (Clarabel where it gives no checked optimum, and for the certificate of
+//!   an infeasible LP), and the angles are updated from its solution until they settle
+//!   (sequential LP). Its duals give `d objective / d limit` of each linear
 //!   limit; a primal-infeasibility certificate names the conflicting limits.
 //! - **Nonlinear layer** ([`search`]): a Nelder–Mead search (argmin) over what the LP cannot
 //!   see — the fall's shape (its slope relative to the limit for `oscar`, the exponent `p` of
@@ -29,6 +31,7 @@ pub mod lp;
 mod outcome;
 mod problem;
 pub mod search;
+pub mod simplex;
 mod verify;
 
 pub use crate::error::OptimizeError;

@@ -1,5 +1,6 @@
-//! The convex core: one jump of the law as a linear programme solved by Clarabel, with the
-//! slope angles of the pieces fixed at a linearisation point (sequential LP).
+//! The convex core: one jump of the law as a linear programme, with the slope angles of the
+//! pieces fixed at a linearisation point (sequential LP), solved by the dense simplex method
+//! of [`crate::simplex`] (Clarabel where the simplex gives no checked optimum).
 //!
 //! # Variables (mm, per jump of horizontal length `P = 2π r_p / k` in the developed plane)
 //! `Lw` (dwell line), `Lr` (rise line), `H` (sharp-corner height), `L_j`, `H_j` (the `m` fall
@@ -24,9 +25,10 @@
 //! Objective: maximise `Δd = (retract − advance) / P` with retract `Lr + τ_A ρ_A + κ_B ρ_B`
 //! and advance `Σ L_j − κ_B ρ_B + τ_D ρ_D` (`κ_B` places the crest apex), exact for fixed
 //! angles. The angles are then updated from the solution and the LP re-solved until they settle.
-//! Duals become `d objective / d limit` in the limit's unit; a primal infeasibility certificate names the
+//! Duals become `d objective / d limit` in the limit's unit; Clarabel's primal infeasibility certificate names the
 //! conflicting rows.
 
+use crate::simplex::SimplexOutcome;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
@@ -210,8 +212,31 @@ impl JumpLp {
         coeffs(a).convex
     }
 
-    /// Solves the LP at the given angles.
+    /// Solves the LP at the given angles: by the dense simplex method ([`crate::simplex`]),
+    /// whose vertex is KKT-checked; Clarabel decides whatever the simplex does not answer
+    /// with a checked optimum (an infeasible LP, whose certificate names the conflicting rows,
+    /// or a failed check).
     pub fn solve(&self, a: &Angles) -> LpOutcome {
+        let posed = self.pose(a);
+        let n = posed.q.len();
+        let mut dense = vec![0.0; posed.rows.len() * n];
+        for (k, row) in posed.rows.iter().enumerate() {
+            dense[k * n..(k + 1) * n].copy_from_slice(row);
+        }
+        match crate::simplex::solve(&posed.q, &dense, &posed.b, posed.n_eq) {
+            SimplexOutcome::Optimal { x, z, .. } => {
+                LpOutcome::Solved(posed.solution(&x, &z, self.period, a))
+            }
+            _ => posed.solve_clarabel(self.period, a),
+        }
+    }
+
+    /// Solves the LP at the given angles with Clarabel alone (the reference of [`Self::solve`]).
+    pub fn solve_clarabel(&self, a: &Angles) -> LpOutcome {
+        self.pose(a).solve_clarabel(self.period, a)
+    }
+
+    fn pose(&self, a: &Angles) -> Posed {
         let m = self.pieces();
         let (lw, lr, h) = (0usize, 1usize, 2usize);
         let l = |j: usize| 3 + j;
@@ -347,7 +372,6 @@ impl JumpLp {
             q[rho(i)] += 1e-5;
         }
         let n_eq = r.eq.len();
-        let n_le = r.le.len();
         let all: Vec<_> = r.eq.iter().chain(r.le.iter()).collect();
         let mut dense = vec![vec![0.0; nvar]; all.len()];
         let mut b = Vec::with_capacity(all.len());
@@ -357,7 +381,65 @@ impl JumpLp {
             }
             b.push(*rhs);
         }
-        let a_mat = csc_from_dense(&dense, nvar);
+        Posed {
+            q,
+            rows: dense,
+            b,
+            n_eq,
+            kinds: all.iter().map(|(_, _, k, i)| (*k, *i)).collect(),
+            m,
+            c,
+        }
+    }
+}
+
+/// One jump LP as data: `min qᵀx`, rows `0..n_eq` equalities, the rest `≤`.
+struct Posed {
+    q: Vec<f64>,
+    rows: Vec<Vec<f64>>,
+    b: Vec<f64>,
+    n_eq: usize,
+    kinds: Vec<(RowKind, usize)>,
+    m: usize,
+    c: Coeffs,
+}
+
+impl Posed {
+    /// The jump solution of a primal `x` and duals `z` (`q + Aᵀz = 0`).
+    fn solution(&self, x: &[f64], z: &[f64], period: f64, a: &Angles) -> JumpSolution {
+        let m = self.m;
+        let c = &self.c;
+        let (lw, lr, h) = (0usize, 1usize, 2usize);
+        let l = |j: usize| 3 + j;
+        let hj = |j: usize| 3 + m + j;
+        let rho = |i: usize| 3 + 2 * m + i;
+        let retract = x[lr] + c.tau[0] * x[rho(0)] + c.kappa_b * x[rho(1)];
+        let advance: f64 = (0..m).map(|j| x[l(j)]).sum::<f64>() - c.kappa_b * x[rho(1)]
+            + c.tau[m + 1] * x[rho(m + 1)];
+        let duals = self
+            .kinds
+            .iter()
+            .zip(z.iter())
+            .map(|(&(k, i), &z)| (k, i, z / period))
+            .collect();
+        JumpSolution {
+            lw: x[lw],
+            lr: x[lr],
+            h: x[h],
+            l: (0..m).map(|j| x[l(j)]).collect(),
+            hj: (0..m).map(|j| x[hj(j)]).collect(),
+            rho: (0..m + 2).map(|i| x[rho(i)].max(0.0)).collect(),
+            asymmetry: (retract - advance) / period,
+            duals,
+            angles: a.clone(),
+        }
+    }
+
+    fn solve_clarabel(&self, period: f64, a: &Angles) -> LpOutcome {
+        let nvar = self.q.len();
+        let n_eq = self.n_eq;
+        let n_le = self.b.len() - n_eq;
+        let a_mat = csc_from_dense(&self.rows, nvar);
         let p = CscMatrix::zeros((nvar, nvar));
         let cones: Vec<SupportedConeT<f64>> = vec![ZeroConeT(n_eq), NonnegativeConeT(n_le)];
         let settings = DefaultSettingsBuilder::default()
@@ -368,40 +450,20 @@ impl JumpLp {
             .tol_feas(1e-11)
             .build()
             .expect("valid settings");
-        let mut solver = match DefaultSolver::new(&p, &q, &a_mat, &b, &cones, settings) {
+        let mut solver = match DefaultSolver::new(&p, &self.q, &a_mat, &self.b, &cones, settings) {
             Ok(s) => s,
             Err(e) => return LpOutcome::Failed(format!("{e:?}")),
         };
         solver.solve();
         let sol = &solver.solution;
-        let kinds: Vec<(RowKind, usize)> = all.iter().map(|(_, _, k, i)| (*k, *i)).collect();
         match sol.status {
             SolverStatus::Solved | SolverStatus::AlmostSolved => {
-                let x = &sol.x;
-                let retract = x[lr] + c.tau[0] * x[rho(0)] + c.kappa_b * x[rho(1)];
-                let advance: f64 = (0..m).map(|j| x[l(j)]).sum::<f64>() - c.kappa_b * x[rho(1)]
-                    + c.tau[m + 1] * x[rho(m + 1)];
-                let duals = kinds
-                    .iter()
-                    .zip(sol.z.iter())
-                    .map(|(&(k, i), &z)| (k, i, z / self.period))
-                    .collect();
-                LpOutcome::Solved(JumpSolution {
-                    lw: x[lw],
-                    lr: x[lr],
-                    h: x[h],
-                    l: (0..m).map(|j| x[l(j)]).collect(),
-                    hj: (0..m).map(|j| x[hj(j)]).collect(),
-                    rho: (0..m + 2).map(|i| x[rho(i)].max(0.0)).collect(),
-                    asymmetry: (retract - advance) / self.period,
-                    duals,
-                    angles: a.clone(),
-                })
+                LpOutcome::Solved(self.solution(&sol.x, &sol.z, period, a))
             }
             SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
                 let zmax = sol.z.iter().fold(0.0f64, |m, z| m.max(z.abs()));
                 let mut named: Vec<RowKind> = Vec::new();
-                for (&(k, _), &z) in kinds.iter().zip(sol.z.iter()) {
+                for (&(k, _), &z) in self.kinds.iter().zip(sol.z.iter()) {
                     if z.abs() > 1e-6 * zmax && !named.contains(&k) {
                         named.push(k);
                     }
@@ -536,5 +598,66 @@ mod tests {
         assert!(rows.contains(&RowKind::Stroke), "{rows:?}");
         assert!(rows.contains(&RowKind::FallAngle), "{rows:?}");
         assert!(rows.contains(&RowKind::RiseAngle), "{rows:?}");
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(300))]
+
+        /// The simplex answers every jump LP Clarabel solves, with a checked vertex of the
+        /// same objective (the optimum is unique only up to Clarabel's tolerance, so the
+        /// objective and `Δd` are compared, not the variables), and agrees where it is
+        /// infeasible.
+        #[test]
+        fn lp_simplex_matches_clarabel_on_random_jumps(
+            pieces in 1usize..=4,
+            k in 1u32..=4,
+            fall_deg in 40.0..85.0f64,
+            rise_deg in 10.0..60.0f64,
+            stroke in 2.0..14.0f64,
+            blend in 0.0..1.0f64,
+            dwell in 0.0..0.1f64,
+            ratios in proptest::collection::vec(0.2..1.0f64, 4),
+            rise in 0.05..0.8f64,
+            falls in proptest::collection::vec(0.3..1.45f64, 4),
+            sep in proptest::collection::vec(proptest::option::of(0.0..2.0f64), 4),
+        ) {
+            let r_p: f64 = 10.0;
+            let period = TAU * r_p / k as f64;
+            let lp = JumpLp {
+                period,
+                stroke: (stroke, stroke),
+                fall_slope_max: 0.9 * fall_deg.to_radians().tan(),
+                rise_slope_max: 0.9 * rise_deg.to_radians().tan(),
+                fall_ratio: ratios[..pieces].to_vec(),
+                fall_share: vec![1.0 / pieces as f64; pieces],
+                min_blend: blend,
+                min_crest: 0.0,
+                min_dwell: dwell * period,
+                separation_bounds: sep[..pieces].to_vec(),
+            };
+            let angles = Angles { rise, falls: falls[..pieces].to_vec() };
+            let posed = lp.pose(&angles);
+            let n = posed.q.len();
+            let dense: Vec<f64> = posed.rows.iter().flatten().copied().collect();
+            let simplex = crate::simplex::solve(&posed.q, &dense, &posed.b, posed.n_eq);
+            match (lp.solve_clarabel(&angles), simplex) {
+                (LpOutcome::Solved(c), SimplexOutcome::Optimal { x, z, value }) => {
+                    let cx: Vec<f64> = (0..n).map(|i| match i {
+                        0 => c.lw, 1 => c.lr, 2 => c.h,
+                        i if i < 3 + pieces => c.l[i - 3],
+                        i if i < 3 + 2 * pieces => c.hj[i - 3 - pieces],
+                        i => c.rho[i - 3 - 2 * pieces],
+                    }).collect();
+                    let cv: f64 = posed.q.iter().zip(&cx).map(|(a, b)| a * b).sum();
+                    proptest::prop_assert!((value - cv).abs() <= 1e-8 * (1.0 + cv.abs()),
+                        "objective: simplex {value}, clarabel {cv}");
+                    let s = posed.solution(&x, &z, period, &angles);
+                    proptest::prop_assert!((s.asymmetry - c.asymmetry).abs() <= 1e-8,
+                        "Δd: simplex {}, clarabel {}", s.asymmetry, c.asymmetry);
+                }
+                (LpOutcome::Infeasible(_), SimplexOutcome::Infeasible) => {}
+                (c, s) => proptest::prop_assert!(false, "clarabel {c:?}, simplex {s:?}"),
+            }
+        }
     }
 }

@@ -1,4 +1,6 @@
-//! Benchmarks of the convex core (one LP, the sequential LP) and of a whole optimisation.
+//! Benchmarks of the convex core (one LP by the simplex method and by Clarabel, the sequential
+//! LP) and of a whole optimisation (`fall_chain_k1-3_torque_limited` is
+//! `examples/oscar-torque-limited.toml`'s problem).
 
 use std::f64::consts::TAU;
 use std::hint::black_box;
@@ -70,8 +72,11 @@ fn bench(c: &mut Criterion) {
         rise: 0.16,
         falls: vec![1.38],
     };
-    c.bench_function("clarabel_jump_lp_single_solve", |b| {
+    c.bench_function("jump_lp_single_solve_simplex", |b| {
         b.iter(|| black_box(&lp).solve(&angles))
+    });
+    c.bench_function("jump_lp_single_solve_clarabel", |b| {
+        b.iter(|| black_box(&lp).solve_clarabel(&angles))
     });
     c.bench_function("sequential_lp_to_convergence", |b| {
         b.iter(|| {

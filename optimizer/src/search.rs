@@ -4,6 +4,7 @@
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::f64::consts::TAU;
+use std::rc::Rc;
 
 use argmin::core::{CostFunction, Error as ArgminError, Executor, State};
 use argmin::solver::neldermead::NelderMead;
@@ -111,15 +112,21 @@ struct Candidate {
     fillets: Vec<f64>,
 }
 
-/// A scored design of the outer space.
+/// A point of the outer space designed and analysed. Nothing here depends on the limits that
+/// [`Search::violations`] checks against the metrics (the torque and ripple bounds), so the
+/// re-optimisations that relax one of those share these with the first search.
 #[derive(Debug, Clone)]
-struct Scored {
-    score: f64,
-    violation: f64,
-    broken: Vec<String>,
-    /// The design, when it meets every limit.
-    candidate: Option<Candidate>,
+struct Evaluated {
+    metrics: Metrics,
+    preload: f64,
+    solution: JumpSolution,
+    corners: Vec<(f64, f64)>,
+    fillets: Vec<f64>,
 }
+
+/// Every point evaluated for one jump count, by the bits of its clamped outer point (`None`
+/// where no law was built).
+type Designs = Rc<RefCell<HashMap<Vec<u64>, Option<Evaluated>>>>;
 
 /// A jump solution built into a law.
 struct Built {
@@ -136,8 +143,8 @@ struct Search<'a> {
     best: RefCell<Option<Candidate>>,
     least_violating: RefCell<Option<(f64, Vec<String>)>>,
     evaluations: RefCell<usize>,
-    /// Every design evaluated, by the bits of its clamped outer point.
-    memo: RefCell<HashMap<Vec<u64>, Option<Scored>>>,
+    /// Every design evaluated (shared with the searches of relaxed problems).
+    designs: Designs,
 }
 
 fn mm(v: f64) -> f64 {
@@ -145,7 +152,14 @@ fn mm(v: f64) -> f64 {
 }
 
 impl<'a> Search<'a> {
+    #[cfg(test)]
     fn new(problem: &'a Problem, jumps: u32) -> Search<'a> {
+        Search::with_designs(problem, jumps, Designs::default())
+    }
+
+    /// A search that looks designs up in (and adds them to) `designs`, which must come from
+    /// searches of the same problem up to the torque and ripple bounds.
+    fn with_designs(problem: &'a Problem, jumps: u32, designs: Designs) -> Search<'a> {
         let c = &problem.capsule;
         let l = &problem.limits;
         let period = mm(TAU * c.pitch_radius / jumps as f64);
@@ -175,7 +189,7 @@ impl<'a> Search<'a> {
             best: RefCell::new(None),
             least_violating: RefCell::new(None),
             evaluations: RefCell::new(0),
-            memo: RefCell::new(HashMap::new()),
+            designs,
         }
     }
 
@@ -466,47 +480,47 @@ impl<'a> Search<'a> {
         // the design depends on the point clamped into the unit box only: points outside it
         // (the simplex steps out at the bounds) repeat designs, which are looked up
         let key: Vec<u64> = u.iter().map(|&x| x.clamp(0.0, 1.0).to_bits()).collect();
-        let known = self.memo.borrow().get(&key).cloned();
+        let known = self.designs.borrow().get(&key).cloned();
         let point = match known {
             Some(p) => p,
             None => {
                 let p = self.evaluate_design(u);
-                self.memo.borrow_mut().insert(key, p.clone());
+                self.designs.borrow_mut().insert(key, p.clone());
                 p
             }
         };
         let Some(point) = point else {
             return 1e3 + outside;
         };
-        if point.violation == 0.0 && outside == 0.0 && point.score.is_finite() {
-            let better = self
-                .best
-                .borrow()
-                .as_ref()
-                .is_none_or(|b| point.score > b.score);
-            if let (true, Some(c)) = (better, point.candidate) {
-                *self.best.borrow_mut() = Some(c);
+        let score = self.score(&point.metrics, point.preload);
+        let (violation, broken) = self.violations(&point.metrics);
+        if violation == 0.0 && outside == 0.0 && score.is_finite() {
+            let better = self.best.borrow().as_ref().is_none_or(|b| score > b.score);
+            if better {
+                *self.best.borrow_mut() = Some(Candidate {
+                    score,
+                    preload: point.preload,
+                    solution: point.solution,
+                    corners: point.corners,
+                    fillets: point.fillets,
+                });
             }
         } else {
             let lv = self
                 .least_violating
                 .borrow()
                 .as_ref()
-                .is_none_or(|(v, _)| point.violation < *v);
+                .is_none_or(|(v, _)| violation < *v);
             if lv {
-                *self.least_violating.borrow_mut() = Some((point.violation, point.broken));
+                *self.least_violating.borrow_mut() = Some((violation, broken));
             }
         }
-        let s = if point.score.is_finite() {
-            point.score
-        } else {
-            -1e2
-        };
-        -s + 10.0 * point.violation + 10.0 * outside
+        let s = if score.is_finite() { score } else { -1e2 };
+        -s + 10.0 * violation + 10.0 * outside
     }
 
-    /// Designs and scores the clamped point `u` (`None` when no law is built).
-    fn evaluate_design(&self, u: &[f64]) -> Option<Scored> {
+    /// Designs and analyses the clamped point `u` (`None` when no law is built).
+    fn evaluate_design(&self, u: &[f64]) -> Option<Evaluated> {
         let (shape, pu) = (u[0], u[1]);
         let dwell = u.get(2).copied().unwrap_or(0.0);
         let preload = self.preload_of(pu);
@@ -516,20 +530,12 @@ impl<'a> Search<'a> {
             fillets,
             law,
         } = self.design(shape, preload, dwell).ok()?;
-        let m = self.metrics(&law, preload, false);
-        let score = self.score(&m, preload);
-        let (violation, broken) = self.violations(&m);
-        Some(Scored {
-            score,
-            violation,
-            broken,
-            candidate: (violation == 0.0 && score.is_finite()).then_some(Candidate {
-                score,
-                preload,
-                solution,
-                corners,
-                fillets,
-            }),
+        Some(Evaluated {
+            metrics: self.metrics(&law, preload, false),
+            preload,
+            solution,
+            corners,
+            fillets,
         })
     }
 }
@@ -632,9 +638,10 @@ fn jump_period(s: &JumpSolution) -> f64 {
     s.lw + s.lr + s.l.iter().sum::<f64>()
 }
 
-/// Optimises one jump count from the two fixed start simplexes.
-fn optimize_jumps(problem: &Problem, jumps: u32) -> JumpResult {
-    let search = Search::new(problem, jumps);
+/// Optimises one jump count from the two fixed start simplexes, with the designs evaluated so
+/// far for it (by searches of the same problem up to its torque and ripple bounds).
+fn optimize_jumps(problem: &Problem, jumps: u32, designs: &Designs) -> JumpResult {
+    let search = Search::with_designs(problem, jumps, Rc::clone(designs));
     let result = |outcome: JumpStatus, stops: Vec<SearchStop>| -> JumpResult {
         #[allow(deprecated)]
         JumpResult {
@@ -822,12 +829,17 @@ fn optimize_jumps(problem: &Problem, jumps: u32) -> JumpResult {
 /// limits are filled by re-optimising with the limit relaxed by 2 %.
 pub fn optimize(problem: &Problem) -> Result<OptimizeResult, OptimizeError> {
     problem.validate()?;
+    // the designs of each jump count: a relaxed re-optimisation below differs from the problem
+    // only in a torque or ripple bound, which no design or metric depends on, so it reuses
+    // every point the first search evaluated (the same values, looked up instead of recomputed)
+    let designs: Vec<Designs> = problem.jumps.iter().map(|_| Designs::default()).collect();
     let mut per_jumps: Vec<JumpResult> = problem
         .jumps
         .iter()
-        .map(|&k| optimize_jumps(problem, k))
+        .zip(&designs)
+        .map(|(&k, d)| optimize_jumps(problem, k, d))
         .collect();
-    for r in per_jumps.iter_mut() {
+    for (r, designs) in per_jumps.iter_mut().zip(&designs) {
         let Some(v0) = r.value else { continue };
         for b in r
             .binding
@@ -848,7 +860,7 @@ pub fn optimize(problem: &Problem) -> Result<OptimizeResult, OptimizeError> {
                 step * unit
             });
             let Some(step) = step else { continue };
-            if let Some(v1) = optimize_jumps(&relaxed, r.jumps).value {
+            if let Some(v1) = optimize_jumps(&relaxed, r.jumps, designs).value {
                 b.gain_per_unit = (v1 - v0) / step;
             }
         }

@@ -25,6 +25,11 @@ const MAX_ITERS: u64 = 300;
 const TORQUE_SLACK: f64 = 1e-9;
 /// Slack by which the search keeps the exact separation margin above its limit, N.
 const MARGIN_SLACK: f64 = 1e-9;
+/// Relative slack by which the LP keeps the geometric limits (stroke range, slope angles,
+/// fillet radii, dwell) and the search the ripple inside their bounds: the verification
+/// compares the exact figures of the rebuilt law with the bounds themselves, with no
+/// tolerance, and the LP's vertex and the law's rebuild each round off a few ulps.
+const GEOMETRY_SLACK: f64 = 1e-9;
 
 /// A limit that binds and what relaxing it buys.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -172,15 +177,22 @@ impl<'a> Search<'a> {
         let slope = |angle: f64| c.inner_radius * angle.tan() / c.pitch_radius;
         let base = JumpLp {
             period,
-            stroke: (mm(l.stroke_min), mm(l.stroke_max)),
-            fall_slope_max: slope(l.max_fall_angle),
-            rise_slope_max: slope(l.max_rise_angle),
+            stroke: if l.stroke_min == l.stroke_max {
+                (mm(l.stroke_min), mm(l.stroke_max))
+            } else {
+                (
+                    mm(l.stroke_min) * (1.0 + GEOMETRY_SLACK),
+                    mm(l.stroke_max) * (1.0 - GEOMETRY_SLACK),
+                )
+            },
+            fall_slope_max: slope(l.max_fall_angle) * (1.0 - GEOMETRY_SLACK),
+            rise_slope_max: slope(l.max_rise_angle) * (1.0 - GEOMETRY_SLACK),
             separation_bounds: vec![None; ratio.len()],
             fall_ratio: ratio,
             fall_share: share,
-            min_blend: mm(l.min_blend),
-            min_crest: mm(c.tip_radius),
-            min_dwell: l.min_dwell_fraction * period,
+            min_blend: mm(l.min_blend) * (1.0 + GEOMETRY_SLACK),
+            min_crest: mm(c.tip_radius) * (1.0 + GEOMETRY_SLACK),
+            min_dwell: l.min_dwell_fraction * period * (1.0 + GEOMETRY_SLACK),
         };
         Search {
             problem,
@@ -423,9 +435,9 @@ impl<'a> Search<'a> {
             }
         }
         if let Some(max) = l.max_ripple_cv
-            && m.ripple_cv > max
+            && m.ripple_cv > max * (1.0 - GEOMETRY_SLACK)
         {
-            v += (m.ripple_cv - max) / max.max(1e-6);
+            v += (m.ripple_cv - max * (1.0 - GEOMETRY_SLACK)) / max.max(1e-6);
             names.push("max_ripple_cv".to_string());
         }
         if let (Some(min), Some(g)) = (l.min_separation_margin, m.min_margin)

@@ -20,9 +20,12 @@ pub struct Check {
     /// The bound, in the key's unit.
     pub bound: f64,
     /// Allowance of the comparison, in the key's unit: an upper bound holds when
-    /// `value ≤ bound + tolerance`, a lower bound when `value ≥ bound − tolerance`. Negative
-    /// where the check is stricter than the bound: the torque checks subtract the proven error
-    /// bound of the exact extreme, so a ✓ means the true extreme meets the bound.
+    /// `value ≤ bound + tolerance`, a lower bound when `value ≥ bound − tolerance`. Zero for
+    /// every inequality (the optimiser keeps its designs a relative 1e-9 inside the bounds so
+    /// that the exact figures meet them); negative where the check is stricter than the bound
+    /// (the torque checks subtract the proven error bound of the exact extreme, so a ✓ means
+    /// the true extreme meets the bound); 1e-6 mm only for the equality `stroke_mm`, which
+    /// rounding cannot meet to the last digit.
     pub tolerance: f64,
     /// Whether it holds.
     pub ok: bool,
@@ -74,15 +77,15 @@ pub fn verify(
             "stroke_min_mm",
             stroke,
             mm(l.stroke_min),
-            1e-6,
-            stroke >= mm(l.stroke_min) - 1e-6,
+            0.0,
+            stroke >= mm(l.stroke_min),
         );
         push(
             "stroke_max_mm",
             stroke,
             mm(l.stroke_max),
-            1e-6,
-            stroke <= mm(l.stroke_max) + 1e-6,
+            0.0,
+            stroke <= mm(l.stroke_max),
         );
     }
     let fall = law.max_fall_angle(c.inner_radius).to_degrees();
@@ -90,16 +93,16 @@ pub fn verify(
         "max_fall_angle_deg",
         fall,
         l.max_fall_angle.to_degrees(),
-        1e-6,
-        fall <= l.max_fall_angle.to_degrees() + 1e-6,
+        0.0,
+        fall <= l.max_fall_angle.to_degrees(),
     );
     let rise = law.max_rise_angle(c.inner_radius).to_degrees();
     push(
         "max_rise_angle_deg",
         rise,
         l.max_rise_angle.to_degrees(),
-        1e-6,
-        rise <= l.max_rise_angle.to_degrees() + 1e-6,
+        0.0,
+        rise <= l.max_rise_angle.to_degrees(),
     );
     let radii = law.radii();
     let smallest = radii
@@ -115,8 +118,8 @@ pub fn verify(
         "min_blend_mm",
         smallest,
         mm(l.min_blend),
-        1e-6,
-        smallest >= mm(l.min_blend) - 1e-6,
+        0.0,
+        smallest >= mm(l.min_blend),
     );
     if c.tip_radius > 0.0 {
         let crest = radii.min_convex.map_or(f64::INFINITY, mm);
@@ -125,8 +128,8 @@ pub fn verify(
             "follower.tip_radius_mm",
             crest,
             mm(c.tip_radius),
-            1e-6,
-            followed && crest >= mm(c.tip_radius) - 1e-6,
+            0.0,
+            followed && crest >= mm(c.tip_radius),
         );
     }
     let dwell = law.duty().dwell;
@@ -134,8 +137,8 @@ pub fn verify(
         "min_dwell_fraction",
         dwell,
         l.min_dwell_fraction,
-        1e-9,
-        dwell >= l.min_dwell_fraction - 1e-9,
+        0.0,
+        dwell >= l.min_dwell_fraction,
     );
     push(
         "preload_min_n",
@@ -187,7 +190,7 @@ pub fn verify(
         let cv = IdealThrust::new(&law, c.sliders, c.loads.wall_friction, c.wall_loss)
             .ripple_cv()
             .unwrap_or(f64::INFINITY);
-        push("max_ripple_cv", cv, max, 1e-9, cv <= max + 1e-9);
+        push("max_ripple_cv", cv, max, 0.0, cv <= max);
     }
     (Some(law), checks)
 }

@@ -4,12 +4,18 @@
 use crate::error::{LawError, reduce_deg};
 use crate::law::CamLaw;
 use crate::segment::{LiftCurve, Segment};
+use crate::smooth::{RADIUS_REL_TOLERANCE, SmoothError, SmoothSpan};
 use crate::{Bend, GEOMETRY_TOLERANCE, Line};
 
 /// Smallest radii of curvature of a law in the developed plane.
 ///
 /// A sharp corner counts as radius 0 of its kind (a crest corner is convex, a valley corner
-/// concave). `None` where the law has neither an arc nor a corner of that kind.
+/// concave). `None` where the law has neither an arc, a smooth piece nor a corner of that
+/// kind. Arcs give their radius exactly; a smooth piece gives the proven lower bound of its
+/// smallest radius ([`crate::Smooth::min_radius`] at [`RADIUS_REL_TOLERANCE`], within a
+/// relative 1e-9 of the true minimum), moved by its offset (`r − δ` on its crests, `r + δ` in
+/// its valleys), for each half of the piece the segment covers (a rise's first half is a
+/// valley and its second a crest, a fall's the reverse).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RadiusSummary {
     /// Smallest valley (concave, `h'' > 0`) radius, m.
@@ -67,11 +73,21 @@ impl CamLaw {
             sharp_convex: 0,
         };
         for g in self.segments() {
-            if let Segment::Arc(a) = g {
-                match a.bend {
+            match g {
+                Segment::Arc(a) => match a.bend {
                     Bend::Convex => r.min_convex = min_opt(r.min_convex, a.radius),
                     Bend::Concave => r.min_concave = min_opt(r.min_concave, a.radius),
+                },
+                Segment::Smooth(p) => {
+                    let (crest, valley) = smooth_radii(p);
+                    if let Some(c) = crest {
+                        r.min_convex = min_opt(r.min_convex, c);
+                    }
+                    if let Some(v) = valley {
+                        r.min_concave = min_opt(r.min_concave, v);
+                    }
                 }
+                Segment::Line(_) => {}
             }
         }
         for c in self.corners() {
@@ -92,7 +108,9 @@ impl CamLaw {
     /// arc of radius `R` becomes `R − ρ`, a valley `R + ρ`; at a sharp valley the offset lines
     /// are trimmed at their intersection. A crest sharper than the tip (a sharp crest corner,
     /// or a crest arc with `R < ρ`) cannot be followed: [`LawError::Undercut`] with its angle.
-    /// A crest with `R = ρ` becomes a sharp edge of the surface.
+    /// A crest with `R = ρ` becomes a sharp edge of the surface. A smooth piece becomes its
+    /// exact parallel curve ([`SmoothSpan`] with the offset), refused where the tip does not
+    /// fit its certified smallest crest radius ([`crate::Smooth::check_offset`]).
     pub fn surface(&self, tip_radius: f64) -> Result<CamLaw, LawError> {
         if !(tip_radius.is_finite() && tip_radius >= 0.0) {
             return Err(LawError::InvalidInput {
@@ -118,10 +136,12 @@ impl CamLaw {
                 });
             }
         }
+        self.refuse_smooth_corners(rho, "tip")?;
         let mut off: Vec<Option<Segment>> = Vec::with_capacity(self.segments().len());
         for g in self.segments() {
             off.push(match g {
                 Segment::Line(l) => Some(Segment::Line(l.offset_down(rho))),
+                Segment::Smooth(p) => Some(Segment::Smooth(offset_smooth(p, rho, &deg)?)),
                 Segment::Arc(a) => {
                     if a.bend == Bend::Convex && a.radius < rho - GEOMETRY_TOLERANCE {
                         return Err(LawError::Undercut {
@@ -182,13 +202,28 @@ impl CamLaw {
     }
 
     /// Checks that a tool (cutter or EDM wire plus spark gap) of radius `tool_radius` (m) can
-    /// cut this law as a surface: every valley arc at least `tool_radius`, no sharp valley
-    /// corner when `tool_radius > 0`.
+    /// cut this law as a surface: every valley arc at least `tool_radius`, every smooth
+    /// piece's certified smallest valley radius above it, no sharp valley corner when
+    /// `tool_radius > 0`.
     pub fn check_tool(&self, tool_radius: f64) -> Result<(), LawError> {
         if tool_radius <= 0.0 {
             return Ok(());
         }
         for g in self.segments() {
+            if let Segment::Smooth(p) = g
+                && let (_, Some(valley)) = smooth_radii(p)
+                && valley <= tool_radius
+            {
+                return Err(LawError::Undercut {
+                    theta_deg: reduce_deg(self.theta_of(0.5 * (p.s0 + p.s1)).to_degrees()),
+                    reason: format!(
+                        "the smallest valley radius of the {} piece is {} mm (a proven lower bound), not above the tool radius {} mm",
+                        p.piece.law.name(),
+                        mm(valley),
+                        mm(tool_radius)
+                    ),
+                });
+            }
             if let Segment::Arc(a) = g
                 && a.bend == Bend::Concave
                 && a.radius < tool_radius - GEOMETRY_TOLERANCE
@@ -226,8 +261,9 @@ impl CamLaw {
     /// (inserted); at a sharp valley corner the two offset lines are trimmed at their
     /// intersection, so the tool leaves its own radius as a fillet there. A valley arc with
     /// `R = d` shrinks to a point: the path has a sharp valley there. A valley arc with `R < d`
-    /// cannot be cut: [`LawError::Undercut`] with its angle. The chain is re-wrapped onto
-    /// `[0, 2π r_p)` as [`CamLaw::surface`] does.
+    /// cannot be cut: [`LawError::Undercut`] with its angle. A smooth piece becomes its exact
+    /// parallel curve, refused where the tool does not fit its certified smallest valley
+    /// radius. The chain is re-wrapped onto `[0, 2π r_p)` as [`CamLaw::surface`] does.
     ///
     /// The offset is local (segment by segment, with its neighbours): it does not look for the
     /// tool reaching across to a distant part of the law (a slot narrower than the tool);
@@ -246,11 +282,13 @@ impl CamLaw {
         let deg = |s: f64| reduce_deg(self.theta_of(s).to_degrees());
         let n = self.segments().len();
         let period = self.period();
+        self.refuse_smooth_corners(-d, "tool")?;
         let mut off: Vec<Option<Segment>> = Vec::with_capacity(n);
         for g in self.segments() {
             off.push(match g {
                 // `offset_down` is linear in its distance: a negative one moves up.
                 Segment::Line(l) => Some(Segment::Line(l.offset_down(-d))),
+                Segment::Smooth(p) => Some(Segment::Smooth(offset_smooth(p, -d, &deg)?)),
                 Segment::Arc(a) => {
                     if a.bend == Bend::Concave && a.radius < d - GEOMETRY_TOLERANCE {
                         return Err(LawError::Undercut {
@@ -324,6 +362,72 @@ impl CamLaw {
             ),
         })
     }
+}
+
+impl CamLaw {
+    /// Refuses an offset by `delta` (towards the cam positive) of a law with a sharp corner
+    /// next to a smooth piece (not offset yet: the builders refuse a fillet there, so such a
+    /// corner stays sharp).
+    fn refuse_smooth_corners(&self, delta: f64, what: &str) -> Result<(), LawError> {
+        let n = self.segments().len();
+        for c in self.corners() {
+            let (prev, cur) = (
+                &self.segments()[(c.joint + n - 1) % n],
+                &self.segments()[c.joint],
+            );
+            if matches!(prev, Segment::Smooth(_)) || matches!(cur, Segment::Smooth(_)) {
+                return Err(LawError::Undercut {
+                    theta_deg: reduce_deg(self.theta_of(c.s).to_degrees()),
+                    reason: format!(
+                        "the {what} of radius {} mm cannot be offset around the sharp corner between a smooth piece and a line here (not supported: the smooth piece must meet a dwell)",
+                        mm(delta.abs())
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The smallest crest and valley radii of a smooth segment (proven lower bounds, offset
+/// included), `None` for a side the segment does not cover or for a straight piece.
+fn smooth_radii(p: &SmoothSpan) -> (Option<f64>, Option<f64>) {
+    let r = p.piece.min_radius(RADIUS_REL_TOLERANCE).lower;
+    if !r.is_finite() {
+        return (None, None);
+    }
+    let mid = 0.5 * (p.piece.s0 + p.piece.s1);
+    let (a, b) = (p.sigma(p.s0), p.sigma(p.s1));
+    let (first, second) = (a < mid, b > mid);
+    let (crest_side, valley_side) = if p.piece.rise() > 0.0 {
+        (second, first)
+    } else {
+        (first, second)
+    };
+    (
+        crest_side.then_some((r - p.offset).max(0.0)),
+        valley_side.then_some((r + p.offset).max(0.0)),
+    )
+}
+
+/// The segment offset by `delta` more (towards the cam positive), checked regular.
+fn offset_smooth(
+    p: &SmoothSpan,
+    delta: f64,
+    deg: &dyn Fn(f64) -> f64,
+) -> Result<SmoothSpan, LawError> {
+    let o = p.offset_by(delta);
+    o.validate().map_err(|e| {
+        let s = match e {
+            SmoothError::Undercut { s, .. } => s,
+            _ => 0.5 * (p.s0 + p.s1),
+        };
+        LawError::Undercut {
+            theta_deg: deg(s),
+            reason: e.to_string(),
+        }
+    })?;
+    Ok(o)
 }
 
 /// Unit normal of a line pointing away from the cam (`h` increasing).
@@ -403,10 +507,12 @@ fn snap_ends(segs: &mut [Segment], period: f64) {
     let set_start = |g: &mut Segment, s: f64| match g {
         Segment::Line(l) => l.s0 = s,
         Segment::Arc(a) => a.s0 = s,
+        Segment::Smooth(p) => p.s0 = s,
     };
     let set_end = |g: &mut Segment, s: f64| match g {
         Segment::Line(l) => l.s1 = s,
         Segment::Arc(a) => a.s1 = s,
+        Segment::Smooth(p) => p.s1 = s,
     };
     if let Some(g) = segs.first_mut()
         && g.start().abs() < 1e-12
@@ -627,6 +733,7 @@ mod tests {
         for wrap in [-law.period(), 0.0, law.period()] {
             for g in law.segments() {
                 let d = match g.shifted(wrap) {
+                    Segment::Smooth(_) => panic!("the fixtures have lines and arcs only"),
                     Segment::Line(l) => {
                         let (ds, dh) = (l.s1 - l.s0, l.h1 - l.h0);
                         let t = (((s - l.s0) * ds + (h - l.h0) * dh) / (ds * ds + dh * dh))

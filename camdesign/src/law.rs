@@ -6,7 +6,8 @@ use crate::error::LawError;
 use crate::segment::{LiftCurve, Segment};
 use crate::{GEOMETRY_TOLERANCE, TANGENT_TOLERANCE};
 
-/// A sharp corner of the law (a joint between two lines with a kink).
+/// A sharp corner of the law: a joint with a kink between two segments that are not arcs (two
+/// lines, or a smooth piece and a line or another smooth piece).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Corner {
     /// Index of the segment that starts at the corner.
@@ -29,8 +30,9 @@ impl Corner {
 /// The lift law of a cam: segments covering `s ∈ [0, 2π r_p)` exactly once, closed
 /// (`h(0) = h(2π)`), C0 within [`GEOMETRY_TOLERANCE`], tangent within
 /// [`TANGENT_TOLERANCE`] wherever an arc meets a neighbour, and free of vertical tangents.
-/// Two lines may meet at a sharp corner (fillet radius 0), which is recorded in
-/// [`CamLaw::corners`].
+/// Two lines, or a smooth piece and a line or another smooth piece, may meet at a sharp corner
+/// (fillet radius 0), which is recorded in [`CamLaw::corners`]; a smooth piece with flat ends
+/// meets a dwell tangentially (no corner).
 ///
 /// ```
 /// use camdesign::{oscar, OscarParams};
@@ -80,6 +82,19 @@ impl CamLaw {
         if segments.is_empty() {
             return Err(LawError::Empty);
         }
+        // A smooth piece of the line law on the pitch curve is the line it is: stored as one,
+        // so that everything downstream sees lines as `Segment::Line`.
+        let segments: Vec<Segment> = segments
+            .into_iter()
+            .map(|g| match g {
+                Segment::Smooth(p)
+                    if p.piece.law == crate::smooth::MotionLaw::Line && p.offset == 0.0 =>
+                {
+                    Segment::Line(crate::Line::new(p.s0, p.h(p.s0), p.s1, p.h(p.s1)))
+                }
+                g => g,
+            })
+            .collect();
         let len = TAU * pitch_radius;
         let th = |s: f64| deg(s / pitch_radius);
         for (index, seg) in segments.iter().enumerate() {
@@ -94,6 +109,12 @@ impl CamLaw {
                 Segment::Arc(a) => [a.cs, a.ch, a.radius, a.s0, a.s1]
                     .iter()
                     .all(|v| v.is_finite()),
+                Segment::Smooth(p) => {
+                    if let Err(e) = p.validate() {
+                        return Err(bad(&format!("its smooth piece is invalid: {e}")));
+                    }
+                    true
+                }
             };
             if !finite {
                 return Err(bad("a coordinate is not finite"));
@@ -167,7 +188,9 @@ impl CamLaw {
                     let u = s - a.cs;
                     64.0 * f64::EPSILON * len / ((a.radius - u) * (a.radius + u)).max(0.0).sqrt()
                 }
-                Segment::Line(_) => 0.0,
+                // A smooth piece's slopes are closed form in `u = (s − s0)/Δs`: no
+                // cancellation beyond a few ulps.
+                Segment::Line(_) | Segment::Smooth(_) => 0.0,
             };
             let allowed =
                 TANGENT_TOLERANCE + conditioning(prev, prev.end()) + conditioning(cur, cur.start());
@@ -214,7 +237,7 @@ impl CamLaw {
         &self.segments
     }
 
-    /// The sharp corners (kinks between two lines), in order.
+    /// The sharp corners (kinks between two segments that are not arcs), in order.
     pub fn corners(&self) -> &[Corner] {
         &self.corners
     }

@@ -47,6 +47,7 @@ pub use crate::law::{CamLaw, Corner, LiftState};
 pub use crate::line::{FLAT_SLOPE, Line};
 pub use crate::motor::{Motor, OperatingPoint};
 pub use crate::segment::{LiftCurve, Segment, SlopeSplit};
+pub use crate::smooth::{MotionLaw, Smooth, SmoothSpan};
 pub use crate::stickslip::{
     KvCoulombWall, PaperWall, SteadyState, StickSlip, StickSlipSettings, StickSlipSummary,
     StickSlipTrace, TargetSign, WallContact, WallModel, WallParams, WallSample, simulate_capsule,

@@ -1,5 +1,6 @@
 //! The capability traits every segment kind implements, and the [`Segment`] enum.
 
+use crate::smooth::SmoothSpan;
 use crate::{Arc, Line};
 
 /// Lengths (along `s`, metres) of the parts of a segment where the lift rises, falls or is flat.
@@ -70,13 +71,17 @@ pub trait LiftCurve {
     fn area(&self) -> f64;
 }
 
-/// One segment of a cam law: a true line or a true circular arc in the developed plane.
+/// One segment of a cam law in the developed plane: a true line, a true circular arc, or a
+/// (part of a) smooth motion-law piece, possibly offset exactly by a tip or tool radius.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Segment {
     /// A straight segment (a dwell is a line of zero slope).
     Line(Line),
     /// A circular arc.
     Arc(Arc),
+    /// A smooth motion-law piece (cycloidal, polynomial, …), whole or clipped, on the pitch
+    /// curve or offset from it: see [`SmoothSpan`].
+    Smooth(SmoothSpan),
 }
 
 macro_rules! delegate {
@@ -84,6 +89,7 @@ macro_rules! delegate {
         match $self {
             Segment::Line($seg) => $e,
             Segment::Arc($seg) => $e,
+            Segment::Smooth($seg) => $e,
         }
     };
 }
@@ -130,10 +136,12 @@ impl Segment {
         match self {
             Segment::Line(l) => Segment::Line(l.shifted(ds)),
             Segment::Arc(a) => Segment::Arc(a.shifted(ds)),
+            Segment::Smooth(p) => Segment::Smooth(p.shifted(ds)),
         }
     }
 
-    /// Splits the segment at `s` (strictly inside the span) into two of the same kind.
+    /// Splits the segment at `s` (strictly inside the span) into two of the same kind (a
+    /// smooth segment into two clips of the same piece).
     pub fn split_at(&self, s: f64) -> (Segment, Segment) {
         match self {
             Segment::Line(l) => {
@@ -144,6 +152,10 @@ impl Segment {
                 let (x, y) = a.split_at(s);
                 (Segment::Arc(x), Segment::Arc(y))
             }
+            Segment::Smooth(p) => {
+                let (x, y) = p.split_at(s);
+                (Segment::Smooth(x), Segment::Smooth(y))
+            }
         }
     }
 
@@ -152,6 +164,7 @@ impl Segment {
         match self {
             Segment::Line(l) => l.h0,
             Segment::Arc(a) => a.h(a.s0),
+            Segment::Smooth(p) => p.h(p.s0),
         }
     }
 
@@ -160,6 +173,14 @@ impl Segment {
         match self {
             Segment::Line(l) => l.h1,
             Segment::Arc(a) => a.h(a.s1),
+            Segment::Smooth(p) => p.h(p.s1),
         }
+    }
+}
+
+impl From<crate::smooth::Smooth> for Segment {
+    /// The whole piece on the pitch curve.
+    fn from(piece: crate::smooth::Smooth) -> Segment {
+        Segment::Smooth(SmoothSpan::new(piece))
     }
 }

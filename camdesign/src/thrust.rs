@@ -93,7 +93,7 @@ pub(crate) fn motion_of_slope(m: f64) -> Motion {
 impl CamLaw {
     /// The law's motion phases covering `[0, 2π)` in order, consecutive phases differing in
     /// motion (the first and last may share one across θ = 0). Exact: lines by their slope,
-    /// arcs split at their apex.
+    /// arcs split at their apex, a smooth piece (monotone) one phase.
     pub fn motion_phases(&self) -> Vec<MotionPhase> {
         let r = self.pitch_radius();
         let mut out: Vec<MotionPhase> = Vec::new();
@@ -118,6 +118,18 @@ impl CamLaw {
                     };
                     push(a.s0, apex, before);
                     push(apex, a.s1, after);
+                }
+                // monotone: one motion over the whole clip
+                Segment::Smooth(p) => {
+                    let split = p.slope_split();
+                    let motion = if split.rising > 0.0 {
+                        Motion::Retract
+                    } else if split.falling > 0.0 {
+                        Motion::Advance
+                    } else {
+                        Motion::Dwell
+                    };
+                    push(p.s0, p.s1, motion);
                 }
             }
         }

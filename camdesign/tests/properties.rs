@@ -444,6 +444,7 @@ fn check_extremes(law: &CamLaw, radius: f64) -> TestResult {
 /// Distance from a point of the developed plane to a segment (closed form).
 fn distance_to(g: &Segment, p: (f64, f64)) -> f64 {
     match g {
+        Segment::Smooth(_) => panic!("a fit or fixture holds lines and arcs only"),
         Segment::Line(l) => {
             let (ds, dh) = (l.s1 - l.s0, l.h1 - l.h0);
             let t = (((p.0 - l.s0) * ds + (p.1 - l.h0) * dh) / (ds * ds + dh * dh)).clamp(0.0, 1.0);

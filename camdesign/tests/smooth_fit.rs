@@ -31,6 +31,7 @@ fn to_point(px: f64, py: f64, x: f64, y: f64) -> f64 {
 /// monotonically away from the nearest point).
 fn distance_to_primitive(g: &Segment, px: f64, py: f64) -> f64 {
     match g {
+        Segment::Smooth(_) => panic!("a fit or fixture holds lines and arcs only"),
         Segment::Line(l) => {
             let (dx, dy) = (l.s1 - l.s0, l.h1 - l.h0);
             let t = (((px - l.s0) * dx + (py - l.h0) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);

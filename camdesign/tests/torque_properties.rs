@@ -344,6 +344,7 @@ fn own_pieces(case: &Case, phi: &dyn Fn(f64) -> f64) -> Vec<f64> {
     let mut out = Vec::new();
     for g in case.law.segments() {
         match g {
+            Segment::Smooth(_) => panic!("the fixtures have lines and arcs only"),
             Segment::Line(l) => {
                 let m = l.slope();
                 let dir = if m.abs() <= camdesign::FLAT_SLOPE {

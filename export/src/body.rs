@@ -62,6 +62,7 @@ impl CamBody {
     /// radius where the lift is 0). Returns the thinnest height of the body, m.
     pub fn check_surface(&self, surface: &CamLaw) -> Result<f64, ExportError> {
         self.validate()?;
+        crate::error::refuse_smooth(surface, "solid (STL, STEP)")?;
         let (s, lowest) = lowest_point(surface);
         let thin = self.base_height + lowest;
         if !(thin >= MIN_WALL) {

@@ -34,6 +34,10 @@ pub(crate) fn distance_to_segment(g: &Segment, x: f64, y: f64) -> f64 {
             let t = (((x - l.s0) * ds + (y - l.h0) * dh) / (ds * ds + dh * dh)).clamp(0.0, 1.0);
             (x - l.s0 - t * ds).hypot(y - l.h0 - t * dh)
         }
+        // not exported yet (`refuse_smooth`): the distance to its nearer end, an upper bound
+        Segment::Smooth(p) => (x - p.s0)
+            .hypot(y - p.h(p.s0))
+            .min((x - p.s1).hypot(y - p.h(p.s1))),
         Segment::Arc(a) => {
             let (lo, hi) = arc_span(a);
             let psi = (y - a.ch).atan2(x - a.cs);
@@ -90,6 +94,10 @@ pub(crate) fn distance_to_law(law: &CamLaw, k: f64, x: f64, y: f64) -> f64 {
                     distance_to_segment(&Segment::Line(scaled), x, y)
                 }
                 Segment::Arc(a) => distance_to_ellipse_arc(a, k, x - wrap, y),
+                // not exported yet (`refuse_smooth`): the nearer end, an upper bound
+                Segment::Smooth(p) => (x - k * p.s0 - wrap)
+                    .hypot(y - p.h(p.s0))
+                    .min((x - k * p.s1 - wrap).hypot(y - p.h(p.s1))),
             }
         };
         best = best.min(d);
@@ -243,6 +251,7 @@ mod tests {
                                 y,
                             ),
                             Segment::Arc(a) => distance_to_ellipse_arc(a, k, x - k * wrap, y),
+                            other => panic!("the fixture has lines and arcs only: {other:?}"),
                         };
                         brute = brute.min(d);
                     }

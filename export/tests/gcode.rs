@@ -125,6 +125,7 @@ fn interpret(text: &str) -> Run {
 /// Exact distance from `(x, y)` to one segment of the pitch plane (written here again).
 fn distance(g: &Segment, x: f64, y: f64) -> f64 {
     match g {
+        Segment::Smooth(_) => panic!("the fixtures have lines and arcs only"),
         Segment::Line(l) => {
             let (dx, dy) = (l.s1 - l.s0, l.h1 - l.h0);
             let t = (((x - l.s0) * dx + (y - l.h0) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);

@@ -229,6 +229,44 @@ impl MotionLaw {
         0.5
     }
 
+    /// Exact `F(u) = ∫₀ᵘ f(v) dv` (closed form): the area under a clipped part of a piece
+    /// is `h₀ (x₁ − x₀) + Δh Δs (F(u₁) − F(u₀))`. Evaluated on `[0, ½]` and mirrored by
+    /// `F(u) = (u − ½) + F(1 − u)` (from `f(u) = 1 − f(1 − u)`), so `F(1) = ½` exactly.
+    /// Outside `[0, 1]` it integrates the continuation of [`MotionLaw::eval`]: `0` before,
+    /// `½ + (u − 1)` after (the line: `u²/2` everywhere). A NaN `u` gives NaN.
+    pub fn integral(self, u: f64) -> f64 {
+        if self == MotionLaw::Line {
+            return 0.5 * u * u;
+        }
+        if u.is_nan() {
+            return f64::NAN;
+        }
+        if u <= 0.0 {
+            return 0.0;
+        }
+        if u >= 1.0 {
+            return 0.5 + (u - 1.0);
+        }
+        let half = |u: f64| match self {
+            MotionLaw::Line => 0.5 * u * u,
+            MotionLaw::Cycloidal => {
+                // (cos 2πu − 1) = −2 sin² πu
+                let sn = (PI * u).sin();
+                0.5 * u * u - 2.0 * sn * sn / (4.0 * PI * PI)
+            }
+            MotionLaw::Harmonic => 0.5 * u - (PI * u).sin() / (2.0 * PI),
+            MotionLaw::Poly345 => u.powi(4) * (2.5 + u * (-3.0 + u)),
+            MotionLaw::Poly4567 => u.powi(5) * (7.0 + u * (-14.0 + u * (10.0 - 2.5 * u))),
+            MotionLaw::ModifiedSine => modified_sine_integral(u),
+            MotionLaw::ModifiedTrapezoid => modified_trapezoid_integral(u),
+        };
+        if u <= 0.5 {
+            half(u)
+        } else {
+            (u - 0.5) + half(1.0 - u)
+        }
+    }
+
     /// The inner knots of a piecewise law, where its formula changes (its `f''''` jumps
     /// there; `f` to `f'''` are continuous): modified sine `⅛, ⅞`; modified trapezoid
     /// `⅛, ⅜, ⅝, ⅞`; none for the others.
@@ -314,6 +352,46 @@ fn modified_sine_half(u: f64) -> LawValue {
             f2: MS * 4.0 * PI * PI * sn,
             f3: MS * 16.0 * PI.powi(3) / 3.0 * cs,
         }
+    }
+}
+
+/// `∫₀ᵘ f` of the modified sine on `[0, ½]`.
+fn modified_sine_integral(u: f64) -> f64 {
+    // ∫ k(πv − ¼ sin 4πv) = k(πv²/2 + (cos 4πv − 1)/(16π)), cos x − 1 = −2 sin²(x/2)
+    let first = |u: f64| {
+        let sn = (2.0 * PI * u).sin();
+        MS * (0.5 * PI * u * u - 2.0 * sn * sn / (16.0 * PI))
+    };
+    if u <= 0.125 {
+        return first(u);
+    }
+    // ∫ k(2 + πv − (9/4) sin(π(1 + 4v)/3)) = k(2v + πv²/2 + (27/(16π)) cos(π(1 + 4v)/3))
+    let g = |u: f64| {
+        MS * (2.0 * u + 0.5 * PI * u * u + 27.0 / (16.0 * PI) * (PI * (1.0 + 4.0 * u) / 3.0).cos())
+    };
+    first(0.125) + g(u) - g(0.125)
+}
+
+/// `∫₀ᵘ f` of the modified trapezoid on `[0, ½]` (the triple integral of its acceleration).
+fn modified_trapezoid_integral(u: f64) -> f64 {
+    let a = MT_A;
+    let k = 4.0 * PI;
+    let v1 = a / k;
+    let f1 = a / k * (0.125 - 1.0 / k);
+    let v2 = v1 + 0.25 * a;
+    let f2 = f1 + 0.25 * v1 + 0.5 * a * 0.0625;
+    // F at the knots: ∫₀^⅛ (a/k)(v − sin(kv)/k) = (a/k)(1/128 + (cos(π/2) − 1)/k²)
+    let big1 = a / k * (1.0 / 128.0 - 1.0 / (k * k));
+    let big2 = big1 + 0.25 * f1 + v1 / 32.0 + a / 384.0;
+    if u <= 0.125 {
+        let sn = (0.5 * k * u).sin();
+        a / k * (0.5 * u * u - 2.0 * sn * sn / (k * k))
+    } else if u <= 0.375 {
+        let t = u - 0.125;
+        big1 + t * (f1 + t * (0.5 * v1 + t * a / 6.0))
+    } else {
+        let t = u - 0.375;
+        big2 + f2 * t + 0.5 * v2 * t * t + a * (t / (k * k) - (k * t).sin() / (k * k * k))
     }
 }
 

@@ -36,7 +36,7 @@
 
 mod exact;
 mod pieces;
-mod quad;
+pub(crate) mod quad;
 
 use std::f64::consts::TAU;
 
@@ -178,6 +178,17 @@ impl<'a> DriveModel<'a> {
         inner_radius: f64,
     ) -> Result<DriveModel<'a>, LawError> {
         loads.validate()?;
+        if let Some(g) = law
+            .segments()
+            .iter()
+            .find(|g| matches!(g, Segment::Smooth(_)))
+        {
+            return Err(LawError::InvalidInput {
+                name: "cam law",
+                value: law.theta_of(g.start()).to_degrees(),
+                rule: "the force and torque model does not take smooth motion-law pieces yet (the value is the piece's start, in degrees)".into(),
+            });
+        }
         if !(bearing_loss.is_finite() && bearing_loss >= 0.0) {
             return Err(LawError::InvalidInput {
                 name: "bearing loss",

@@ -2,6 +2,7 @@
 //! each segment kind must answer about them (cuts, derivative bounds, integration).
 
 use crate::segment::{LiftCurve, Segment};
+use crate::smooth::SmoothSpan;
 use crate::thrust::{Motion, motion_of_slope};
 use crate::{Arc, Line};
 
@@ -158,23 +159,114 @@ impl TorquePiece for Arc {
     }
 }
 
+impl TorquePiece for SmoothSpan {
+    /// Where `h' = −μ` on a fall (`f'` rises to its peak at `u = ½` and falls back: at most
+    /// one root on each side, by bisection to round-off), the peak slope `u = ½`, where `|h''|`
+    /// peaks, and the law's knots: between them `h'` and `h''` are monotone.
+    fn cuts(&self, mu: f64) -> Vec<f64> {
+        let p = &self.piece;
+        let l = p.s1 - p.s0;
+        let mut u: Vec<f64> = vec![0.5];
+        let ua = p.law.peak_acceleration_at();
+        if ua > 0.0 && ua < 0.5 {
+            u.push(ua);
+            u.push(1.0 - ua);
+        }
+        u.extend_from_slice(p.law.knots());
+        let mut cuts: Vec<f64> = u.iter().map(|&u| p.s0 + u * l).collect();
+        if p.rise() < 0.0 && mu > 0.0 && p.steepest_slope() > mu {
+            // h' = Δh f'/Δs = −μ ⇔ f' = μ Δs/|Δh|, on each monotone half of f'
+            let target = mu * l / p.rise().abs();
+            for (lo, hi, rising) in [(0.0, 0.5, true), (0.5, 1.0, false)] {
+                let (mut a, mut b) = (lo, hi);
+                for _ in 0..200 {
+                    let m = 0.5 * (a + b);
+                    if m <= a || m >= b {
+                        break;
+                    }
+                    if (p.law.eval(m).f1 < target) == rising {
+                        a = m;
+                    } else {
+                        b = m;
+                    }
+                }
+                cuts.push(p.s0 + 0.5 * (a + b) * l);
+            }
+        }
+        cuts.retain(|&c| c > self.s0 && c < self.s1);
+        cuts.sort_by(f64::total_cmp);
+        cuts.dedup();
+        cuts
+    }
+    /// `h` is monotone and `|h'|` unimodal (peak at the midpoint), so their sups are at an
+    /// end or the midpoint; `|h''|`, `|h'''|` are bounded by their value at an end plus the
+    /// next derivative's global bound times half the width (Taylor from the nearer end,
+    /// tightening as the span shrinks); `|h''''|` by the law's
+    /// [`crate::MotionLaw::fourth_derivative_bound`]. An offset curve gives infinite bounds
+    /// (the torque analysis runs on the pitch law).
+    fn bounds(&self, a: f64, b: f64) -> DerivativeBounds {
+        let p = &self.piece;
+        if self.offset != 0.0 {
+            return DerivativeBounds {
+                h: f64::INFINITY,
+                d1_max: f64::INFINITY,
+                d1: f64::INFINITY,
+                d2: f64::INFINITY,
+                d3: f64::INFINITY,
+                d4: f64::INFINITY,
+            };
+        }
+        let l = p.s1 - p.s0;
+        let dh = p.rise().abs();
+        let (c3, c4) = (
+            p.law.peak_jerk() * dh / (l * l * l),
+            p.law.fourth_derivative_bound() * dh / (l * l * l * l),
+        );
+        let half = 0.5 * (b - a);
+        let mid = (0.5 * (p.s0 + p.s1)).clamp(a, b);
+        let d1 = p.dh(a).abs().max(p.dh(b).abs()).max(p.dh(mid).abs());
+        let d1_max = p.dh(a).max(p.dh(b)).max(p.dh(mid));
+        let d2 = (p.d2h(a).abs().max(p.d2h(b).abs()) + c3 * half).min(p.peak_d2h());
+        let d3 = (p.d3h(a).abs().max(p.d3h(b).abs()) + c4 * half).min(c3);
+        DerivativeBounds {
+            h: p.h(a).abs().max(p.h(b).abs()),
+            d1_max,
+            d1,
+            d2,
+            d3,
+            d4: c4,
+        }
+    }
+    /// `s = t`: the closed forms are analytic between the knots.
+    fn smooth_param(&self, a: f64, b: f64) -> SmoothParam {
+        SmoothParam {
+            t0: a,
+            t1: b,
+            kind: ParamKind::Identity,
+        }
+    }
+}
+
 impl TorquePiece for Segment {
     fn cuts(&self, mu: f64) -> Vec<f64> {
         match self {
             Segment::Line(g) => g.cuts(mu),
             Segment::Arc(g) => g.cuts(mu),
+            Segment::Smooth(g) => g.cuts(mu),
         }
     }
     fn bounds(&self, a: f64, b: f64) -> DerivativeBounds {
         match self {
             Segment::Line(g) => g.bounds(a, b),
             Segment::Arc(g) => g.bounds(a, b),
+            Segment::Smooth(g) => g.bounds(a, b),
         }
     }
     fn smooth_param(&self, a: f64, b: f64) -> SmoothParam {
         match self {
             Segment::Line(g) => g.smooth_param(a, b),
             Segment::Arc(g) => g.smooth_param(a, b),
+            Segment::Smooth(g) => g.smooth_param(a, b),
         }
     }
 }

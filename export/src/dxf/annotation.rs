@@ -1,6 +1,6 @@
 //! The text of the drawing: parameters, units, frame, jumps.
 
-use camdesign::{Bend, CamLaw, FLAT_SLOPE, Segment};
+use camdesign::{Bend, CamLaw, FLAT_SLOPE, LiftCurve, Segment};
 
 use super::{
     DxfParams, LAYER_CONTACT, LAYER_END_VIEW, LAYER_PITCH, LAYER_SURFACE, LAYER_SURFACE_RIN,
@@ -18,6 +18,15 @@ pub fn count_falls(law: &CamLaw) -> usize {
                 if m > FLAT_SLOPE {
                     signs.push(1);
                 } else if m < -FLAT_SLOPE {
+                    signs.push(-1);
+                }
+            }
+            // monotone: one sign
+            Segment::Smooth(p) => {
+                let split = p.slope_split();
+                if split.rising > 0.0 {
+                    signs.push(1);
+                } else if split.falling > 0.0 {
                     signs.push(-1);
                 }
             }

@@ -21,7 +21,7 @@
 //!    left out; a neighbouring LINE is stretched over it, so the chain stays closed (when both
 //!    neighbours are arcs, a gap of less than that length is left).
 
-use camdesign::{Arc, Bend, CamLaw, Line, Segment};
+use camdesign::{Arc, Bend, CamLaw, LiftCurve, Line, Segment};
 
 use crate::plane::arc_span;
 
@@ -266,6 +266,11 @@ pub(crate) fn developed_entities(law: &CamLaw, k: f64) -> Vec<Drawn> {
             Segment::Line(l) => all.push(Drawn::Line {
                 p0: [k * l.s0, l.h0],
                 p1: [k * l.s1, l.h1],
+            }),
+            // refused by `drawing` (`refuse_smooth`): the chord, until the arc-spline fit
+            Segment::Smooth(p) => all.push(Drawn::Line {
+                p0: [k * p.s0, p.h(p.s0)],
+                p1: [k * p.s1, p.h(p.s1)],
             }),
             Segment::Arc(a) if k == 1.0 => all.push(exact_arc(&a)),
             Segment::Arc(a) => all.extend(fitted_arcs(&a, k, ARC_FIT_TOLERANCE)),

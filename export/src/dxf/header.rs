@@ -78,6 +78,13 @@ pub(super) fn fix_header(d: &mut Drawing, law: &CamLaw, surface: &CamLaw, p: &Dx
                 Segment::Arc(a) => [a.cs, a.ch, a.radius, a.s0, a.s1, a.bend.sign()]
                     .iter()
                     .for_each(|&v| h.f64(v)),
+                Segment::Smooth(p) => {
+                    let q = &p.piece;
+                    [q.s0, q.h0, q.s1, q.h1, p.offset, p.s0, p.s1]
+                        .iter()
+                        .for_each(|&v| h.f64(v));
+                    q.law.name().bytes().for_each(|b| h.f64(b as f64));
+                }
             }
         }
     }

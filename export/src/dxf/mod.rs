@@ -183,6 +183,8 @@ impl DxfParams {
 pub fn drawing(law: &CamLaw, surface: &CamLaw, params: &DxfParams) -> Result<Drawing, ExportError> {
     check_same_pitch(law, surface)?;
     params.validate()?;
+    crate::error::refuse_smooth(law, "DXF")?;
+    crate::error::refuse_smooth(surface, "DXF")?;
     let rp = law.pitch_radius();
     let mut d = Drawing::new();
     d.header.version = AcadVersion::R2000;

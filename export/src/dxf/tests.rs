@@ -82,6 +82,7 @@ fn exact_length(law: &CamLaw, k: f64) -> f64 {
     let mut sum = 0.0;
     for seg in law.segments() {
         match seg {
+            Segment::Smooth(_) => panic!("the fixtures have lines and arcs only"),
             Segment::Line(l) => sum += (k * (l.s1 - l.s0)).hypot(l.h1 - l.h0),
             Segment::Arc(a) => {
                 let (lo, hi) = crate::plane::arc_span(a);

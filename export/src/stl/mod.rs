@@ -698,6 +698,8 @@ impl Steps {
                     out.push((l.s0 + l.length() * j as f64 / m as f64) / rp);
                 }
             }
+            // refused by `check_surface` (`refuse_smooth`): its start only
+            Segment::Smooth(p) => out.push(p.s0 / rp),
             Segment::Arc(a) => {
                 out.push(a.s0 / rp);
                 let (p0, p1) = (arc_angle(a, a.s0), arc_angle(a, a.s1));

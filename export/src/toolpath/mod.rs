@@ -206,6 +206,7 @@ pub fn machining_table(
             ),
         });
     }
+    crate::error::refuse_smooth(surface, "machining table")?;
     let rp = surface.pitch_radius();
     let rounding = rounding_error(rp, crate::gcode::DECIMALS, crate::gcode::DECIMALS);
     if !(tolerance.is_finite()
@@ -234,7 +235,8 @@ pub fn machining_table(
         let (t0, t1) = (g.start() / rp, g.end() / rp);
         // equal arc angles on arcs, then equal θ on what is still longer than max_step
         let (pieces, sag) = match g {
-            Segment::Line(_) => (1, 0.0),
+            // refused above (`refuse_smooth`): one row span, as a line
+            Segment::Line(_) | Segment::Smooth(_) => (1, 0.0),
             Segment::Arc(a) => {
                 let (lo, hi) = crate::plane::arc_span(a);
                 let span = hi - lo;
@@ -258,7 +260,7 @@ pub fn machining_table(
         }
         deviation = deviation.max(sag);
         let mut here: Vec<f64> = match g {
-            Segment::Line(_) => vec![t0],
+            Segment::Line(_) | Segment::Smooth(_) => vec![t0],
             Segment::Arc(a) => {
                 let (lo, hi) = crate::plane::arc_span(a);
                 (0..pieces)

@@ -80,7 +80,7 @@ fn machining_table_rows_follow_the_offset_path() {
                 let (lo, hi) = crate::plane::arc_span(a);
                 Some(((hi - lo) / (2.0 * (1.0 - 0.75e-6 / a.radius).acos())).ceil() as usize)
             }
-            Segment::Line(_) => None,
+            Segment::Line(_) | Segment::Smooth(_) => None,
         })
         .sum();
     assert!(arc_steps > 4);

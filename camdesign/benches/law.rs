@@ -18,6 +18,8 @@ fn bench_eval(c: &mut Criterion) {
                 advance_fraction: 0.085 / k as f64,
                 dwell_fraction: 0.02 / k as f64,
                 blend: 0.00001,
+                rise_law: camdesign::MotionLaw::Line,
+                fall_law: camdesign::MotionLaw::Line,
             },
         )
         .unwrap();

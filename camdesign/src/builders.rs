@@ -4,6 +4,7 @@ use std::f64::consts::TAU;
 
 use crate::error::{LawError, Parameter};
 use crate::law::CamLaw;
+use crate::smooth::{MotionLaw, RADIUS_REL_TOLERANCE, Smooth};
 use crate::{Arc, Bend, Line, Segment};
 
 /// Lines shorter than this (m) left between two fillets that use them up are dropped.
@@ -51,6 +52,34 @@ pub fn polyline(
     pitch_radius: f64,
     corners: &[(f64, f64)],
     fillets: &[f64],
+) -> Result<CamLaw, LawError> {
+    polyline_with_laws(
+        pitch_radius,
+        corners,
+        fillets,
+        &vec![MotionLaw::Line; corners.len()],
+    )
+}
+
+/// A closed polyline law whose pieces follow motion laws: piece `i` runs from corner `i` to
+/// corner `i + 1` (the last closes to `(2π, h_0)`) as `laws[i]`, one law per corner.
+///
+/// [`MotionLaw::Line`] is the straight line of [`polyline`] (which is this builder with every
+/// piece a line); any other law is the [`Smooth`] piece from one corner to the next, with zero
+/// slope at both ends (a piece between equal heights is a dwell line). Fillets as in
+/// [`polyline`], with these rules at a corner next to a smooth piece:
+///
+/// - A smooth piece meets a dwell or another smooth piece with no kink (both slopes are 0):
+///   the corner is tangent, needs no fillet, and its fillet radius is ignored.
+/// - A smooth piece meeting a sloped line makes a *slope corner* (a kink from 0 to the line's
+///   slope). Its fillet is not solved: the corner must be sharp (radius 0, or below
+///   [`MIN_FILLET_RADIUS`]); a larger radius is a [`LawError::BadCorner`] naming the corner.
+///   Such a corner stays in [`CamLaw::corners`].
+pub fn polyline_with_laws(
+    pitch_radius: f64,
+    corners: &[(f64, f64)],
+    fillets: &[f64],
+    laws: &[MotionLaw],
 ) -> Result<CamLaw, LawError> {
     if !(pitch_radius.is_finite() && pitch_radius > 0.0) {
         return Err(LawError::InvalidInput {
@@ -112,6 +141,13 @@ pub fn polyline(
             ));
         }
     }
+    if laws.len() != m {
+        return Err(LawError::InvalidInput {
+            name: "motion laws",
+            value: laws.len() as f64,
+            rule: format!("there must be one motion law per piece, i.e. per corner ({m})"),
+        });
+    }
     for (i, &r) in fillets.iter().enumerate() {
         if !(r.is_finite() && r >= 0.0) {
             return Err(LawError::BadCorner {
@@ -145,18 +181,46 @@ pub fn polyline(
         let l = ds.hypot(dh);
         (ds / l, dh / l, l)
     };
+    // A smooth piece between two corners of different heights; a line otherwise.
+    let smooth = |i: usize| laws[i].has_flat_ends() && at(i as isize).h != at(i as isize + 1).h;
     // Tangent length and fillet at every corner.
     let mut tangent = vec![0.0; m];
     let mut arcs: Vec<Option<Fillet>> = Vec::with_capacity(m);
     for i in 0..m {
         let (p, prev, next) = (at(i as isize), at(i as isize - 1), at(i as isize + 1));
-        let (ax, ay, _) = unit(prev, p);
-        let (bx, by, _) = unit(p, next);
+        let (into, out) = ((i + m - 1) % m, i);
+        // the direction of a smooth piece at its ends is horizontal
+        let (ax, ay) = if smooth(into) {
+            (1.0, 0.0)
+        } else {
+            let (x, y, _) = unit(prev, p);
+            (x, y)
+        };
+        let (bx, by) = if smooth(out) {
+            (1.0, 0.0)
+        } else {
+            let (x, y, _) = unit(p, next);
+            (x, y)
+        };
         let turn = (ax * by - ay * bx).atan2(ax * bx + ay * by);
         let rho = fillets[i];
         if rho < MIN_FILLET_RADIUS || turn.abs() < 1e-15 {
             arcs.push(None);
             continue;
+        }
+        if smooth(into) || smooth(out) {
+            let (which, law) = if smooth(into) {
+                (into, laws[into])
+            } else {
+                (out, laws[out])
+            };
+            return Err(LawError::BadCorner {
+                corner: i,
+                rule: format!(
+                    "fillet radius {} mm at the slope corner between the {law} piece {which} and a sloped line: a fillet next to a smooth piece is not solved; make the corner sharp (radius 0) or the line a dwell",
+                    LawError::format_mm(rho)
+                ),
+            });
         }
         let t = rho * (0.5 * turn.abs()).tan();
         tangent[i] = t;
@@ -236,7 +300,16 @@ pub fn polyline(
                 },
             )
         };
-        if end.s - start.s > MIN_LINE {
+        if smooth(i) {
+            // no fillet touches a smooth piece: it runs from corner to corner
+            let piece = Smooth::new(start.s, start.h, end.s, end.h, laws[i]).map_err(|e| {
+                LawError::BadCorner {
+                    corner: i,
+                    rule: format!("the {} piece from here: {e}", laws[i]),
+                }
+            })?;
+            segs.push(piece.into());
+        } else if end.s - start.s > MIN_LINE {
             segs.push(Segment::Line(Line::new(start.s, start.h, end.s, end.h)));
         }
     }
@@ -258,8 +331,17 @@ pub struct OscarParams {
     pub advance_fraction: f64,
     /// Dwell fraction `w` per jump, of one revolution.
     pub dwell_fraction: f64,
-    /// Fillet radius at every corner, m (0 = sharp).
+    /// Fillet radius at every corner between two lines, m (0 = sharp). Next to a smooth rise
+    /// or fall it is the least radius of curvature the law may have: every smooth piece's
+    /// certified smallest radius ([`Smooth::min_radius`]) must be at least `blend`, where it
+    /// meets a dwell or another smooth piece it needs no fillet, and where it meets a sloped
+    /// line the corner is left sharp when `blend` is 0 and refused otherwise (see
+    /// [`polyline_with_laws`]).
     pub blend: f64,
+    /// Motion law of every rise (retraction); [`MotionLaw::Line`] for the linear rise.
+    pub rise_law: MotionLaw,
+    /// Motion law of every fall (advance); [`MotionLaw::Line`] for the linear fall.
+    pub fall_law: MotionLaw,
 }
 
 impl OscarParams {
@@ -274,7 +356,39 @@ impl OscarParams {
             advance_fraction: 0.085,
             dwell_fraction: 0.005714,
             blend,
+            rise_law: MotionLaw::Line,
+            fall_law: MotionLaw::Line,
         }
+    }
+
+    /// The motion law of every piece of [`OscarParams::corners`], in order: per jump the rise,
+    /// the fall and (when `w > 0`) the dwell line.
+    pub fn laws(&self) -> Vec<MotionLaw> {
+        let per_jump: &[MotionLaw] = if self.dwell_fraction > 0.0 {
+            &[self.rise_law, self.fall_law, MotionLaw::Line]
+        } else {
+            &[self.rise_law, self.fall_law]
+        };
+        per_jump
+            .iter()
+            .copied()
+            .cycle()
+            .take(per_jump.len() * self.jumps as usize)
+            .collect()
+    }
+
+    /// Steepest slope `dh/ds` of the rise and of the fall (as a positive number) at
+    /// `pitch_radius` (m), exact: `c_v H / L` with `L` the piece's span on the pitch circle
+    /// and `c_v` its law's [`MotionLaw::peak_velocity`] (1 for a line). Before any fillet: a
+    /// fillet only rounds the corners of a line, so it does not change its slope.
+    pub fn steepest_slopes(&self, pitch_radius: f64) -> (f64, f64) {
+        let per = 1.0 / self.jumps as f64;
+        let rise = TAU * pitch_radius * (per - self.advance_fraction - self.dwell_fraction);
+        let fall = TAU * pitch_radius * self.advance_fraction;
+        (
+            self.rise_law.peak_velocity() * self.stroke / rise,
+            self.fall_law.peak_velocity() * self.stroke / fall,
+        )
     }
 
     /// Sharp corners `(θ, h)` of the law (rad, m): per jump `j`, `(j/k, 0)`,
@@ -426,9 +540,17 @@ impl OscarParams {
     }
 }
 
-/// The OSCAR family: `k` identical jumps of a linear rise (retraction) of `1/k − a − w`, a
-/// linear fall (advance) of `a` and a dwell of `w` per jump, lift 0 → H → 0, one fillet radius
-/// at every corner. θ = 0 is the corner where the dwell ends and the first rise starts.
+/// The OSCAR family: `k` identical jumps of a rise (retraction) of `1/k − a − w`, a fall
+/// (advance) of `a` and a dwell of `w` per jump, lift 0 → H → 0, one fillet radius at every
+/// corner. The rise and fall follow [`OscarParams::rise_law`] and [`OscarParams::fall_law`]
+/// (linear by default); θ = 0 is the corner where the dwell ends and the first rise starts.
+///
+/// With a smooth rise or fall, `blend` is the least radius of curvature (see
+/// [`OscarParams::blend`]): a smooth piece whose certified smallest radius is below it is a
+/// [`LawError::BadParameter`] naming the advance fraction (fall) or the dwell fraction (rise:
+/// its span is what the advance and dwell leave), and a nonzero `blend` at a corner between a
+/// smooth piece and a sloped line is a [`LawError::BadCorner`] (the fillet there is not
+/// solved).
 ///
 /// Each rise, fall and dwell must span at least [`crate::GEOMETRY_TOLERANCE`] of the pitch
 /// circle: a shorter run cannot be told from a corner (and a fraction below the round-off of
@@ -442,7 +564,41 @@ pub fn oscar(pitch_radius: f64, p: &OscarParams) -> Result<CamLaw, LawError> {
         p.check_runs(pitch_radius, &corners)?;
     }
     let fillets = vec![p.blend; corners.len()];
-    polyline(pitch_radius, &corners, &fillets)
+    let law = polyline_with_laws(pitch_radius, &corners, &fillets, &p.laws())?;
+    if p.blend > 0.0 {
+        p.check_smooth_radii(&law)?;
+    }
+    Ok(law)
+}
+
+impl OscarParams {
+    /// Refuses a smooth piece of `law` whose certified smallest radius is below the blend.
+    fn check_smooth_radii(&self, law: &CamLaw) -> Result<(), LawError> {
+        for g in law.segments() {
+            let Segment::Smooth(p) = g else { continue };
+            let r = p.piece.min_radius(RADIUS_REL_TOLERANCE);
+            if r.lower < self.blend {
+                let fall = p.piece.rise() < 0.0;
+                let (parameter, value, what) = if fall {
+                    (Parameter::AdvanceFraction, self.advance_fraction, "fall")
+                } else {
+                    (Parameter::DwellFraction, self.dwell_fraction, "rise")
+                };
+                return Err(LawError::BadParameter {
+                    parameter,
+                    value,
+                    rule: format!(
+                        "the {} {what}'s smallest radius of curvature is {} mm (certified at least {} mm), below the blend radius {} mm: lengthen the {what}, lower the stroke or the blend",
+                        p.piece.law,
+                        LawError::format_mm(r.upper),
+                        LawError::format_mm(r.lower),
+                        LawError::format_mm(self.blend)
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
 }
 
 #[cfg(test)]
@@ -696,6 +852,8 @@ mod tests {
             advance_fraction: 0.085,
             dwell_fraction: 0.01,
             blend: 0.0,
+            rise_law: crate::MotionLaw::Line,
+            fall_law: crate::MotionLaw::Line,
         };
         let law = oscar(R, &p).unwrap();
         assert_eq!(law.segments().len(), 6);
@@ -741,10 +899,129 @@ mod tests {
                 advance_fraction: a,
                 dwell_fraction: 0.0,
                 blend: 1e-6,
+                rise_law: crate::MotionLaw::Line,
+                fall_law: crate::MotionLaw::Line,
             };
             let law = oscar(R, &p).unwrap_or_else(|e| panic!("k = {k}: {e}"));
             assert!(law.corners().is_empty());
         }
+    }
+
+    #[test]
+    fn polyline_with_line_laws_is_polyline() {
+        let c = [(0.0, 0.0), (2.0, 0.01), (3.0, 0.002)];
+        let f = [0.001, 0.002, 0.0005];
+        assert_eq!(
+            polyline_with_laws(R, &c, &f, &[MotionLaw::Line; 3]).unwrap(),
+            polyline(R, &c, &f).unwrap()
+        );
+        assert!(matches!(
+            polyline_with_laws(R, &c, &f, &[MotionLaw::Line; 2]),
+            Err(LawError::InvalidInput { .. })
+        ));
+    }
+
+    #[test]
+    fn polyline_smooth_pieces_run_corner_to_corner() {
+        // smooth rise, dwell, smooth fall, dwell: every corner tangent, fillets ignored
+        let c = [(0.0, 0.0), (2.0, 0.01), (3.0, 0.01), (4.0, 0.0)];
+        let laws = [
+            MotionLaw::Poly345,
+            MotionLaw::Line,
+            MotionLaw::Cycloidal,
+            MotionLaw::Line,
+        ];
+        let law = polyline_with_laws(R, &c, &[0.001; 4], &laws).unwrap();
+        assert!(law.corners().is_empty());
+        assert_eq!(law.segments().len(), 4);
+        let d = law.duty();
+        assert_relative_eq!(d.retract, 2.0 / TAU, epsilon = 1e-15);
+        assert_relative_eq!(d.advance, 1.0 / TAU, epsilon = 1e-15);
+        // steepest fall c_v Δh / Δs, rise likewise
+        assert_relative_eq!(
+            law.max_fall_angle(R).tan(),
+            2.0 * 0.01 / R,
+            max_relative = 1e-14
+        );
+        assert_relative_eq!(
+            law.max_rise_angle(R).tan(),
+            1.875 * 0.01 / (2.0 * R),
+            max_relative = 1e-14
+        );
+        assert_relative_eq!(law.h(1.0), 0.005, epsilon = 1e-15);
+    }
+
+    #[test]
+    fn polyline_slope_corner_next_to_a_smooth_piece() {
+        // smooth rise into a sloped line fall: a sharp crest corner at corner 1, a sharp
+        // valley at corner 0 (the fall line meets the rise's flat start)
+        let c = [(0.0, 0.0), (4.0, 0.01)];
+        let laws = [MotionLaw::Cycloidal, MotionLaw::Line];
+        let law = polyline_with_laws(R, &c, &[0.0; 2], &laws).unwrap();
+        assert_eq!(law.corners().len(), 2);
+        assert!(law.corners()[1].is_convex());
+        assert_eq!(law.corners()[1].slope_in, 0.0);
+        let e = polyline_with_laws(R, &c, &[0.0, 0.001], &laws).unwrap_err();
+        assert!(matches!(e, LawError::BadCorner { corner: 1, .. }), "{e}");
+        assert!(e.to_string().contains("cycloidal piece 0"), "{e}");
+        // below the fillet threshold is sharp
+        assert!(polyline_with_laws(R, &c, &[1e-7, 1e-7], &laws).is_ok());
+    }
+
+    #[test]
+    fn oscar_smooth_rise_and_fall() {
+        for (rise, fall) in [
+            (MotionLaw::Cycloidal, MotionLaw::Cycloidal),
+            (MotionLaw::Poly4567, MotionLaw::ModifiedSine),
+            (MotionLaw::ModifiedTrapezoid, MotionLaw::Harmonic),
+        ] {
+            for w in [0.0, 0.02] {
+                let p = OscarParams {
+                    rise_law: rise,
+                    fall_law: fall,
+                    dwell_fraction: w,
+                    ..OscarParams::paper(2, 0.0)
+                };
+                let law = oscar(R, &p).unwrap();
+                assert!(law.corners().is_empty(), "{rise} {fall} {w}");
+                let d = law.duty();
+                assert_relative_eq!(d.advance, 2.0 * 0.085, epsilon = 1e-14);
+                assert_relative_eq!(d.dwell, 2.0 * w, epsilon = 1e-14);
+                let (sr, sf) = p.steepest_slopes(R);
+                assert_relative_eq!(law.max_fall_angle(R).tan(), sf, max_relative = 1e-14);
+                assert_relative_eq!(law.max_rise_angle(R).tan(), sr, max_relative = 1e-14);
+                assert_relative_eq!(
+                    sf,
+                    fall.peak_velocity() * 0.01 / (TAU * R * 0.085),
+                    max_relative = 1e-15
+                );
+                // blend bounds the smallest radius of curvature
+                let rmin = law.radii().min_convex.unwrap();
+                let fine = OscarParams {
+                    blend: 0.99 * rmin,
+                    ..p
+                };
+                assert_eq!(oscar(R, &fine).unwrap(), law);
+                let coarse = OscarParams {
+                    blend: 1.01 * rmin,
+                    ..p
+                };
+                assert!(matches!(
+                    oscar(R, &coarse),
+                    Err(LawError::BadParameter { .. })
+                ));
+            }
+        }
+        // a smooth rise meeting a line fall: sharp, or refused with a blend
+        let p = OscarParams {
+            rise_law: MotionLaw::Cycloidal,
+            ..OscarParams::paper(1, 0.0)
+        };
+        assert_eq!(oscar(R, &p).unwrap().corners().len(), 2);
+        assert!(matches!(
+            oscar(R, &OscarParams { blend: 1e-4, ..p }),
+            Err(LawError::BadCorner { corner: 1, .. })
+        ));
     }
 
     #[test]
@@ -755,6 +1032,8 @@ mod tests {
             advance_fraction: 0.085,
             dwell_fraction: 0.0,
             blend: 0.0,
+            rise_law: crate::MotionLaw::Line,
+            fall_law: crate::MotionLaw::Line,
         };
         assert!(oscar(R, &OscarParams { jumps: 0, ..ok }).is_err());
         assert!(

@@ -550,6 +550,8 @@ mod tests {
                 advance_fraction: 0.085,
                 dwell_fraction: 0.03,
                 blend,
+                rise_law: crate::MotionLaw::Line,
+                fall_law: crate::MotionLaw::Line,
             },
         )
         .unwrap()
@@ -888,6 +890,8 @@ mod tests {
             let blend = [0.0, d, d * blend_scale][blend_choice];
             let law = oscar(R, &OscarParams {
                 jumps, stroke, advance_fraction: adv, dwell_fraction: dwell, blend,
+                rise_law: crate::MotionLaw::Line,
+                fall_law: crate::MotionLaw::Line,
             });
             proptest::prop_assume!(law.is_ok());
             let law = law.unwrap();

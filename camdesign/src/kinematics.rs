@@ -54,6 +54,8 @@ mod tests {
             advance_fraction: 0.085,
             dwell_fraction: 0.0,
             blend: 0.003,
+            rise_law: crate::MotionLaw::Line,
+            fall_law: crate::MotionLaw::Line,
         };
         let law = crate::oscar(0.01, &p).unwrap();
         let arc = law

@@ -35,9 +35,10 @@ impl Corner {
 /// meets a dwell tangentially (no corner).
 ///
 /// ```
-/// use camdesign::{oscar, OscarParams};
+/// use camdesign::{oscar, MotionLaw, OscarParams};
 /// let law = oscar(0.010, &OscarParams {
 ///     jumps: 1, stroke: 0.010, advance_fraction: 0.085, dwell_fraction: 0.005714, blend: 0.0,
+///     rise_law: MotionLaw::Line, fall_law: MotionLaw::Line,
 /// }).unwrap();
 /// let duty = law.duty();
 /// assert!((duty.asymmetry() - (1.0 - 2.0 * 0.085 - 0.005714)).abs() < 1e-12);

@@ -7,10 +7,11 @@
 //! cylinder, `s = r_p θ`, where its segments are true lines and arcs.
 //!
 //! ```
-//! use camdesign::{oscar, OscarParams, ideal_mean_thrust};
+//! use camdesign::{oscar, MotionLaw, OscarParams, ideal_mean_thrust};
 //! // The paper's single-jump cam: n = 12, stroke 10 mm, r_p = 10 mm.
 //! let law = oscar(0.010, &OscarParams {
 //!     jumps: 1, stroke: 0.010, advance_fraction: 0.085, dwell_fraction: 0.005714, blend: 0.0,
+//!     rise_law: MotionLaw::Line, fall_law: MotionLaw::Line,
 //! }).unwrap();
 //! let duty = law.duty();
 //! assert!((duty.asymmetry() - 0.824286).abs() < 1e-6);
@@ -38,7 +39,7 @@ pub mod tissue;
 mod torque;
 
 pub use crate::arc::{Arc, Bend};
-pub use crate::builders::{MIN_FILLET_RADIUS, OscarParams, oscar, polyline};
+pub use crate::builders::{MIN_FILLET_RADIUS, OscarParams, oscar, polyline, polyline_with_laws};
 pub use crate::duty::DutyFractions;
 pub use crate::error::{LawError, Parameter};
 pub use crate::geometry::RadiusSummary;

@@ -590,6 +590,8 @@ mod tests {
                         advance_fraction: 0.1 / k as f64,
                         dwell_fraction: 0.02 / k as f64,
                         blend: 0.0,
+                        rise_law: crate::MotionLaw::Line,
+                        fall_law: crate::MotionLaw::Line,
                     },
                 )
                 .unwrap();

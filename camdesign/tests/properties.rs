@@ -117,6 +117,8 @@ fn oscar_case_with(fill: impl Strategy<Value = f64>) -> impl Strategy<Value = Os
                 advance_fraction: fa * per,
                 dwell_fraction: fw.unwrap_or(0.0) * per,
                 blend: 0.0,
+                rise_law: camdesign::MotionLaw::Line,
+                fall_law: camdesign::MotionLaw::Line,
             };
             params.blend = fill * max_uniform_blend(r_p, &oscar_corners(&params));
             OscarCase { r_p, params, fill }
@@ -647,6 +649,8 @@ fn builders_accept_tiny_fillets() {
         advance_fraction: 0.0034,
         dwell_fraction: 0.01 / 6.0,
         blend: 1e-7,
+        rise_law: camdesign::MotionLaw::Line,
+        fall_law: camdesign::MotionLaw::Line,
     };
     for (r_p, p) in [(0.010, paper), (0.005, steep)] {
         if let Err(e) = oscar(r_p, &p) {

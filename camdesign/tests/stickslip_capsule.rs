@@ -28,6 +28,8 @@ fn no_dwell_cam() -> CamLaw {
             advance_fraction: 0.085,
             dwell_fraction: 0.0,
             blend: 0.0,
+            rise_law: camdesign::MotionLaw::Line,
+            fall_law: camdesign::MotionLaw::Line,
         },
     )
     .unwrap()
@@ -782,6 +784,8 @@ fn ripple_cv_is_std_over_the_magnitude_of_the_mean() {
             advance_fraction: 1.0 - 0.085 - 0.005714,
             dwell_fraction: 0.005714,
             blend: 0.0,
+            rise_law: camdesign::MotionLaw::Line,
+            fall_law: camdesign::MotionLaw::Line,
         },
     )
     .unwrap();

@@ -58,6 +58,8 @@ fn cam(dwell: f64) -> CamLaw {
             advance_fraction: 0.085,
             dwell_fraction: dwell,
             blend: 0.0,
+            rise_law: camdesign::MotionLaw::Line,
+            fall_law: camdesign::MotionLaw::Line,
         },
     )
     .unwrap()

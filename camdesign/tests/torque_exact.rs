@@ -15,6 +15,8 @@ fn issue_law() -> CamLaw {
             advance_fraction: 0.0110387,
             dwell_fraction: 0.00101339,
             blend: 0.0244053e-3,
+            rise_law: camdesign::MotionLaw::Line,
+            fall_law: camdesign::MotionLaw::Line,
         },
     )
     .unwrap()

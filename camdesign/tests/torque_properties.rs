@@ -78,6 +78,8 @@ prop_compose! {
             advance_fraction: advance,
             dwell_fraction: dwell,
             blend,
+            rise_law: camdesign::MotionLaw::Line,
+            fall_law: camdesign::MotionLaw::Line,
         }).ok()?;
         Some((law, jumps, inner))
     }

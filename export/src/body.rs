@@ -133,6 +133,8 @@ mod tests {
                 advance_fraction: 0.085,
                 dwell_fraction: 0.03,
                 blend: 0.001,
+                rise_law: camdesign::MotionLaw::Line,
+                fall_law: camdesign::MotionLaw::Line,
             },
         )
         .unwrap()

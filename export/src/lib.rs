@@ -18,13 +18,13 @@
 //! - [`frame`]: the part frame every file states.
 //!
 //! ```
-//! use camdesign::{oscar, OscarParams};
+//! use camdesign::{oscar, MotionLaw, OscarParams};
 //! use export::{CamBody, dxf, gcode, stl, toolpath};
 //!
 //! // The paper's single-jump cam with 0.15 mm blends, r_p = 10 mm, a 0.1 mm follower tip.
 //! let law = oscar(0.010, &OscarParams {
 //!     jumps: 1, stroke: 0.010, advance_fraction: 0.085, dwell_fraction: 0.005714,
-//!     blend: 0.00015,
+//!     blend: 0.00015, rise_law: MotionLaw::Line, fall_law: MotionLaw::Line,
 //! }).unwrap();
 //! let surface = law.surface(0.0001).unwrap();
 //! let body = CamBody { inner_radius: 0.006, outer_radius: 0.012, base_height: 0.004 };

@@ -84,6 +84,8 @@ impl LawSection {
             advance_fraction: a,
             dwell_fraction: w,
             blend: m(blend),
+            rise_law: camdesign::MotionLaw::Line,
+            fall_law: camdesign::MotionLaw::Line,
         };
         let law =
             camdesign::oscar(pitch_radius, &p).map_err(|e| law_error(e, "law.blend_mm", None))?;

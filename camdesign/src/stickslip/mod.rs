@@ -152,10 +152,11 @@
 //! the refinement stops; `kv-coulomb` gives 1.253 N at every step.
 //!
 //! ```
-//! use camdesign::{oscar, OscarParams};
+//! use camdesign::{oscar, MotionLaw, OscarParams};
 //! use camdesign::stickslip::{simulate_capsule, StickSlipSettings, WallModel, WallParams};
 //! let law = oscar(0.010, &OscarParams {
 //!     jumps: 1, stroke: 0.010, advance_fraction: 0.085, dwell_fraction: 0.005714, blend: 0.0,
+//!     rise_law: MotionLaw::Line, fall_law: MotionLaw::Line,
 //! }).unwrap();
 //! let omega = 10.0 * std::f64::consts::TAU / 60.0; // 10 rpm
 //! let settings = StickSlipSettings::new(WallModel::KvCoulomb, 12, omega);

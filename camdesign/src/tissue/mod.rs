@@ -91,12 +91,13 @@
 //!
 //! ```
 //! use std::f64::consts::TAU;
-//! use camdesign::{oscar, OscarParams};
+//! use camdesign::{oscar, MotionLaw, OscarParams};
 //! use camdesign::stickslip::{simulate_series, TargetSign, WallModel, WallParams};
 //! use camdesign::tissue::{fit, FitOptions, Recording};
 //! // one revolution of the paper's single-jump cam at 10 rpm, sampled at 500 Hz
 //! let law = oscar(0.010, &OscarParams {
 //!     jumps: 1, stroke: 0.010, advance_fraction: 0.085, dwell_fraction: 0.005714, blend: 0.0,
+//!     rise_law: MotionLaw::Line, fall_law: MotionLaw::Line,
 //! }).unwrap();
 //! let time: Vec<f64> = (0..=3000).map(|j| j as f64 / 500.0).collect();
 //! let x: Vec<f64> = time.iter().map(|t| law.h((TAU / 6.0 * t).rem_euclid(TAU))).collect();

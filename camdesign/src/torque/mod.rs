@@ -460,6 +460,8 @@ mod tests {
                 advance_fraction: 0.085,
                 dwell_fraction: 0.02,
                 blend,
+                rise_law: crate::MotionLaw::Line,
+                fall_law: crate::MotionLaw::Line,
             },
         )
         .unwrap()
@@ -668,6 +670,8 @@ mod tests {
                 advance_fraction: 0.3,
                 dwell_fraction: 0.0,
                 blend: 0.0,
+                rise_law: crate::MotionLaw::Line,
+                fall_law: crate::MotionLaw::Line,
             },
         )
         .unwrap();

@@ -154,6 +154,8 @@ fn dxf_round_trip_rebuilds_every_segment() {
             advance_fraction: 0.085,
             dwell_fraction: 0.03,
             blend: 0.0015,
+            rise_law: camdesign::MotionLaw::Line,
+            fall_law: camdesign::MotionLaw::Line,
         },
     )
     .unwrap();
@@ -582,6 +584,8 @@ fn dxf_counts_jumps_and_rejects_bad_input() {
             advance_fraction: 0.085,
             dwell_fraction: 0.01,
             blend: 0.0,
+            rise_law: camdesign::MotionLaw::Line,
+            fall_law: camdesign::MotionLaw::Line,
         },
     )
     .unwrap();

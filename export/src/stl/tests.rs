@@ -182,6 +182,8 @@ fn tessellate_rejects_bad_input() {
             advance_fraction: 0.001,
             dwell_fraction: 0.0,
             blend: 0.0,
+            rise_law: camdesign::MotionLaw::Line,
+            fall_law: camdesign::MotionLaw::Line,
         },
     )
     .unwrap();
@@ -228,6 +230,8 @@ proptest::proptest! {
         let per = 1.0 / jumps as f64;
         let law = oscar(0.010, &OscarParams {
             jumps, stroke, advance_fraction: adv * per, dwell_fraction: dwell * per, blend,
+            rise_law: camdesign::MotionLaw::Line,
+            fall_law: camdesign::MotionLaw::Line,
         });
         proptest::prop_assume!(law.is_ok());
         // a blend below MIN_FILLET_RADIUS is a sharp corner, which no tip can follow

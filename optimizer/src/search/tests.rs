@@ -109,6 +109,8 @@ fn brute_force(
                     advance_fraction: a,
                     dwell_fraction: w,
                     blend,
+                    rise_law: camdesign::MotionLaw::Line,
+                    fall_law: camdesign::MotionLaw::Line,
                 };
                 let stroke_at = |h: f64| {
                     oscar(0.010, &params(h))
@@ -256,6 +258,8 @@ fn min_ripple_beats_a_grid_of_advance_and_dwell() {
                 advance_fraction: a,
                 dwell_fraction: w,
                 blend: 0.0,
+                rise_law: camdesign::MotionLaw::Line,
+                fall_law: camdesign::MotionLaw::Line,
             };
             let corners = params.corners();
             let (law, checks) = verify(&p, &corners, &vec![0.0; corners.len()], 0.5);

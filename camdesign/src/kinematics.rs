@@ -3,6 +3,7 @@
 use std::f64::consts::TAU;
 
 use crate::law::CamLaw;
+use crate::segment::{LiftCurve, Segment};
 
 /// State of a slider following the law at constant cam speed `ω`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -37,6 +38,111 @@ impl CamLaw {
     /// Kinematics of slider `i` of `n` at cam angle `theta`.
     pub fn slider_kinematics(&self, i: usize, n: usize, theta: f64, omega: f64) -> Kinematics {
         self.kinematics(theta - slider_phase(i, n), omega)
+    }
+}
+
+/// The largest `|acceleration|` or `|jerk|` of a slider over a revolution, with where it is
+/// reached (see [`CamLaw::peak_acceleration`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KinematicPeak {
+    /// The peak, m/s² (acceleration) or m/s³ (jerk), ≥ 0.
+    pub value: f64,
+    /// A cam angle where it is reached, rad in `[0, 2π)` (the first found, in order of θ).
+    pub theta: f64,
+}
+
+impl CamLaw {
+    /// Largest `|h''|` (1/m) and where of each segment, `None` for a segment whose sup is not
+    /// known in closed form (an offset smooth span).
+    fn segment_peaks(&self, jerk: bool) -> Option<Vec<(f64, f64)>> {
+        self.segments()
+            .iter()
+            .map(|g| match g {
+                Segment::Line(l) => Some((0.0, l.s0)),
+                // |h''| = R²/q³ and |h'''| = 3R²|u|/q⁵ grow with |u| = |s − s_c|: the sup is
+                // at the end farther from the centre
+                Segment::Arc(a) => {
+                    let s = if (a.s0 - a.cs).abs() >= (a.s1 - a.cs).abs() {
+                        a.s0
+                    } else {
+                        a.s1
+                    };
+                    let v = if jerk { a.d3h(s) } else { a.d2h(s) };
+                    Some((v.abs(), s))
+                }
+                Segment::Smooth(p) => {
+                    if jerk {
+                        p.peak_d3h()
+                    } else {
+                        p.peak_d2h()
+                    }
+                }
+            })
+            .collect()
+    }
+
+    /// True when `d²h/ds²` is continuous around the revolution: no sharp corner, and at every
+    /// joint the two one-sided values agree within a relative 1e-9 of the law's largest
+    /// `|h''|` (plus 1e-300 /m). A line meeting an arc, a harmonic piece meeting a dwell, or
+    /// two arcs of different radii make it step.
+    pub fn acceleration_is_continuous(&self) -> bool {
+        if !self.corners().is_empty() {
+            return false;
+        }
+        let Some(peaks) = self.segment_peaks(false) else {
+            return false;
+        };
+        let scale = peaks.iter().map(|p| p.0).fold(0.0, f64::max);
+        let segs = self.segments();
+        let n = segs.len();
+        (0..n).all(|j| {
+            let (prev, cur) = (&segs[(j + n - 1) % n], &segs[j]);
+            let step = cur.d2h(cur.start()) - prev.d2h(prev.end());
+            step.abs() <= 1e-9 * scale + 1e-300
+        })
+    }
+
+    /// The exact peak `ω² r_p² max |d²h/ds²|` of a slider's acceleration at cam speed `omega`
+    /// (rad/s), m/s², and a cam angle where it is reached: the largest of every segment's sup
+    /// (closed form: 0 on lines, `R²/q³` at an arc's end farther from its centre, a smooth
+    /// piece at its clip ends or its law's [`crate::MotionLaw::acceleration_breaks`]).
+    ///
+    /// `None` where the acceleration steps ([`CamLaw::acceleration_is_continuous`] false): a
+    /// sharp corner (an impulse), or a joint with a curvature step (a line meeting an arc, a
+    /// harmonic piece meeting a dwell), where a peak of the continuous acceleration would hide
+    /// the step that matters; and for a law of offset smooth spans (a surface or tool path,
+    /// not a pitch law).
+    pub fn peak_acceleration(&self, omega: f64) -> Option<KinematicPeak> {
+        if !self.acceleration_is_continuous() {
+            return None;
+        }
+        let r = self.pitch_radius();
+        self.peak_of(false, omega * omega * r * r)
+    }
+
+    /// The exact peak `ω³ r_p³ max |d³h/ds³|` of a slider's jerk at cam speed `omega` (rad/s),
+    /// m/s³, and where: as [`CamLaw::peak_acceleration`] with
+    /// [`crate::MotionLaw::jerk_breaks`] (on an arc `3R²|u|/q⁵` at the end farther from its
+    /// centre), counting the one-sided values at the joints (the jerk may step where the
+    /// acceleration is continuous, e.g. a cycloidal piece against a dwell). `None` where the
+    /// acceleration steps (the jerk is then impulsive) or for offset spans.
+    pub fn peak_jerk(&self, omega: f64) -> Option<KinematicPeak> {
+        if !self.acceleration_is_continuous() {
+            return None;
+        }
+        let r = self.pitch_radius();
+        self.peak_of(true, (omega * r).abs().powi(3))
+    }
+
+    fn peak_of(&self, jerk: bool, factor: f64) -> Option<KinematicPeak> {
+        let peaks = self.segment_peaks(jerk)?;
+        let (v, s) = peaks
+            .into_iter()
+            .fold((0.0, 0.0), |best, p| if p.0 > best.0 { p } else { best });
+        Some(KinematicPeak {
+            value: factor * v,
+            theta: self.theta_of(s).rem_euclid(TAU),
+        })
     }
 }
 

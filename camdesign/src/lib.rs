@@ -1,10 +1,11 @@
-//! camdesign: exact cam laws of lines and circular arcs, their kinematics, duty fractions,
-//! geometry and thrust, for spring-loaded face cams driving phase-shifted sliders.
+//! camdesign: exact cam laws of lines, circular arcs and smooth motion-law pieces (cycloidal,
+//! polynomial, …: [`smooth`]), their kinematics, duty fractions, geometry and thrust, for
+//! spring-loaded face cams driving phase-shifted sliders.
 //!
 //! Conventions (DESIGN.md §1): SI units, `θ ∈ [0, 2π)`, slider `i` of `n` sees
 //! `h(θ − 2π i / n)`, lift `h ≥ 0` is the slider's backward displacement (rising lift =
 //! retraction), thrust is positive forward. A law lives in the developed plane of the pitch
-//! cylinder, `s = r_p θ`, where its segments are true lines and arcs.
+//! cylinder, `s = r_p θ`, where its segments are true lines, arcs and motion-law pieces.
 //!
 //! ```
 //! use camdesign::{oscar, MotionLaw, OscarParams, ideal_mean_thrust};
@@ -43,7 +44,7 @@ pub use crate::builders::{MIN_FILLET_RADIUS, OscarParams, oscar, polyline, polyl
 pub use crate::duty::DutyFractions;
 pub use crate::error::{LawError, Parameter};
 pub use crate::geometry::RadiusSummary;
-pub use crate::kinematics::{Kinematics, slider_phase};
+pub use crate::kinematics::{KinematicPeak, Kinematics, slider_phase};
 pub use crate::law::{CamLaw, Corner, LiftState};
 pub use crate::line::{FLAT_SLOPE, Line};
 pub use crate::motor::{Motor, OperatingPoint};

@@ -267,6 +267,35 @@ impl MotionLaw {
         }
     }
 
+    /// The points `u ∈ [0, 1]` between which `|f''|` is monotone (exact): `0`, `1`, `½`, the
+    /// zeros of `f'''` (`u_a` = [`MotionLaw::peak_acceleration_at`] and `1 − u_a`, plus the
+    /// trapezoid's plateau ends) and the knots, sorted. The largest `|f''|` over any
+    /// `[u₀, u₁]` is at `u₀`, `u₁` or one of these inside.
+    pub fn acceleration_breaks(self) -> Vec<f64> {
+        let ua = self.peak_acceleration_at();
+        let mut u = vec![0.0, ua, 0.5, 1.0 - ua, 1.0];
+        u.extend_from_slice(self.knots());
+        sorted(u)
+    }
+
+    /// The points `u ∈ [0, 1]` between which `|f'''|` is monotone (exact): `0`, `1`, `½`, the
+    /// zeros of `f''''` and the knots (where `f''''` jumps), sorted: cycloidal `0, ½, 1`;
+    /// 4-5-6-7 also `½ ± √15/10` (`f'''' = 840 (1 − 2u)(1 − 10u + 10u²)`); the others have
+    /// `f''''` of one sign on each half between knots (harmonic `−(π⁴/2) cos πu`, 3-4-5
+    /// `720u − 360`, modified sine and trapezoid piecewise sines and cosines that keep their
+    /// sign inside a knot interval). The largest `|f'''|` over any `[u₀, u₁]` is at `u₀`, `u₁`
+    /// or one of these inside.
+    pub fn jerk_breaks(self) -> Vec<f64> {
+        let mut u = vec![0.0, 0.5, 1.0];
+        if self == MotionLaw::Poly4567 {
+            let d = 15f64.sqrt() / 10.0;
+            u.push(0.5 - d);
+            u.push(0.5 + d);
+        }
+        u.extend_from_slice(self.knots());
+        sorted(u)
+    }
+
     /// The inner knots of a piecewise law, where its formula changes (its `f''''` jumps
     /// there; `f` to `f'''` are continuous): modified sine `⅛, ⅞`; modified trapezoid
     /// `⅛, ⅜, ⅝, ⅞`; none for the others.
@@ -277,6 +306,12 @@ impl MotionLaw {
             _ => &[],
         }
     }
+}
+
+fn sorted(mut u: Vec<f64>) -> Vec<f64> {
+    u.sort_by(f64::total_cmp);
+    u.dedup();
+    u
 }
 
 fn cycloidal_half(u: f64) -> LawValue {

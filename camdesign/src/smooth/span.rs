@@ -196,6 +196,46 @@ impl SmoothSpan {
         }
     }
 
+    /// Largest `|h''|` over the clip of a pitch span (offset 0), exact: `|f''|` is monotone
+    /// between the law's [`super::MotionLaw::acceleration_breaks`], so the sup is at a clip
+    /// end or a break inside. Returns the value (1/m) and where; `None` for an offset span.
+    pub fn peak_d2h(&self) -> Option<(f64, f64)> {
+        self.peak_over(&self.piece.law.acceleration_breaks(), |s| {
+            self.piece.d2h(s).abs()
+        })
+    }
+
+    /// Largest `|h'''|` over the clip of a pitch span (offset 0), exact, as
+    /// [`SmoothSpan::peak_d2h`] with [`super::MotionLaw::jerk_breaks`] (1/m², and where). The
+    /// one-sided values at the piece's ends count (`h'''` steps there against a dwell for
+    /// most laws).
+    pub fn peak_d3h(&self) -> Option<(f64, f64)> {
+        self.peak_over(&self.piece.law.jerk_breaks(), |s| self.piece.d3h(s).abs())
+    }
+
+    fn peak_over(&self, breaks: &[f64], g: impl Fn(f64) -> f64) -> Option<(f64, f64)> {
+        if self.offset != 0.0 {
+            return None;
+        }
+        let p = &self.piece;
+        let l = p.s1 - p.s0;
+        let mut best = (g(self.s0), self.s0);
+        let mut take = |s: f64| {
+            let v = g(s);
+            if v > best.0 {
+                best = (v, s);
+            }
+        };
+        take(self.s1);
+        for &u in breaks {
+            let s = p.s0 + u * l;
+            if s > self.s0 && s < self.s1 {
+                take(s);
+            }
+        }
+        Some(best)
+    }
+
     /// `∫ Y dx` over the clip with an error estimate, m²: closed form at offset 0 (error 0,
     /// `h₀ Δx + Δh Δs (F(u₁) − F(u₀))` with [`super::MotionLaw::integral`]); at offset `δ`
     /// `∫ Y(σ) x′(σ) dσ` with `x′ = 1 + δκ` over the pitch span of the clip, by adaptive

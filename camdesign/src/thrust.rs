@@ -120,17 +120,7 @@ impl CamLaw {
                     push(apex, a.s1, after);
                 }
                 // monotone: one motion over the whole clip
-                Segment::Smooth(p) => {
-                    let split = p.slope_split();
-                    let motion = if split.rising > 0.0 {
-                        Motion::Retract
-                    } else if split.falling > 0.0 {
-                        Motion::Advance
-                    } else {
-                        Motion::Dwell
-                    };
-                    push(p.s0, p.s1, motion);
-                }
+                Segment::Smooth(p) => push(p.s0, p.s1, crate::torque::smooth_motion(p)),
             }
         }
         if let Some(first) = out.first_mut() {
@@ -142,11 +132,14 @@ impl CamLaw {
         out
     }
 
-    /// Motion at cam angle θ (any real).
+    /// Motion at cam angle θ (any real); a smooth piece's one motion over its whole span.
     pub fn motion_at(&self, theta: f64) -> Motion {
         let (i, s) = self.locate(theta);
-        let g = &self.segments()[i];
-        motion_of_slope(g.dh(s))
+        match &self.segments()[i] {
+            // one motion over the whole span, flat ends included
+            Segment::Smooth(p) => crate::torque::smooth_motion(p),
+            g => motion_of_slope(g.dh(s)),
+        }
     }
 }
 

@@ -1,5 +1,6 @@
-//! Property tests of the exact torque figures on random filleted oscar laws, half of them with
-//! falls steeper than 85° at the inner contact radius:
+//! Property tests of the exact torque figures on random oscar laws — filleted lines, or (half
+//! of them) rises and falls of random motion laws (smooth pieces, sharp where one meets a
+//! sloped line) — half of them with falls steeper than 85° at the inner contact radius:
 //! - the extremes (min, max, peak without assist, separation margin) against a brute force of
 //!   10⁶ samples per revolution refined by golden-section search around the best samples;
 //! - the mean, assist energy and work per revolution against the test's own quadrature (Gauss–
@@ -11,8 +12,8 @@
 use std::f64::consts::{FRAC_PI_2, TAU};
 
 use camdesign::{
-    Bend, CamLaw, ContactState, DriveModel, LiftCurve, OscarParams, Segment, SliderLoads, oscar,
-    slider_phase,
+    Bend, CamLaw, ContactState, DriveModel, LiftCurve, MotionLaw, OscarParams, Segment,
+    SliderLoads, oscar, slider_phase,
 };
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
@@ -49,7 +50,7 @@ impl Case {
 
 prop_compose! {
     /// A filleted oscar law; when `steep`, its fall is 85.5°–89.5° steep at the inner radius.
-    fn law_strategy()(
+    fn law_strategy(only_smooth: bool)(
         jumps in 1u32..=4,
         r_p in 0.006f64..0.012,
         inner_ratio in 0.6f64..0.95,
@@ -59,12 +60,21 @@ prop_compose! {
         advance_share in 0.1f64..0.5,
         dwell_share in 0.0f64..0.15,
         blend in 0.000_02f64..0.000_5,
+        smooth in any::<bool>(),
+        rise_pick in 0usize..7,
+        fall_pick in 0usize..7,
     ) -> Option<(CamLaw, u32, f64)> {
         let inner = inner_ratio * r_p;
         let period = 1.0 / jumps as f64;
+        let smooth = smooth || only_smooth;
+        let (rise_law, fall_law) = if smooth {
+            (MotionLaw::ALL[rise_pick], MotionLaw::ALL[fall_pick])
+        } else {
+            (MotionLaw::Line, MotionLaw::Line)
+        };
         let advance = if steep {
             let slope = fall_deg.to_radians().tan() * r_p / inner;
-            stroke / slope / (TAU * r_p)
+            fall_law.peak_velocity() * stroke / slope / (TAU * r_p)
         } else {
             advance_share * period
         };
@@ -72,22 +82,27 @@ prop_compose! {
         if period - advance - dwell < 0.1 * period {
             return None;
         }
-        let law = oscar(r_p, &OscarParams {
+        let params = OscarParams {
             jumps,
             stroke,
             advance_fraction: advance,
             dwell_fraction: dwell,
             blend,
-            rise_law: camdesign::MotionLaw::Line,
-            fall_law: camdesign::MotionLaw::Line,
-        }).ok()?;
+            rise_law,
+            fall_law,
+        };
+        // a smooth piece tighter than the blend (or a fillet that does not fit next to one):
+        // the same law with sharp slope corners
+        let law = oscar(r_p, &params)
+            .or_else(|_| if smooth { oscar(r_p, &OscarParams { blend: 0.0, ..params }) } else { Err(camdesign::LawError::Empty) })
+            .ok()?;
         Some((law, jumps, inner))
     }
 }
 
 prop_compose! {
-    fn case_strategy()(
-        law in law_strategy(),
+    fn case_strategy(only_smooth: bool)(
+        law in law_strategy(only_smooth),
         sliders in 2usize..=13,
         heavy in any::<bool>(),
         mass in 0.000_2f64..0.003,
@@ -346,7 +361,39 @@ fn own_pieces(case: &Case, phi: &dyn Fn(f64) -> f64) -> Vec<f64> {
     let mut out = Vec::new();
     for g in case.law.segments() {
         match g {
-            Segment::Smooth(_) => panic!("the fixtures have lines and arcs only"),
+            Segment::Smooth(p) => {
+                // cut at the knots, the steepest point and where h' = −μ (bisection on each
+                // monotone half of h'), then 64 panels per part
+                let q = &p.piece;
+                let len = q.s1 - q.s0;
+                let mut cuts = vec![p.s0, p.s1, q.s0 + 0.5 * len];
+                cuts.extend(q.law.knots().iter().map(|u| q.s0 + u * len));
+                for (lo, hi) in [(q.s0, q.s0 + 0.5 * len), (q.s0 + 0.5 * len, q.s1)] {
+                    let f = |s: f64| q.dh(s) + mu;
+                    if f(lo) * f(hi) < 0.0 {
+                        let (mut a, mut b) = (lo, hi);
+                        for _ in 0..100 {
+                            let m = 0.5 * (a + b);
+                            if f(m) * f(a) > 0.0 { a = m } else { b = m }
+                        }
+                        cuts.push(0.5 * (a + b));
+                    }
+                }
+                cuts.retain(|&c| c >= p.s0 && c <= p.s1);
+                cuts.sort_by(f64::total_cmp);
+                let dir = q.rise().signum();
+                for w in cuts.windows(2) {
+                    let panels = 64;
+                    let dw = (w[1] - w[0]) / panels as f64;
+                    let v: f64 = (0..panels)
+                        .map(|k| {
+                            let a = w[0] + k as f64 * dw;
+                            gl8(a, a + dw, &|s| phi(slider_torque(case, g, s, dir)))
+                        })
+                        .sum();
+                    out.push(v / r);
+                }
+            }
             Segment::Line(l) => {
                 let m = l.slope();
                 let dir = if m.abs() <= camdesign::FLAT_SLOPE {
@@ -506,7 +553,7 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 10, ..ProptestConfig::default() })]
 
     #[test]
-    fn extremes_match_a_refined_brute_force(case in case_strategy()) {
+    fn extremes_match_a_refined_brute_force(case in case_strategy(false)) {
         prop_assume!(case.is_some());
         check_extremes(&case.unwrap())?;
     }
@@ -516,8 +563,48 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
 
     #[test]
-    fn integrals_match_closed_forms_and_own_quadrature(case in case_strategy()) {
+    fn integrals_match_closed_forms_and_own_quadrature(case in case_strategy(false)) {
         prop_assume!(case.is_some());
         check_integrals(&case.unwrap())?;
+    }
+}
+
+/// The speed limit of a law without corners: contact holds just below it and is lost just
+/// above it (the smallest balance over a smooth piece is a certified minimum at each speed).
+fn check_speed_limit(case: &Case) -> Result<(), TestCaseError> {
+    let model = case.model();
+    prop_assume!(model.is_some(), "the cam self-locks");
+    let model = model.expect("assumed");
+    prop_assume!(case.law.corners().is_empty() && case.loads.mass > 0.0);
+    let sep = model.separation(case.omega);
+    if let Some(w) = sep.max_safe_omega {
+        prop_assume!(w > 0.0);
+        let below = model.separation(w * (1.0 - 1e-6)).min_margin;
+        let above = model.separation(w * (1.0 + 1e-4)).min_margin;
+        prop_assert!(below >= -1e-9, "margin {below} just below the limit {w}");
+        prop_assert!(above < 0.0, "margin {above} just above the limit {w}");
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+
+    #[test]
+    fn smooth_extremes_match_a_refined_brute_force(case in case_strategy(true)) {
+        prop_assume!(case.is_some());
+        check_extremes(&case.unwrap())?;
+    }
+
+    #[test]
+    fn smooth_integrals_match_own_quadrature(case in case_strategy(true)) {
+        prop_assume!(case.is_some());
+        check_integrals(&case.unwrap())?;
+    }
+
+    #[test]
+    fn smooth_speed_limit_is_where_contact_is_lost(case in case_strategy(true)) {
+        prop_assume!(case.is_some());
+        check_speed_limit(&case.unwrap())?;
     }
 }

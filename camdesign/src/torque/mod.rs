@@ -43,10 +43,11 @@ use std::f64::consts::TAU;
 use crate::error::LawError;
 use crate::law::CamLaw;
 use crate::segment::{LiftCurve, Segment};
-use crate::thrust::{Motion, motion_of_slope};
+use crate::thrust::Motion;
 
 pub use self::exact::{EXTREME_TOLERANCE, TorqueExtreme, TorqueExtremes};
 use self::exact::{TorqueSweep, piece_work};
+pub(crate) use self::pieces::smooth_motion;
 use self::pieces::{Forces, SliderPiece, slider_pieces};
 
 /// What loads one slider and the cam (SI).
@@ -181,12 +182,12 @@ impl<'a> DriveModel<'a> {
         if let Some(g) = law
             .segments()
             .iter()
-            .find(|g| matches!(g, Segment::Smooth(_)))
+            .find(|g| matches!(g, Segment::Smooth(p) if p.offset != 0.0))
         {
             return Err(LawError::InvalidInput {
                 name: "cam law",
                 value: law.theta_of(g.start()).to_degrees(),
-                rule: "the force and torque model does not take smooth motion-law pieces yet (the value is the piece's start, in degrees)".into(),
+                rule: "the force and torque model takes a pitch law, not an offset surface or tool path (the value is the offset piece's start, in degrees)".into(),
             });
         }
         if !(bearing_loss.is_finite() && bearing_loss >= 0.0) {
@@ -252,7 +253,7 @@ impl<'a> DriveModel<'a> {
     pub fn slider_state(&self, theta: f64, omega: f64) -> ContactState {
         let (i, s) = self.law.locate(theta);
         let g = &self.law.segments()[i];
-        self.state_at(g, s, motion_of_slope(g.dh(s)), omega)
+        self.state_at(g, s, pieces::motion_of(g, s), omega)
     }
 
     /// The pieces of one slider's law at speed `omega`, with its force coefficients.
@@ -279,6 +280,24 @@ impl<'a> DriveModel<'a> {
         let (pieces, f) = self.slider_pieces(omega);
         for p in &pieces {
             let g = p.seg;
+            if let Segment::Smooth(_) = g {
+                // not monotone: the smallest balance and the speed limit by branch and bound
+                let (b, s) = f.smooth_balance_min(&g, p.s0, p.s1, p.motion);
+                if b < min_margin {
+                    min_margin = b;
+                    at_theta = s / r;
+                }
+                let (w2, at, static_fails) = self.smooth_speed_limit(&g, p, omega2_limit);
+                at_rest_fails |= static_fails;
+                if let Some(s) = at
+                    && w2 < omega2_limit
+                {
+                    omega2_limit = w2;
+                    limit_theta = Some(s / r);
+                    reason = format!("crest curvature at θ = {:.3}°", (s / r).to_degrees());
+                }
+                continue;
+            }
             for s in [p.s0, p.s1] {
                 // evaluate at the piece's ends with the piece's own motion
                 let balance = f.balance(&g, s, p.motion);
@@ -323,6 +342,55 @@ impl<'a> DriveModel<'a> {
             reason,
             limit_theta,
         }
+    }
+
+    /// The largest `ω²` (rad²/s²) up to which the slider keeps contact on the smooth piece `p`
+    /// of segment `g`, at most `cap`, with the abscissa that limits it (`None` if the piece
+    /// does not lower it below `cap`), and whether the static balance fails somewhere on it.
+    /// The balance `A(s) + ω² B(s)` (`A` static, `B = m r_p² h''`) has a smallest value over
+    /// the piece that is concave and non-increasing in `ω²` once it is negative, so its zero
+    /// is found by bisection on `ω²` (to a relative 1e-10; the limit returned is the lower
+    /// end, where contact is proven), each step a certified sign
+    /// ([`Forces::smooth_balance_holds`] at that speed).
+    fn smooth_speed_limit(
+        &self,
+        g: &Segment,
+        p: &SliderPiece,
+        cap: f64,
+    ) -> (f64, Option<f64>, bool) {
+        let r = self.law.pitch_radius();
+        let forces = |w2: f64| Forces::new(&self.loads, w2.sqrt(), r);
+        let holds = |w2: f64| forces(w2).smooth_balance_holds(g, p.s0, p.s1, p.motion);
+        if !holds(0.0) {
+            return (0.0, None, true);
+        }
+        if self.loads.mass == 0.0 {
+            return (f64::INFINITY, None, false);
+        }
+        // an upper bracket: the cap, or growing until contact is lost
+        let mut hi = if cap.is_finite() { cap } else { 1.0 };
+        let mut grow = 0;
+        while holds(hi) {
+            if cap.is_finite() || grow > 120 {
+                return (hi, None, false); // contact holds up to the cap (or at every speed)
+            }
+            hi *= 16.0;
+            grow += 1;
+        }
+        let mut lo = 0.0;
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if hi - lo <= 1e-10 * hi || mid <= lo || mid >= hi {
+                break;
+            }
+            if holds(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let at = forces(hi).smooth_balance_min(g, p.s0, p.s1, p.motion).1;
+        (lo, Some(at), false)
     }
 
     /// The exact extremes of the motor torque at cam speed `omega` (rad/s): minimum, maximum

@@ -206,6 +206,8 @@ impl TorquePiece for SmoothSpan {
     /// (the torque analysis runs on the pitch law).
     fn bounds(&self, a: f64, b: f64) -> DerivativeBounds {
         let p = &self.piece;
+        // callers clip a sub-span to the piece: at round-off it may come out reversed
+        let (a, b) = (a.min(b), a.max(b));
         if self.offset != 0.0 {
             return DerivativeBounds {
                 h: f64::INFINITY,
@@ -373,15 +375,174 @@ impl Forces {
     }
 }
 
+/// Most cells of one smooth piece's branch and bound (roots or minimum of the balance).
+const MAX_CELLS: usize = 200_000;
+
+impl Forces {
+    /// `d/ds` of the force balance, N/m.
+    fn balance_slope(&self, g: &Segment, s: f64) -> f64 {
+        self.k * g.dh(s) + self.c * g.d3h(s)
+    }
+
+    /// A bound of `|d²B/ds²| = |k h'' + c h''''|` over `[a, b]`, N/m².
+    fn balance_curvature_bound(&self, g: &Segment, a: f64, b: f64) -> f64 {
+        let d = g.bounds(a, b);
+        self.k * d.d2 + self.c * d.d4
+    }
+
+    /// The sign changes of the force balance of a smooth segment over `[x, y]` for `motion`,
+    /// sorted: branch and bound with `|B''| ≤ M` on each cell of width `w` — a cell is free of
+    /// roots when `min(B(a), B(b)) − M w²/8 > 0` (or the same for `−B`), holds exactly one when
+    /// `B` changes sign and `|B'(a)| > M w` (then `B` is monotone on it: bisection to
+    /// round-off), and is halved otherwise; a cell that reaches round-off width unresolved (a
+    /// tangency of the balance with 0) gives its midpoint.
+    pub(crate) fn smooth_balance_roots(&self, g: &Segment, x: f64, y: f64, m: Motion) -> Vec<f64> {
+        let b = |s: f64| self.balance(g, s, m);
+        let mut roots = Vec::new();
+        let mut stack = vec![(x, b(x), y, b(y))];
+        let mut cells = 0usize;
+        while let Some((a, ba, c, bc)) = stack.pop() {
+            cells += 1;
+            let w = c - a;
+            let big_m = self.balance_curvature_bound(g, a, c);
+            let sag = big_m * w * w / 8.0;
+            if (ba > 0.0 && bc > 0.0 && ba.min(bc) > sag)
+                || (ba < 0.0 && bc < 0.0 && (-ba).min(-bc) > sag)
+            {
+                continue;
+            }
+            let mid = 0.5 * (a + c);
+            let changes = (ba >= 0.0) != (bc >= 0.0);
+            let monotone = self.balance_slope(g, a).abs() > big_m * w;
+            if changes && monotone {
+                let (mut lo, mut hi) = (a, c);
+                for _ in 0..200 {
+                    let t = 0.5 * (lo + hi);
+                    if t <= lo || t >= hi {
+                        break;
+                    }
+                    if (b(t) >= 0.0) == (ba >= 0.0) {
+                        lo = t;
+                    } else {
+                        hi = t;
+                    }
+                }
+                roots.push(hi);
+                continue;
+            }
+            if monotone || mid <= a || mid >= c || cells >= MAX_CELLS {
+                // monotone without a sign change: no root; unresolved at round-off: a touch
+                if !monotone && (changes || ba.abs().min(bc.abs()) <= sag) {
+                    roots.push(mid);
+                }
+                continue;
+            }
+            let bm = b(mid);
+            stack.push((mid, bm, c, bc));
+            stack.push((a, ba, mid, bm));
+        }
+        roots.sort_by(f64::total_cmp);
+        roots.dedup();
+        roots
+    }
+
+    /// Whether the force balance of a smooth segment stays ≥ 0 over `[x, y]` for `motion`,
+    /// proven by branch and bound as [`Forces::smooth_balance_min`] but stopping at the first
+    /// negative value (false) or once every cell's lower bound is ≥ 0 (true); a cell left
+    /// unresolved at round-off width or past the cell budget counts as not proven (false).
+    pub(crate) fn smooth_balance_holds(&self, g: &Segment, x: f64, y: f64, m: Motion) -> bool {
+        let b = |s: f64| self.balance(g, s, m);
+        let (bx, by) = (b(x), b(y));
+        if bx < 0.0 || by < 0.0 {
+            return false;
+        }
+        let mut stack = vec![(x, bx, y, by)];
+        let mut cells = 0usize;
+        while let Some((a, ba, c, bc)) = stack.pop() {
+            cells += 1;
+            let w = c - a;
+            let big_m = self.balance_curvature_bound(g, a, c);
+            let lower = if self.balance_slope(g, a).abs() > big_m * w {
+                ba.min(bc)
+            } else {
+                ba.min(bc) - big_m * w * w / 8.0
+            };
+            if lower >= 0.0 {
+                continue;
+            }
+            let mid = 0.5 * (a + c);
+            if mid <= a || mid >= c || cells >= MAX_CELLS {
+                return false;
+            }
+            let bm = b(mid);
+            if bm < 0.0 {
+                return false;
+            }
+            stack.push((mid, bm, c, bc));
+            stack.push((a, ba, mid, bm));
+        }
+        true
+    }
+
+    /// The smallest force balance of a smooth segment over `[x, y]` for `motion`, N, and where:
+    /// branch and bound as [`Forces::smooth_balance_roots`], a cell discarded once
+    /// `min(B(a), B(b)) − M w²/8` (or, where `B` is monotone, its lower end value) is within
+    /// [`super::EXTREME_TOLERANCE`] (relative, plus 1e-12 N) of the best value found.
+    pub(crate) fn smooth_balance_min(&self, g: &Segment, x: f64, y: f64, m: Motion) -> (f64, f64) {
+        let b = |s: f64| self.balance(g, s, m);
+        let (bx, by) = (b(x), b(y));
+        let mut best = if bx <= by { (bx, x) } else { (by, y) };
+        let mut stack = vec![(x, bx, y, by)];
+        let mut cells = 0usize;
+        while let Some((a, ba, c, bc)) = stack.pop() {
+            cells += 1;
+            let w = c - a;
+            let big_m = self.balance_curvature_bound(g, a, c);
+            let lower = if self.balance_slope(g, a).abs() > big_m * w {
+                ba.min(bc)
+            } else {
+                ba.min(bc) - big_m * w * w / 8.0
+            };
+            let tol = super::EXTREME_TOLERANCE * best.0.abs() + 1e-12;
+            let mid = 0.5 * (a + c);
+            if lower >= best.0 - tol || mid <= a || mid >= c || cells >= MAX_CELLS {
+                continue;
+            }
+            let bm = b(mid);
+            if bm < best.0 {
+                best = (bm, mid);
+            }
+            stack.push((mid, bm, c, bc));
+            stack.push((a, ba, mid, bm));
+        }
+        best
+    }
+}
+
 /// The motion of a segment between two cuts, from its slope at `s` (lines: a slope within
 /// [`crate::FLAT_SLOPE`] is a dwell; curves change sign only at their cuts).
-fn motion_of(g: &Segment, s: f64) -> Motion {
+pub(crate) fn motion_of(g: &Segment, s: f64) -> Motion {
     let m = g.dh(s);
     match g {
         Segment::Line(_) => motion_of_slope(m),
+        // monotone: the slider moves the whole span (its slope is below FLAT_SLOPE only
+        // within a hair of the flat ends, where it still moves)
+        Segment::Smooth(p) => smooth_motion(p),
         _ if m > 0.0 => Motion::Retract,
         _ if m < 0.0 => Motion::Advance,
         _ => Motion::Dwell,
+    }
+}
+
+/// The one motion of a smooth segment.
+pub(crate) fn smooth_motion(p: &SmoothSpan) -> Motion {
+    let split = p.slope_split();
+    if split.rising > 0.0 {
+        Motion::Retract
+    } else if split.falling > 0.0 {
+        Motion::Advance
+    } else {
+        Motion::Dwell
     }
 }
 
@@ -415,6 +576,20 @@ pub(crate) fn slider_pieces(segments: &[Segment], f: &Forces) -> Vec<SliderPiece
                 straight,
             };
             let (bx, by) = (f.balance(g, x, motion), f.balance(g, y, motion));
+            if let Segment::Smooth(_) = g {
+                // the balance of a smooth piece need not be monotone between the cuts: its
+                // sign changes by branch and bound
+                let mut ends = vec![x];
+                ends.extend(f.smooth_balance_roots(g, x, y, motion));
+                ends.push(y);
+                for e in ends.windows(2) {
+                    if e[1] > e[0] {
+                        let mid = 0.5 * (e[0] + e[1]);
+                        out.push(piece(e[0], e[1], f.balance(g, mid, motion) >= 0.0));
+                    }
+                }
+                continue;
+            }
             if (bx >= 0.0) == (by >= 0.0) {
                 out.push(piece(x, y, bx >= 0.0));
                 continue;

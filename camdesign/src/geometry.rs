@@ -110,7 +110,9 @@ impl CamLaw {
     /// or a crest arc with `R < ρ`) cannot be followed: [`LawError::Undercut`] with its angle.
     /// A crest with `R = ρ` becomes a sharp edge of the surface. A smooth piece becomes its
     /// exact parallel curve ([`SmoothSpan`] with the offset), refused where the tip does not
-    /// fit its certified smallest crest radius ([`crate::Smooth::check_offset`]).
+    /// fit its certified smallest crest radius ([`crate::Smooth::check_offset`]); at a sharp
+    /// valley between a smooth piece and a line the smooth side is continued along its
+    /// horizontal end tangent to the trimmed point (see `join_smooth_corner`).
     pub fn surface(&self, tip_radius: f64) -> Result<CamLaw, LawError> {
         if !(tip_radius.is_finite() && tip_radius >= 0.0) {
             return Err(LawError::InvalidInput {
@@ -136,7 +138,6 @@ impl CamLaw {
                 });
             }
         }
-        self.refuse_smooth_corners(rho, "tip")?;
         let mut off: Vec<Option<Segment>> = Vec::with_capacity(self.segments().len());
         for g in self.segments() {
             off.push(match g {
@@ -161,17 +162,24 @@ impl CamLaw {
         let period = self.period();
         // Trim the offset lines at every sharp valley (every sharp corner left: crests were
         // refused above) where they meet, at distance ρ below both flanks.
+        let mut extra: Vec<Option<Segment>> = vec![None; n];
         for c in self.corners() {
             let j = c.joint;
             let i = (j + n - 1) % n;
+            let wrap = if j == 0 { period } else { 0.0 };
+            let ch = self.segments()[j].h_start();
             if let (Some(Segment::Line(a)), Some(Segment::Line(b))) = (off[i], off[j]) {
-                let corner = (c.s, self.segments()[j].h_start());
-                let p = offset_corner(corner, a.down_normal(), b.down_normal(), rho);
-                let wrap = if j == 0 { period } else { 0.0 };
+                let p = offset_corner((c.s, ch), a.down_normal(), b.down_normal(), rho);
                 trim_at(&mut off, i, j, a, b, p, wrap);
+            } else {
+                join_smooth_corner(&mut off, &mut extra, i, j, c, ch, rho, wrap, &deg)?;
             }
         }
-        let mut segs: Vec<Segment> = off.into_iter().flatten().collect();
+        let mut segs: Vec<Segment> = Vec::with_capacity(n + 2);
+        for (x, g) in extra.into_iter().zip(off) {
+            segs.extend(x);
+            segs.extend(g);
+        }
         if segs.is_empty() {
             return Err(LawError::Undercut {
                 theta_deg: 0.0,
@@ -263,7 +271,10 @@ impl CamLaw {
     /// `R = d` shrinks to a point: the path has a sharp valley there. A valley arc with `R < d`
     /// cannot be cut: [`LawError::Undercut`] with its angle. A smooth piece becomes its exact
     /// parallel curve, refused where the tool does not fit its certified smallest valley
-    /// radius. The chain is re-wrapped onto `[0, 2π r_p)` as [`CamLaw::surface`] does.
+    /// radius; at a sharp corner between a smooth piece and a line the tool rolls around a
+    /// crest, and at a valley the offset line and the offset curve are trimmed at their
+    /// crossing (bisection where their difference is monotone). The chain is re-wrapped onto
+    /// `[0, 2π r_p)` as [`CamLaw::surface`] does.
     ///
     /// The offset is local (segment by segment, with its neighbours): it does not look for the
     /// tool reaching across to a distant part of the law (a slot narrower than the tool);
@@ -282,7 +293,6 @@ impl CamLaw {
         let deg = |s: f64| reduce_deg(self.theta_of(s).to_degrees());
         let n = self.segments().len();
         let period = self.period();
-        self.refuse_smooth_corners(-d, "tool")?;
         let mut off: Vec<Option<Segment>> = Vec::with_capacity(n);
         for g in self.segments() {
             off.push(match g {
@@ -312,10 +322,11 @@ impl CamLaw {
             let j = c.joint;
             let i = (j + n - 1) % n;
             let wrap = if j == 0 { period } else { 0.0 };
+            let (cs, ch) = (c.s, self.segments()[j].h_start());
             let (Some(Segment::Line(a)), Some(Segment::Line(b))) = (off[i], off[j]) else {
+                join_smooth_corner(&mut off, &mut rolls, i, j, c, ch, -d, wrap, &deg)?;
                 continue;
             };
-            let (cs, ch) = (c.s, self.segments()[j].h_start());
             if c.is_convex() {
                 let (s0, s1) = (a.s1 - wrap, b.s0);
                 if s1 - s0 > 1e-12 {
@@ -364,29 +375,171 @@ impl CamLaw {
     }
 }
 
-impl CamLaw {
-    /// Refuses an offset by `delta` (towards the cam positive) of a law with a sharp corner
-    /// next to a smooth piece (not offset yet: the builders refuse a fillet there, so such a
-    /// corner stays sharp).
-    fn refuse_smooth_corners(&self, delta: f64, what: &str) -> Result<(), LawError> {
-        let n = self.segments().len();
-        for c in self.corners() {
-            let (prev, cur) = (
-                &self.segments()[(c.joint + n - 1) % n],
-                &self.segments()[c.joint],
-            );
-            if matches!(prev, Segment::Smooth(_)) || matches!(cur, Segment::Smooth(_)) {
-                return Err(LawError::Undercut {
-                    theta_deg: reduce_deg(self.theta_of(c.s).to_degrees()),
-                    reason: format!(
-                        "the {what} of radius {} mm cannot be offset around the sharp corner between a smooth piece and a line here (not supported: the smooth piece must meet a dwell)",
-                        mm(delta.abs())
-                    ),
-                });
-            }
+/// The unit normal towards the cam (`h` decreasing) of a direction of slope `m`.
+fn down_normal_of_slope(m: f64) -> (f64, f64) {
+    let w = m.hypot(1.0);
+    (m / w, -1.0 / w)
+}
+
+/// Joins the offsets (by `delta`, towards the cam positive) of the two sides of the sharp
+/// corner `c` when one side is a smooth piece (the other is then a line: two flat ends make
+/// no corner). `i`, `j` index the segments before and after the corner; `wrap` is the period
+/// when the corner is the chain's seam (the segment before it lies a period on); `ch` is the
+/// corner's lift; a segment to insert between them goes to `extra[j]`, in the frame of `j`.
+///
+/// - A crest offset up (a tool path): the tool centre rolls around the corner on an arc of
+///   radius `|δ|` centred at it, from the end of one offset to the start of the other.
+/// - A valley offset down (a tip surface): the offsets leave a gap; the smooth side is
+///   continued along its (horizontal) end tangent to where it meets the offset line, the point
+///   at distance `δ` from both tangents at the corner ([`offset_corner`]); the line is trimmed
+///   there.
+/// - A valley offset up: the offsets overlap; they are trimmed at their crossing, found by
+///   bisection on the offset abscissa where `D(x) = L(x) − Y(x)` (the offset line minus the
+///   offset curve) is monotone — `D′ = m_L − h′(σ)` keeps one sign from the corner up to where
+///   `h′` reaches the line's slope (solved on the monotone half of `f′`) or over the whole
+///   piece. No sign change there: the tool does not fit, [`LawError::Undercut`].
+#[allow(clippy::too_many_arguments)]
+fn join_smooth_corner(
+    off: &mut [Option<Segment>],
+    extra: &mut [Option<Segment>],
+    i: usize,
+    j: usize,
+    c: &crate::Corner,
+    ch: f64,
+    delta: f64,
+    wrap: f64,
+    deg: &dyn Fn(f64) -> f64,
+) -> Result<(), LawError> {
+    let (Some(prev), Some(cur)) = (off[i], off[j]) else {
+        return Ok(());
+    };
+    let prev = prev.shifted(-wrap); // both in the frame of `cur`
+    let undercut = |reason: String| LawError::Undercut {
+        theta_deg: deg(c.s),
+        reason,
+    };
+    if c.is_convex() {
+        if delta > 0.0 {
+            return Err(undercut(format!(
+                "a tip of radius {} mm cannot follow a sharp crest of the law",
+                mm(delta)
+            )));
         }
-        Ok(())
+        let (s0, s1) = (prev.end(), cur.start());
+        if s1 - s0 > 1e-12 {
+            extra[j] = Some(Segment::Arc(crate::Arc::new(
+                c.s,
+                ch,
+                -delta,
+                s0,
+                s1,
+                Bend::Convex,
+            )));
+        }
+        return Ok(());
     }
+    if delta > 0.0 {
+        // valley, tip: continue the smooth side along its end tangent to the trimmed point
+        let p = offset_corner(
+            (c.s, ch),
+            down_normal_of_slope(c.slope_in),
+            down_normal_of_slope(c.slope_out),
+            delta,
+        );
+        match (prev, cur) {
+            (Segment::Smooth(a), Segment::Line(b)) => {
+                let end = (a.s1, a.h(a.s1));
+                if p.0 - end.0 > 1e-13 {
+                    extra[j] = Some(Segment::Line(Line::new(end.0, end.1, p.0, p.1)));
+                }
+                off[j] = Some(Segment::Line(Line::new(p.0, p.1, b.s1, b.h1)));
+            }
+            (Segment::Line(a), Segment::Smooth(b)) => {
+                let start = (b.s0, b.h(b.s0));
+                if start.0 - p.0 > 1e-13 {
+                    extra[j] = Some(Segment::Line(Line::new(p.0, p.1, start.0, start.1)));
+                }
+                off[i] = Some(Segment::Line(Line::new(a.s0 + wrap, a.h0, p.0 + wrap, p.1)));
+            }
+            _ => {}
+        }
+        return Ok(());
+    }
+    // valley, tool: trim at the crossing of the offset line and the offset curve
+    let (line, span, smooth_first) = match (prev, cur) {
+        (Segment::Smooth(a), Segment::Line(b)) => (b, a, true),
+        (Segment::Line(a), Segment::Smooth(b)) => (a, b, false),
+        _ => return Ok(()),
+    };
+    let q = &span.piece;
+    let len = q.s1 - q.s0;
+    let m = line.slope();
+    // the far end of the monotone region, on the pitch abscissa
+    let far = {
+        let whole = if smooth_first { q.s0 } else { q.s1 };
+        if (q.rise() > 0.0) != (m > 0.0) || m.abs() >= q.steepest_slope() {
+            whole
+        } else {
+            // |h'| = |Δh| f'(u)/Δs = |m| on the half next to the corner
+            let target = m.abs() * len / q.rise().abs();
+            let (mut lo, mut hi) = if smooth_first { (0.5, 1.0) } else { (0.0, 0.5) };
+            for _ in 0..200 {
+                let u = 0.5 * (lo + hi);
+                if u <= lo || u >= hi {
+                    break;
+                }
+                // f' falls on [½, 1] and rises on [0, ½]
+                if (q.law.eval(u).f1 > target) == smooth_first {
+                    lo = u;
+                } else {
+                    hi = u;
+                }
+            }
+            q.s0 + 0.5 * (lo + hi) * len
+        }
+    };
+    let x_far = q.offset_point(far, span.offset).0;
+    let (x_near, x_far) = if smooth_first {
+        (span.s1, x_far.max(span.s0))
+    } else {
+        (span.s0, x_far.min(span.s1))
+    };
+    let d = |x: f64| line.h(x) - span.h(x);
+    let (d_near, d_far) = (d(x_near), d(x_far));
+    if (d_near >= 0.0) == (d_far >= 0.0) {
+        return Err(undercut(format!(
+            "the tool of radius {} mm does not fit the valley between the {} piece and the line here",
+            mm(-delta),
+            q.law
+        )));
+    }
+    let (mut a, mut b) = (x_far, x_near);
+    for _ in 0..200 {
+        let x = 0.5 * (a + b);
+        if x == a || x == b {
+            break;
+        }
+        if (d(x) >= 0.0) == (d_far >= 0.0) {
+            a = x;
+        } else {
+            b = x;
+        }
+    }
+    let x = 0.5 * (a + b);
+    let y = span.h(x);
+    if smooth_first {
+        off[i] = Some(Segment::Smooth(SmoothSpan { s1: x, ..span }.shifted(wrap)));
+        off[j] = Some(Segment::Line(Line::new(x, y, line.s1, line.h1)));
+    } else {
+        off[i] = Some(Segment::Line(Line::new(
+            line.s0 + wrap,
+            line.h0,
+            x + wrap,
+            y,
+        )));
+        off[j] = Some(Segment::Smooth(SmoothSpan { s0: x, ..span }));
+    }
+    Ok(())
 }
 
 /// The smallest crest and valley radii of a smooth segment (proven lower bounds, offset

@@ -204,3 +204,96 @@ fn surface_of_a_smooth_law_is_at_tip_distance() {
     let too_big = 1.01 * r.min_convex.unwrap();
     assert!(cam.surface(too_big).is_err());
 }
+
+/// Largest deviation of `path`'s distance to `law` from `d` (sampled: 60 000 points of the
+/// law, 2000 of the path; for a surface, away from the law's sharp valleys), checking that it
+/// never comes closer than `d` and stays on its side (above the law for a tool path, below for
+/// a tip surface).
+fn distance_error(law: &CamLaw, path: &CamLaw, d: f64, up: bool) -> f64 {
+    let pts: Vec<(f64, f64)> = (0..60_000)
+        .map(|i| i as f64 / 60_000.0 * law.period())
+        .map(|s| (s, law.h(law.theta_of(s))))
+        .collect();
+    let p = law.period();
+    let mut worst = 0.0f64;
+    for k in 0..2000 {
+        let s = (k as f64 + 0.31) / 2000.0 * p;
+        let h = path.h(path.theta_of(s));
+        let dist = pts
+            .iter()
+            .map(|&(ps, ph)| {
+                let ds = (ps - s).abs().min(p - (ps - s).abs());
+                ds.hypot(ph - h)
+            })
+            .fold(f64::INFINITY, f64::min);
+        // the tip never comes closer than d; at a trimmed valley of the surface it stays
+        // farther (the surface's sharp valley lies d / cos(kink/2) below the pitch corner)
+        assert!(dist >= d - 3e-6, "closer than d at s = {s}: {dist}");
+        let near_valley = !up
+            && law
+                .corners()
+                .iter()
+                .any(|c| (c.s - s).abs().min(p - (c.s - s).abs()) < 3.0 * d);
+        if !near_valley {
+            worst = worst.max((dist - d).abs());
+        }
+        let below = law.h(law.theta_of(s));
+        if up {
+            assert!(h >= below + d - 1e-12, "path below the law + d at s = {s}");
+        } else {
+            assert!(
+                h <= below - d + 1e-12,
+                "surface above the law − d at s = {s}"
+            );
+        }
+    }
+    worst
+}
+
+#[test]
+fn offsets_around_sharp_corners_next_to_smooth_pieces() {
+    // a cycloidal rise into a line fall: a sharp crest (the tool rolls) and a sharp valley
+    // at θ = 0 (the offsets are trimmed at their crossing)
+    let cam = camdesign::polyline_with_laws(
+        R,
+        &[(0.0, 0.0), (4.0, 0.01)],
+        &[0.0, 0.0],
+        &[MotionLaw::Cycloidal, MotionLaw::Line],
+    )
+    .unwrap();
+    assert_eq!(cam.corners().len(), 2);
+    assert!(
+        cam.surface(0.0003).is_err(),
+        "a tip cannot follow a sharp crest"
+    );
+    for d in [0.0001, 0.0004] {
+        let path = cam.offset_up(d).unwrap();
+        let e = distance_error(&cam, &path, d, true);
+        assert!(e < 3e-6, "d = {d}: off by {e}");
+        assert!(path.segments().iter().any(|g| matches!(g, Segment::Arc(_))));
+    }
+    // valleys only next to smooth pieces (the line crest filleted): the tip surface continues
+    // the smooth side along its flat end to the trimmed point
+    let cam = camdesign::polyline_with_laws(
+        R,
+        &[(0.0, 0.01), (2.0, 0.0), (3.5, 0.01), (4.5, 0.002)],
+        &[0.0, 0.0, 0.002, 0.0],
+        &[
+            MotionLaw::Poly345,
+            MotionLaw::Line,
+            MotionLaw::Line,
+            MotionLaw::ModifiedSine,
+        ],
+    )
+    .unwrap();
+    assert_eq!(cam.corners().len(), 2);
+    assert!(cam.corners().iter().all(|c| !c.is_convex()));
+    let rho = 0.0004;
+    let surf = cam.surface(rho).unwrap();
+    assert!(distance_error(&cam, &surf, rho, false) < 3e-6);
+    let path = cam.offset_up(0.0003).unwrap();
+    assert!(distance_error(&cam, &path, 0.0003, true) < 3e-6);
+    // a tool smaller than the tip, on the surface
+    let tool = surf.offset_up(0.0002).unwrap();
+    assert!(distance_error(&surf, &tool, 0.0002, true) < 3e-6);
+}

@@ -4,8 +4,8 @@ use std::f64::consts::TAU;
 
 use crate::error::{LawError, Parameter};
 use crate::law::CamLaw;
-use crate::smooth::{MotionLaw, RADIUS_REL_TOLERANCE, Smooth};
-use crate::{Arc, Bend, Line, Segment};
+use crate::smooth::{MotionLaw, RADIUS_REL_TOLERANCE, Smooth, SmoothSpan};
+use crate::{Arc, Bend, LiftCurve, Line, Segment};
 
 /// Lines shorter than this (m) left between two fillets that use them up are dropped.
 const MIN_LINE: f64 = 1e-13;
@@ -37,6 +37,89 @@ fn all_digits(v: f64) -> String {
     } else {
         format!("{v:e}")
     }
+}
+
+/// The fillet of radius `rho` at the corner `c` between the smooth piece `piece` (ending at `c`
+/// when `at_end`, else starting there, with a flat end) and a line of slope `m` through `c`:
+/// the circle tangent to both, its centre on the piece's exact offset by `δ = ±ρ` (below for a
+/// crest, above for a valley) at distance `ρ` from the line on the same side.
+///
+/// With `n` the line's unit normal towards the centre, `F(σ) = n · (O(σ) − c) − ρ`, `O(σ)` the
+/// offset point of `σ`: `F = ρ/√(1 + m²) − ρ < 0` at the corner, and
+/// `F′ = (1 + δκ)(m − h′)/(√(1 + m²)√(1 + h′²))` keeps one sign from the corner up to where `h′`
+/// reaches `m` (solved on the monotone half of `f′`) or over the whole piece; `F` is bisected
+/// there to round-off. Returns the tangent point's `σ`, the centre and the tangent point on the
+/// line, or why there is no such fillet.
+fn smooth_line_fillet(
+    piece: &Smooth,
+    at_end: bool,
+    c: P,
+    m: f64,
+    rho: f64,
+    crest: bool,
+) -> Result<(f64, P, P), String> {
+    let delta = if crest { rho } else { -rho };
+    piece.check_offset(delta).map_err(|e| {
+        format!(
+            "the fillet does not fit the {} piece's curvature ({e})",
+            piece.law
+        )
+    })?;
+    let w = m.hypot(1.0);
+    let n = if crest {
+        (m / w, -1.0 / w)
+    } else {
+        (-m / w, 1.0 / w)
+    };
+    let f = |sigma: f64| {
+        let (x, y) = piece.offset_point(sigma, delta);
+        n.0 * (x - c.s) + n.1 * (y - c.h) - rho
+    };
+    let len = piece.s1 - piece.s0;
+    let far = if (piece.rise() > 0.0) != (m > 0.0) || m.abs() >= piece.steepest_slope() {
+        if at_end { piece.s0 } else { piece.s1 }
+    } else {
+        let target = m.abs() * len / piece.rise().abs();
+        let (mut lo, mut hi) = if at_end { (0.5, 1.0) } else { (0.0, 0.5) };
+        for _ in 0..200 {
+            let u = 0.5 * (lo + hi);
+            if u <= lo || u >= hi {
+                break;
+            }
+            if (piece.law.eval(u).f1 > target) == at_end {
+                lo = u;
+            } else {
+                hi = u;
+            }
+        }
+        piece.s0 + 0.5 * (lo + hi) * len
+    };
+    let near = if at_end { piece.s1 } else { piece.s0 };
+    if !(f(far) > 0.0) {
+        return Err(format!(
+            "the fillet is too large for the {} piece: it would reach past where the piece is as steep as the line",
+            piece.law
+        ));
+    }
+    let (mut a, mut b) = (near, far); // F(a) < 0 < F(b)
+    for _ in 0..200 {
+        let x = 0.5 * (a + b);
+        if x == a || x == b {
+            break;
+        }
+        if f(x) < 0.0 {
+            a = x;
+        } else {
+            b = x;
+        }
+    }
+    let sigma = 0.5 * (a + b);
+    let (ox, oy) = piece.offset_point(sigma, delta);
+    let foot = P {
+        s: ox - rho * n.0,
+        h: oy - rho * n.1,
+    };
+    Ok((sigma, P { s: ox, h: oy }, foot))
 }
 
 /// A closed polyline law with a tangent circular fillet at each corner.
@@ -72,9 +155,15 @@ pub fn polyline(
 /// - A smooth piece meets a dwell or another smooth piece with no kink (both slopes are 0):
 ///   the corner is tangent, needs no fillet, and its fillet radius is ignored.
 /// - A smooth piece meeting a sloped line makes a *slope corner* (a kink from 0 to the line's
-///   slope). Its fillet is not solved: the corner must be sharp (radius 0, or below
-///   [`MIN_FILLET_RADIUS`]); a larger radius is a [`LawError::BadCorner`] naming the corner.
-///   Such a corner stays in [`CamLaw::corners`].
+///   slope). Its fillet is the circle tangent to the line and to the smooth curve, solved to
+///   round-off: its centre lies on the curve's exact offset by the radius and at the radius
+///   from the line (bisection where that distance is monotone, see `smooth_line_fillet`); the
+///   smooth piece keeps its closed form and is clipped at the tangent point
+///   ([`SmoothSpan`]). Refused with a [`LawError::BadCorner`] naming the corner when the
+///   radius exceeds the piece's certified smallest radius on that side, reaches past where the
+///   piece is as steep as the line, or overlaps the fillet at the piece's other end; a fillet
+///   too long for the line is a [`LawError::FilletTooLarge`] as in [`polyline`]. A radius 0
+///   (or below [`MIN_FILLET_RADIUS`]) leaves the corner sharp in [`CamLaw::corners`].
 pub fn polyline_with_laws(
     pitch_radius: f64,
     corners: &[(f64, f64)],
@@ -184,7 +273,9 @@ pub fn polyline_with_laws(
     // A smooth piece between two corners of different heights; a line otherwise.
     let smooth = |i: usize| laws[i].has_flat_ends() && at(i as isize).h != at(i as isize + 1).h;
     // Tangent length and fillet at every corner.
-    let mut tangent = vec![0.0; m];
+    // tangent lengths along the line after (`out`) and before (`into`) each corner
+    let mut tangent_out = vec![0.0; m];
+    let mut tangent_in = vec![0.0; m];
     let mut arcs: Vec<Option<Fillet>> = Vec::with_capacity(m);
     for i in 0..m {
         let (p, prev, next) = (at(i as isize), at(i as isize - 1), at(i as isize + 1));
@@ -209,21 +300,50 @@ pub fn polyline_with_laws(
             continue;
         }
         if smooth(into) || smooth(out) {
-            let (which, law) = if smooth(into) {
-                (into, laws[into])
-            } else {
-                (out, laws[out])
+            // a slope corner: the circle tangent to the line and the smooth curve
+            let at_end = smooth(into);
+            let (a, b) = if at_end { (prev, p) } else { (p, next) };
+            let which = if at_end { into } else { out };
+            let piece =
+                Smooth::new(a.s, a.h, b.s, b.h, laws[which]).map_err(|e| LawError::BadCorner {
+                    corner: i,
+                    rule: format!("the {} piece {which}: {e}", laws[which]),
+                })?;
+            let slope = if at_end { by / bx } else { ay / ax };
+            let crest = turn < 0.0;
+            let (sigma, centre, foot) = smooth_line_fillet(&piece, at_end, p, slope, rho, crest)
+                .map_err(|why| LawError::BadCorner {
+                    corner: i,
+                    rule: format!(
+                        "fillet radius {} mm at the slope corner between the {} piece {which} and the line: {why}",
+                        LawError::format_mm(rho),
+                        laws[which]
+                    ),
+                })?;
+            let on_curve = P {
+                s: sigma,
+                h: piece.h(sigma),
             };
-            return Err(LawError::BadCorner {
-                corner: i,
-                rule: format!(
-                    "fillet radius {} mm at the slope corner between the {law} piece {which} and a sloped line: a fillet next to a smooth piece is not solved; make the corner sharp (radius 0) or the line a dwell",
-                    LawError::format_mm(rho)
-                ),
-            });
+            let t_line = (foot.s - p.s).hypot(foot.h - p.h);
+            let (t1, t2) = if at_end {
+                tangent_out[i] = t_line;
+                (on_curve, foot)
+            } else {
+                tangent_in[i] = t_line;
+                (foot, on_curve)
+            };
+            arcs.push(Some(Fillet {
+                t1,
+                t2,
+                centre,
+                radius: rho,
+                bend: if crest { Bend::Convex } else { Bend::Concave },
+            }));
+            continue;
         }
         let t = rho * (0.5 * turn.abs()).tan();
-        tangent[i] = t;
+        tangent_out[i] = t;
+        tangent_in[i] = t;
         let t1 = P {
             s: p.s - t * ax,
             h: p.h - t * ay,
@@ -250,11 +370,29 @@ pub fn polyline_with_laws(
             bend,
         }));
     }
-    // Fillets must fit on the line between consecutive corners.
+    // Fillets must fit on the line between consecutive corners, and on a smooth piece the two
+    // fillets' tangent points must stay in order.
     for i in 0..m {
         let j = (i + 1) % m;
+        if smooth(i) {
+            let a = arcs[i].as_ref().map_or(pts[i].s, |f| f.t2.s);
+            let wrap = if j == 0 { len } else { 0.0 };
+            let b = arcs[j]
+                .as_ref()
+                .map_or(at(i as isize + 1).s, |f| f.t1.s + wrap);
+            if !(b - a > MIN_LINE) {
+                return Err(LawError::BadCorner {
+                    corner: j,
+                    rule: format!(
+                        "the fillets at corners {i} and {j} overlap on the {} piece between them: make them smaller",
+                        laws[i]
+                    ),
+                });
+            }
+            continue;
+        }
         let (_, _, l) = unit(at(i as isize), at(i as isize + 1));
-        let need = tangent[i] + tangent[j];
+        let need = tangent_out[i] + tangent_in[j];
         if need > l * (1.0 + 1e-12) + 1e-15 {
             let f = l / need;
             return Err(LawError::FilletTooLarge {
@@ -301,14 +439,18 @@ pub fn polyline_with_laws(
             )
         };
         if smooth(i) {
-            // no fillet touches a smooth piece: it runs from corner to corner
-            let piece = Smooth::new(start.s, start.h, end.s, end.h, laws[i]).map_err(|e| {
-                LawError::BadCorner {
+            // the whole piece from corner to corner, clipped to the fillets' tangent points
+            let (c0, c1) = (at(i as isize), at(i as isize + 1));
+            let piece =
+                Smooth::new(c0.s, c0.h, c1.s, c1.h, laws[i]).map_err(|e| LawError::BadCorner {
                     corner: i,
                     rule: format!("the {} piece from here: {e}", laws[i]),
-                }
-            })?;
-            segs.push(piece.into());
+                })?;
+            segs.push(Segment::Smooth(SmoothSpan {
+                s0: start.s,
+                s1: end.s,
+                ..SmoothSpan::new(piece)
+            }));
         } else if end.s - start.s > MIN_LINE {
             segs.push(Segment::Line(Line::new(start.s, start.h, end.s, end.h)));
         }
@@ -331,12 +473,11 @@ pub struct OscarParams {
     pub advance_fraction: f64,
     /// Dwell fraction `w` per jump, of one revolution.
     pub dwell_fraction: f64,
-    /// Fillet radius at every corner between two lines, m (0 = sharp). Next to a smooth rise
-    /// or fall it is the least radius of curvature the law may have: every smooth piece's
-    /// certified smallest radius ([`Smooth::min_radius`]) must be at least `blend`, where it
-    /// meets a dwell or another smooth piece it needs no fillet, and where it meets a sloped
-    /// line the corner is left sharp when `blend` is 0 and refused otherwise (see
-    /// [`polyline_with_laws`]).
+    /// Fillet radius at every corner with a kink, m (0 = sharp): between two lines, and at a
+    /// slope corner between a smooth piece and a sloped line (see [`polyline_with_laws`]).
+    /// It is the least radius of curvature the law may have: every smooth piece's certified
+    /// smallest radius ([`Smooth::min_radius`]) must be at least `blend`; where a smooth piece
+    /// meets a dwell or another smooth piece it needs no fillet.
     pub blend: f64,
     /// Motion law of every rise (retraction); [`MotionLaw::Line`] for the linear rise.
     pub rise_law: MotionLaw,
@@ -548,9 +689,8 @@ impl OscarParams {
 /// With a smooth rise or fall, `blend` is the least radius of curvature (see
 /// [`OscarParams::blend`]): a smooth piece whose certified smallest radius is below it is a
 /// [`LawError::BadParameter`] naming the advance fraction (fall) or the dwell fraction (rise:
-/// its span is what the advance and dwell leave), and a nonzero `blend` at a corner between a
-/// smooth piece and a sloped line is a [`LawError::BadCorner`] (the fillet there is not
-/// solved).
+/// its span is what the advance and dwell leave); at a corner between a smooth piece and a
+/// sloped line `blend` is the exact fillet tangent to both.
 ///
 /// Each rise, fall and dwell must span at least [`crate::GEOMETRY_TOLERANCE`] of the pitch
 /// circle: a shorter run cannot be told from a corner (and a fraction below the round-off of
@@ -961,11 +1101,59 @@ mod tests {
         assert_eq!(law.corners().len(), 2);
         assert!(law.corners()[1].is_convex());
         assert_eq!(law.corners()[1].slope_in, 0.0);
-        let e = polyline_with_laws(R, &c, &[0.0, 0.001], &laws).unwrap_err();
+        // below the fillet threshold is sharp
+        assert_eq!(
+            polyline_with_laws(R, &c, &[1e-7, 1e-7], &laws)
+                .unwrap()
+                .corners()
+                .len(),
+            2
+        );
+        // the exact fillets: tangent to the line and the curve, at their radius from both
+        for f in [[0.0, 0.001], [0.0005, 0.002], [0.003, 0.0002]] {
+            let law = polyline_with_laws(R, &c, &f, &laws).unwrap();
+            assert_eq!(law.corners().len(), usize::from(f[0] == 0.0));
+            let rise = Smooth::new(0.0, 0.0, 4.0 * R, 0.01, MotionLaw::Cycloidal).unwrap();
+            let fall = Line::new(4.0 * R, 0.01, TAU * R, 0.0);
+            for g in law.segments() {
+                let Segment::Arc(a) = g else { continue };
+                assert!(a.radius == f[0] || a.radius == f[1]);
+                // the centre of the fillet split at θ = 0 may lie a period on: both copies
+                let (ns, nh) = fall.down_normal();
+                let to_line = [0.0, -TAU * R]
+                    .map(|w| {
+                        let l = fall.shifted(w);
+                        ((l.s0 - a.cs) * ns + (l.h0 - a.ch) * nh).abs()
+                    })
+                    .into_iter()
+                    .fold(f64::INFINITY, f64::min);
+                assert_relative_eq!(to_line, a.radius, max_relative = 1e-9);
+                let to_curve = (0..=200_000)
+                    .map(|k| 4.0 * R * k as f64 / 200_000.0)
+                    .flat_map(|s| [0.0, TAU * R].map(|w| (s + w - a.cs).hypot(rise.h(s) - a.ch)))
+                    .fold(f64::INFINITY, f64::min);
+                assert_relative_eq!(to_curve, a.radius, max_relative = 1e-6);
+            }
+            // the rise keeps its closed form on its clip
+            let span = law
+                .segments()
+                .iter()
+                .find_map(|g| match g {
+                    Segment::Smooth(p) => Some(*p),
+                    _ => None,
+                })
+                .unwrap();
+            assert_eq!(span.piece, rise);
+            assert!(span.s0 >= 0.0 && span.s1 < 4.0 * R);
+        }
+        // larger than the curve allows at the crest: refused naming the corner
+        let rmin = Smooth::new(0.0, 0.0, 4.0 * R, 0.01, MotionLaw::Cycloidal)
+            .unwrap()
+            .min_radius(RADIUS_REL_TOLERANCE)
+            .lower;
+        let e = polyline_with_laws(R, &c, &[0.0, 1.1 * rmin], &laws).unwrap_err();
         assert!(matches!(e, LawError::BadCorner { corner: 1, .. }), "{e}");
         assert!(e.to_string().contains("cycloidal piece 0"), "{e}");
-        // below the fillet threshold is sharp
-        assert!(polyline_with_laws(R, &c, &[1e-7, 1e-7], &laws).is_ok());
     }
 
     #[test]
@@ -1012,16 +1200,18 @@ mod tests {
                 ));
             }
         }
-        // a smooth rise meeting a line fall: sharp, or refused with a blend
+        // a smooth rise meeting a line fall: sharp, or filleted exactly
         let p = OscarParams {
             rise_law: MotionLaw::Cycloidal,
             ..OscarParams::paper(1, 0.0)
         };
         assert_eq!(oscar(R, &p).unwrap().corners().len(), 2);
-        assert!(matches!(
-            oscar(R, &OscarParams { blend: 1e-4, ..p }),
-            Err(LawError::BadCorner { corner: 1, .. })
-        ));
+        let blended = oscar(R, &OscarParams { blend: 2e-4, ..p }).unwrap();
+        assert!(blended.corners().is_empty());
+        assert_eq!(blended.radii().min_convex, Some(2e-4));
+        // the fillets' falling parts lengthen the advance a little, as with lines
+        let adv = blended.duty().advance;
+        assert!(adv > 0.085 && adv < 0.09, "{adv}");
     }
 
     #[test]

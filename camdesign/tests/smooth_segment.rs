@@ -297,3 +297,36 @@ fn offsets_around_sharp_corners_next_to_smooth_pieces() {
     let tool = surf.offset_up(0.0002).unwrap();
     assert!(distance_error(&surf, &tool, 0.0002, true) < 3e-6);
 }
+
+#[test]
+fn filleted_slope_corners_offset_exactly() {
+    // a cycloidal rise filleted into a line fall (crest and valley arcs against clipped
+    // smooth spans): the surface and the tool path stay at their distance, tangent everywhere
+    let cam = camdesign::oscar(
+        R,
+        &camdesign::OscarParams {
+            rise_law: MotionLaw::Cycloidal,
+            dwell_fraction: 0.02,
+            ..camdesign::OscarParams::paper(1, 0.0008)
+        },
+    )
+    .unwrap();
+    assert!(cam.corners().is_empty());
+    assert!(
+        cam.segments()
+            .iter()
+            .any(|g| matches!(g, Segment::Smooth(p) if !p.is_whole()))
+    );
+    let rho = 0.0003;
+    let surf = cam.surface(rho).unwrap();
+    assert!(surf.corners().is_empty());
+    assert!(distance_error(&cam, &surf, rho, false) < 3e-6);
+    let path = surf.offset_up(0.0005).unwrap();
+    assert!(distance_error(&surf, &path, 0.0005, true) < 3e-6);
+    // and the tool path is the pitch law offset by ρ − d, up to round-off
+    let direct = cam.offset_up(0.0002).unwrap();
+    for k in 0..997 {
+        let th = TAU * k as f64 / 997.0;
+        assert!((direct.h(th) - path.h(th)).abs() < 1e-12, "θ = {th}");
+    }
+}

@@ -4,7 +4,8 @@ use std::f64::consts::TAU;
 
 use crate::error::{LawError, Parameter};
 use crate::law::CamLaw;
-use crate::{Arc, Bend, Line, Segment};
+use crate::smooth::{MotionLaw, RADIUS_REL_TOLERANCE, Smooth, SmoothSpan};
+use crate::{Arc, Bend, LiftCurve, Line, Segment};
 
 /// Lines shorter than this (m) left between two fillets that use them up are dropped.
 const MIN_LINE: f64 = 1e-13;
@@ -38,6 +39,89 @@ fn all_digits(v: f64) -> String {
     }
 }
 
+/// The fillet of radius `rho` at the corner `c` between the smooth piece `piece` (ending at `c`
+/// when `at_end`, else starting there, with a flat end) and a line of slope `m` through `c`:
+/// the circle tangent to both, its centre on the piece's exact offset by `δ = ±ρ` (below for a
+/// crest, above for a valley) at distance `ρ` from the line on the same side.
+///
+/// With `n` the line's unit normal towards the centre, `F(σ) = n · (O(σ) − c) − ρ`, `O(σ)` the
+/// offset point of `σ`: `F = ρ/√(1 + m²) − ρ < 0` at the corner, and
+/// `F′ = (1 + δκ)(m − h′)/(√(1 + m²)√(1 + h′²))` keeps one sign from the corner up to where `h′`
+/// reaches `m` (solved on the monotone half of `f′`) or over the whole piece; `F` is bisected
+/// there to round-off. Returns the tangent point's `σ`, the centre and the tangent point on the
+/// line, or why there is no such fillet.
+fn smooth_line_fillet(
+    piece: &Smooth,
+    at_end: bool,
+    c: P,
+    m: f64,
+    rho: f64,
+    crest: bool,
+) -> Result<(f64, P, P), String> {
+    let delta = if crest { rho } else { -rho };
+    piece.check_offset(delta).map_err(|e| {
+        format!(
+            "the fillet does not fit the {} piece's curvature ({e})",
+            piece.law
+        )
+    })?;
+    let w = m.hypot(1.0);
+    let n = if crest {
+        (m / w, -1.0 / w)
+    } else {
+        (-m / w, 1.0 / w)
+    };
+    let f = |sigma: f64| {
+        let (x, y) = piece.offset_point(sigma, delta);
+        n.0 * (x - c.s) + n.1 * (y - c.h) - rho
+    };
+    let len = piece.s1 - piece.s0;
+    let far = if (piece.rise() > 0.0) != (m > 0.0) || m.abs() >= piece.steepest_slope() {
+        if at_end { piece.s0 } else { piece.s1 }
+    } else {
+        let target = m.abs() * len / piece.rise().abs();
+        let (mut lo, mut hi) = if at_end { (0.5, 1.0) } else { (0.0, 0.5) };
+        for _ in 0..200 {
+            let u = 0.5 * (lo + hi);
+            if u <= lo || u >= hi {
+                break;
+            }
+            if (piece.law.eval(u).f1 > target) == at_end {
+                lo = u;
+            } else {
+                hi = u;
+            }
+        }
+        piece.s0 + 0.5 * (lo + hi) * len
+    };
+    let near = if at_end { piece.s1 } else { piece.s0 };
+    if !(f(far) > 0.0) {
+        return Err(format!(
+            "the fillet is too large for the {} piece: it would reach past where the piece is as steep as the line",
+            piece.law
+        ));
+    }
+    let (mut a, mut b) = (near, far); // F(a) < 0 < F(b)
+    for _ in 0..200 {
+        let x = 0.5 * (a + b);
+        if x == a || x == b {
+            break;
+        }
+        if f(x) < 0.0 {
+            a = x;
+        } else {
+            b = x;
+        }
+    }
+    let sigma = 0.5 * (a + b);
+    let (ox, oy) = piece.offset_point(sigma, delta);
+    let foot = P {
+        s: ox - rho * n.0,
+        h: oy - rho * n.1,
+    };
+    Ok((sigma, P { s: ox, h: oy }, foot))
+}
+
 /// A closed polyline law with a tangent circular fillet at each corner.
 ///
 /// `corners` are `(θ, h)` in rad and m: the first at θ = 0, θ strictly increasing and below
@@ -51,6 +135,40 @@ pub fn polyline(
     pitch_radius: f64,
     corners: &[(f64, f64)],
     fillets: &[f64],
+) -> Result<CamLaw, LawError> {
+    polyline_with_laws(
+        pitch_radius,
+        corners,
+        fillets,
+        &vec![MotionLaw::Line; corners.len()],
+    )
+}
+
+/// A closed polyline law whose pieces follow motion laws: piece `i` runs from corner `i` to
+/// corner `i + 1` (the last closes to `(2π, h_0)`) as `laws[i]`, one law per corner.
+///
+/// [`MotionLaw::Line`] is the straight line of [`polyline`] (which is this builder with every
+/// piece a line); any other law is the [`Smooth`] piece from one corner to the next, with zero
+/// slope at both ends (a piece between equal heights is a dwell line). Fillets as in
+/// [`polyline`], with these rules at a corner next to a smooth piece:
+///
+/// - A smooth piece meets a dwell or another smooth piece with no kink (both slopes are 0):
+///   the corner is tangent, needs no fillet, and its fillet radius is ignored.
+/// - A smooth piece meeting a sloped line makes a *slope corner* (a kink from 0 to the line's
+///   slope). Its fillet is the circle tangent to the line and to the smooth curve, solved to
+///   round-off: its centre lies on the curve's exact offset by the radius and at the radius
+///   from the line (bisection where that distance is monotone, see `smooth_line_fillet`); the
+///   smooth piece keeps its closed form and is clipped at the tangent point
+///   ([`SmoothSpan`]). Refused with a [`LawError::BadCorner`] naming the corner when the
+///   radius exceeds the piece's certified smallest radius on that side, reaches past where the
+///   piece is as steep as the line, or overlaps the fillet at the piece's other end; a fillet
+///   too long for the line is a [`LawError::FilletTooLarge`] as in [`polyline`]. A radius 0
+///   (or below [`MIN_FILLET_RADIUS`]) leaves the corner sharp in [`CamLaw::corners`].
+pub fn polyline_with_laws(
+    pitch_radius: f64,
+    corners: &[(f64, f64)],
+    fillets: &[f64],
+    laws: &[MotionLaw],
 ) -> Result<CamLaw, LawError> {
     if !(pitch_radius.is_finite() && pitch_radius > 0.0) {
         return Err(LawError::InvalidInput {
@@ -112,6 +230,13 @@ pub fn polyline(
             ));
         }
     }
+    if laws.len() != m {
+        return Err(LawError::InvalidInput {
+            name: "motion laws",
+            value: laws.len() as f64,
+            rule: format!("there must be one motion law per piece, i.e. per corner ({m})"),
+        });
+    }
     for (i, &r) in fillets.iter().enumerate() {
         if !(r.is_finite() && r >= 0.0) {
             return Err(LawError::BadCorner {
@@ -145,21 +270,80 @@ pub fn polyline(
         let l = ds.hypot(dh);
         (ds / l, dh / l, l)
     };
+    // A smooth piece between two corners of different heights; a line otherwise.
+    let smooth = |i: usize| laws[i].has_flat_ends() && at(i as isize).h != at(i as isize + 1).h;
     // Tangent length and fillet at every corner.
-    let mut tangent = vec![0.0; m];
+    // tangent lengths along the line after (`out`) and before (`into`) each corner
+    let mut tangent_out = vec![0.0; m];
+    let mut tangent_in = vec![0.0; m];
     let mut arcs: Vec<Option<Fillet>> = Vec::with_capacity(m);
     for i in 0..m {
         let (p, prev, next) = (at(i as isize), at(i as isize - 1), at(i as isize + 1));
-        let (ax, ay, _) = unit(prev, p);
-        let (bx, by, _) = unit(p, next);
+        let (into, out) = ((i + m - 1) % m, i);
+        // the direction of a smooth piece at its ends is horizontal
+        let (ax, ay) = if smooth(into) {
+            (1.0, 0.0)
+        } else {
+            let (x, y, _) = unit(prev, p);
+            (x, y)
+        };
+        let (bx, by) = if smooth(out) {
+            (1.0, 0.0)
+        } else {
+            let (x, y, _) = unit(p, next);
+            (x, y)
+        };
         let turn = (ax * by - ay * bx).atan2(ax * bx + ay * by);
         let rho = fillets[i];
         if rho < MIN_FILLET_RADIUS || turn.abs() < 1e-15 {
             arcs.push(None);
             continue;
         }
+        if smooth(into) || smooth(out) {
+            // a slope corner: the circle tangent to the line and the smooth curve
+            let at_end = smooth(into);
+            let (a, b) = if at_end { (prev, p) } else { (p, next) };
+            let which = if at_end { into } else { out };
+            let piece =
+                Smooth::new(a.s, a.h, b.s, b.h, laws[which]).map_err(|e| LawError::BadCorner {
+                    corner: i,
+                    rule: format!("the {} piece {which}: {e}", laws[which]),
+                })?;
+            let slope = if at_end { by / bx } else { ay / ax };
+            let crest = turn < 0.0;
+            let (sigma, centre, foot) = smooth_line_fillet(&piece, at_end, p, slope, rho, crest)
+                .map_err(|why| LawError::BadCorner {
+                    corner: i,
+                    rule: format!(
+                        "fillet radius {} mm at the slope corner between the {} piece {which} and the line: {why}",
+                        LawError::format_mm(rho),
+                        laws[which]
+                    ),
+                })?;
+            let on_curve = P {
+                s: sigma,
+                h: piece.h(sigma),
+            };
+            let t_line = (foot.s - p.s).hypot(foot.h - p.h);
+            let (t1, t2) = if at_end {
+                tangent_out[i] = t_line;
+                (on_curve, foot)
+            } else {
+                tangent_in[i] = t_line;
+                (foot, on_curve)
+            };
+            arcs.push(Some(Fillet {
+                t1,
+                t2,
+                centre,
+                radius: rho,
+                bend: if crest { Bend::Convex } else { Bend::Concave },
+            }));
+            continue;
+        }
         let t = rho * (0.5 * turn.abs()).tan();
-        tangent[i] = t;
+        tangent_out[i] = t;
+        tangent_in[i] = t;
         let t1 = P {
             s: p.s - t * ax,
             h: p.h - t * ay,
@@ -186,11 +370,29 @@ pub fn polyline(
             bend,
         }));
     }
-    // Fillets must fit on the line between consecutive corners.
+    // Fillets must fit on the line between consecutive corners, and on a smooth piece the two
+    // fillets' tangent points must stay in order.
     for i in 0..m {
         let j = (i + 1) % m;
+        if smooth(i) {
+            let a = arcs[i].as_ref().map_or(pts[i].s, |f| f.t2.s);
+            let wrap = if j == 0 { len } else { 0.0 };
+            let b = arcs[j]
+                .as_ref()
+                .map_or(at(i as isize + 1).s, |f| f.t1.s + wrap);
+            if !(b - a > MIN_LINE) {
+                return Err(LawError::BadCorner {
+                    corner: j,
+                    rule: format!(
+                        "the fillets at corners {i} and {j} overlap on the {} piece between them: make them smaller",
+                        laws[i]
+                    ),
+                });
+            }
+            continue;
+        }
         let (_, _, l) = unit(at(i as isize), at(i as isize + 1));
-        let need = tangent[i] + tangent[j];
+        let need = tangent_out[i] + tangent_in[j];
         if need > l * (1.0 + 1e-12) + 1e-15 {
             let f = l / need;
             return Err(LawError::FilletTooLarge {
@@ -236,7 +438,20 @@ pub fn polyline(
                 },
             )
         };
-        if end.s - start.s > MIN_LINE {
+        if smooth(i) {
+            // the whole piece from corner to corner, clipped to the fillets' tangent points
+            let (c0, c1) = (at(i as isize), at(i as isize + 1));
+            let piece =
+                Smooth::new(c0.s, c0.h, c1.s, c1.h, laws[i]).map_err(|e| LawError::BadCorner {
+                    corner: i,
+                    rule: format!("the {} piece from here: {e}", laws[i]),
+                })?;
+            segs.push(Segment::Smooth(SmoothSpan {
+                s0: start.s,
+                s1: end.s,
+                ..SmoothSpan::new(piece)
+            }));
+        } else if end.s - start.s > MIN_LINE {
             segs.push(Segment::Line(Line::new(start.s, start.h, end.s, end.h)));
         }
     }
@@ -258,8 +473,16 @@ pub struct OscarParams {
     pub advance_fraction: f64,
     /// Dwell fraction `w` per jump, of one revolution.
     pub dwell_fraction: f64,
-    /// Fillet radius at every corner, m (0 = sharp).
+    /// Fillet radius at every corner with a kink, m (0 = sharp): between two lines, and at a
+    /// slope corner between a smooth piece and a sloped line (see [`polyline_with_laws`]).
+    /// It is the least radius of curvature the law may have: every smooth piece's certified
+    /// smallest radius ([`Smooth::min_radius`]) must be at least `blend`; where a smooth piece
+    /// meets a dwell or another smooth piece it needs no fillet.
     pub blend: f64,
+    /// Motion law of every rise (retraction); [`MotionLaw::Line`] for the linear rise.
+    pub rise_law: MotionLaw,
+    /// Motion law of every fall (advance); [`MotionLaw::Line`] for the linear fall.
+    pub fall_law: MotionLaw,
 }
 
 impl OscarParams {
@@ -274,7 +497,39 @@ impl OscarParams {
             advance_fraction: 0.085,
             dwell_fraction: 0.005714,
             blend,
+            rise_law: MotionLaw::Line,
+            fall_law: MotionLaw::Line,
         }
+    }
+
+    /// The motion law of every piece of [`OscarParams::corners`], in order: per jump the rise,
+    /// the fall and (when `w > 0`) the dwell line.
+    pub fn laws(&self) -> Vec<MotionLaw> {
+        let per_jump: &[MotionLaw] = if self.dwell_fraction > 0.0 {
+            &[self.rise_law, self.fall_law, MotionLaw::Line]
+        } else {
+            &[self.rise_law, self.fall_law]
+        };
+        per_jump
+            .iter()
+            .copied()
+            .cycle()
+            .take(per_jump.len() * self.jumps as usize)
+            .collect()
+    }
+
+    /// Steepest slope `dh/ds` of the rise and of the fall (as a positive number) at
+    /// `pitch_radius` (m), exact: `c_v H / L` with `L` the piece's span on the pitch circle
+    /// and `c_v` its law's [`MotionLaw::peak_velocity`] (1 for a line). Before any fillet: a
+    /// fillet only rounds the corners of a line, so it does not change its slope.
+    pub fn steepest_slopes(&self, pitch_radius: f64) -> (f64, f64) {
+        let per = 1.0 / self.jumps as f64;
+        let rise = TAU * pitch_radius * (per - self.advance_fraction - self.dwell_fraction);
+        let fall = TAU * pitch_radius * self.advance_fraction;
+        (
+            self.rise_law.peak_velocity() * self.stroke / rise,
+            self.fall_law.peak_velocity() * self.stroke / fall,
+        )
     }
 
     /// Sharp corners `(θ, h)` of the law (rad, m): per jump `j`, `(j/k, 0)`,
@@ -426,9 +681,16 @@ impl OscarParams {
     }
 }
 
-/// The OSCAR family: `k` identical jumps of a linear rise (retraction) of `1/k − a − w`, a
-/// linear fall (advance) of `a` and a dwell of `w` per jump, lift 0 → H → 0, one fillet radius
-/// at every corner. θ = 0 is the corner where the dwell ends and the first rise starts.
+/// The OSCAR family: `k` identical jumps of a rise (retraction) of `1/k − a − w`, a fall
+/// (advance) of `a` and a dwell of `w` per jump, lift 0 → H → 0, one fillet radius at every
+/// corner. The rise and fall follow [`OscarParams::rise_law`] and [`OscarParams::fall_law`]
+/// (linear by default); θ = 0 is the corner where the dwell ends and the first rise starts.
+///
+/// With a smooth rise or fall, `blend` is the least radius of curvature (see
+/// [`OscarParams::blend`]): a smooth piece whose certified smallest radius is below it is a
+/// [`LawError::BadParameter`] naming the advance fraction (fall) or the dwell fraction (rise:
+/// its span is what the advance and dwell leave); at a corner between a smooth piece and a
+/// sloped line `blend` is the exact fillet tangent to both.
 ///
 /// Each rise, fall and dwell must span at least [`crate::GEOMETRY_TOLERANCE`] of the pitch
 /// circle: a shorter run cannot be told from a corner (and a fraction below the round-off of
@@ -442,7 +704,41 @@ pub fn oscar(pitch_radius: f64, p: &OscarParams) -> Result<CamLaw, LawError> {
         p.check_runs(pitch_radius, &corners)?;
     }
     let fillets = vec![p.blend; corners.len()];
-    polyline(pitch_radius, &corners, &fillets)
+    let law = polyline_with_laws(pitch_radius, &corners, &fillets, &p.laws())?;
+    if p.blend > 0.0 {
+        p.check_smooth_radii(&law)?;
+    }
+    Ok(law)
+}
+
+impl OscarParams {
+    /// Refuses a smooth piece of `law` whose certified smallest radius is below the blend.
+    fn check_smooth_radii(&self, law: &CamLaw) -> Result<(), LawError> {
+        for g in law.segments() {
+            let Segment::Smooth(p) = g else { continue };
+            let r = p.piece.min_radius(RADIUS_REL_TOLERANCE);
+            if r.lower < self.blend {
+                let fall = p.piece.rise() < 0.0;
+                let (parameter, value, what) = if fall {
+                    (Parameter::AdvanceFraction, self.advance_fraction, "fall")
+                } else {
+                    (Parameter::DwellFraction, self.dwell_fraction, "rise")
+                };
+                return Err(LawError::BadParameter {
+                    parameter,
+                    value,
+                    rule: format!(
+                        "the {} {what}'s smallest radius of curvature is {} mm (certified at least {} mm), below the blend radius {} mm: lengthen the {what}, lower the stroke or the blend",
+                        p.piece.law,
+                        LawError::format_mm(r.upper),
+                        LawError::format_mm(r.lower),
+                        LawError::format_mm(self.blend)
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
 }
 
 #[cfg(test)]
@@ -696,6 +992,8 @@ mod tests {
             advance_fraction: 0.085,
             dwell_fraction: 0.01,
             blend: 0.0,
+            rise_law: crate::MotionLaw::Line,
+            fall_law: crate::MotionLaw::Line,
         };
         let law = oscar(R, &p).unwrap();
         assert_eq!(law.segments().len(), 6);
@@ -741,10 +1039,179 @@ mod tests {
                 advance_fraction: a,
                 dwell_fraction: 0.0,
                 blend: 1e-6,
+                rise_law: crate::MotionLaw::Line,
+                fall_law: crate::MotionLaw::Line,
             };
             let law = oscar(R, &p).unwrap_or_else(|e| panic!("k = {k}: {e}"));
             assert!(law.corners().is_empty());
         }
+    }
+
+    #[test]
+    fn polyline_with_line_laws_is_polyline() {
+        let c = [(0.0, 0.0), (2.0, 0.01), (3.0, 0.002)];
+        let f = [0.001, 0.002, 0.0005];
+        assert_eq!(
+            polyline_with_laws(R, &c, &f, &[MotionLaw::Line; 3]).unwrap(),
+            polyline(R, &c, &f).unwrap()
+        );
+        assert!(matches!(
+            polyline_with_laws(R, &c, &f, &[MotionLaw::Line; 2]),
+            Err(LawError::InvalidInput { .. })
+        ));
+    }
+
+    #[test]
+    fn polyline_smooth_pieces_run_corner_to_corner() {
+        // smooth rise, dwell, smooth fall, dwell: every corner tangent, fillets ignored
+        let c = [(0.0, 0.0), (2.0, 0.01), (3.0, 0.01), (4.0, 0.0)];
+        let laws = [
+            MotionLaw::Poly345,
+            MotionLaw::Line,
+            MotionLaw::Cycloidal,
+            MotionLaw::Line,
+        ];
+        let law = polyline_with_laws(R, &c, &[0.001; 4], &laws).unwrap();
+        assert!(law.corners().is_empty());
+        assert_eq!(law.segments().len(), 4);
+        let d = law.duty();
+        assert_relative_eq!(d.retract, 2.0 / TAU, epsilon = 1e-15);
+        assert_relative_eq!(d.advance, 1.0 / TAU, epsilon = 1e-15);
+        // steepest fall c_v Δh / Δs, rise likewise
+        assert_relative_eq!(
+            law.max_fall_angle(R).tan(),
+            2.0 * 0.01 / R,
+            max_relative = 1e-14
+        );
+        assert_relative_eq!(
+            law.max_rise_angle(R).tan(),
+            1.875 * 0.01 / (2.0 * R),
+            max_relative = 1e-14
+        );
+        assert_relative_eq!(law.h(1.0), 0.005, epsilon = 1e-15);
+    }
+
+    #[test]
+    fn polyline_slope_corner_next_to_a_smooth_piece() {
+        // smooth rise into a sloped line fall: a sharp crest corner at corner 1, a sharp
+        // valley at corner 0 (the fall line meets the rise's flat start)
+        let c = [(0.0, 0.0), (4.0, 0.01)];
+        let laws = [MotionLaw::Cycloidal, MotionLaw::Line];
+        let law = polyline_with_laws(R, &c, &[0.0; 2], &laws).unwrap();
+        assert_eq!(law.corners().len(), 2);
+        assert!(law.corners()[1].is_convex());
+        assert_eq!(law.corners()[1].slope_in, 0.0);
+        // below the fillet threshold is sharp
+        assert_eq!(
+            polyline_with_laws(R, &c, &[1e-7, 1e-7], &laws)
+                .unwrap()
+                .corners()
+                .len(),
+            2
+        );
+        // the exact fillets: tangent to the line and the curve, at their radius from both
+        for f in [[0.0, 0.001], [0.0005, 0.002], [0.003, 0.0002]] {
+            let law = polyline_with_laws(R, &c, &f, &laws).unwrap();
+            assert_eq!(law.corners().len(), usize::from(f[0] == 0.0));
+            let rise = Smooth::new(0.0, 0.0, 4.0 * R, 0.01, MotionLaw::Cycloidal).unwrap();
+            let fall = Line::new(4.0 * R, 0.01, TAU * R, 0.0);
+            for g in law.segments() {
+                let Segment::Arc(a) = g else { continue };
+                assert!(a.radius == f[0] || a.radius == f[1]);
+                // the centre of the fillet split at θ = 0 may lie a period on: both copies
+                let (ns, nh) = fall.down_normal();
+                let to_line = [0.0, -TAU * R]
+                    .map(|w| {
+                        let l = fall.shifted(w);
+                        ((l.s0 - a.cs) * ns + (l.h0 - a.ch) * nh).abs()
+                    })
+                    .into_iter()
+                    .fold(f64::INFINITY, f64::min);
+                assert_relative_eq!(to_line, a.radius, max_relative = 1e-9);
+                let to_curve = (0..=200_000)
+                    .map(|k| 4.0 * R * k as f64 / 200_000.0)
+                    .flat_map(|s| [0.0, TAU * R].map(|w| (s + w - a.cs).hypot(rise.h(s) - a.ch)))
+                    .fold(f64::INFINITY, f64::min);
+                assert_relative_eq!(to_curve, a.radius, max_relative = 1e-6);
+            }
+            // the rise keeps its closed form on its clip
+            let span = law
+                .segments()
+                .iter()
+                .find_map(|g| match g {
+                    Segment::Smooth(p) => Some(*p),
+                    _ => None,
+                })
+                .unwrap();
+            assert_eq!(span.piece, rise);
+            assert!(span.s0 >= 0.0 && span.s1 < 4.0 * R);
+        }
+        // larger than the curve allows at the crest: refused naming the corner
+        let rmin = Smooth::new(0.0, 0.0, 4.0 * R, 0.01, MotionLaw::Cycloidal)
+            .unwrap()
+            .min_radius(RADIUS_REL_TOLERANCE)
+            .lower;
+        let e = polyline_with_laws(R, &c, &[0.0, 1.1 * rmin], &laws).unwrap_err();
+        assert!(matches!(e, LawError::BadCorner { corner: 1, .. }), "{e}");
+        assert!(e.to_string().contains("cycloidal piece 0"), "{e}");
+    }
+
+    #[test]
+    fn oscar_smooth_rise_and_fall() {
+        for (rise, fall) in [
+            (MotionLaw::Cycloidal, MotionLaw::Cycloidal),
+            (MotionLaw::Poly4567, MotionLaw::ModifiedSine),
+            (MotionLaw::ModifiedTrapezoid, MotionLaw::Harmonic),
+        ] {
+            for w in [0.0, 0.02] {
+                let p = OscarParams {
+                    rise_law: rise,
+                    fall_law: fall,
+                    dwell_fraction: w,
+                    ..OscarParams::paper(2, 0.0)
+                };
+                let law = oscar(R, &p).unwrap();
+                assert!(law.corners().is_empty(), "{rise} {fall} {w}");
+                let d = law.duty();
+                assert_relative_eq!(d.advance, 2.0 * 0.085, epsilon = 1e-14);
+                assert_relative_eq!(d.dwell, 2.0 * w, epsilon = 1e-14);
+                let (sr, sf) = p.steepest_slopes(R);
+                assert_relative_eq!(law.max_fall_angle(R).tan(), sf, max_relative = 1e-14);
+                assert_relative_eq!(law.max_rise_angle(R).tan(), sr, max_relative = 1e-14);
+                assert_relative_eq!(
+                    sf,
+                    fall.peak_velocity() * 0.01 / (TAU * R * 0.085),
+                    max_relative = 1e-15
+                );
+                // blend bounds the smallest radius of curvature
+                let rmin = law.radii().min_convex.unwrap();
+                let fine = OscarParams {
+                    blend: 0.99 * rmin,
+                    ..p
+                };
+                assert_eq!(oscar(R, &fine).unwrap(), law);
+                let coarse = OscarParams {
+                    blend: 1.01 * rmin,
+                    ..p
+                };
+                assert!(matches!(
+                    oscar(R, &coarse),
+                    Err(LawError::BadParameter { .. })
+                ));
+            }
+        }
+        // a smooth rise meeting a line fall: sharp, or filleted exactly
+        let p = OscarParams {
+            rise_law: MotionLaw::Cycloidal,
+            ..OscarParams::paper(1, 0.0)
+        };
+        assert_eq!(oscar(R, &p).unwrap().corners().len(), 2);
+        let blended = oscar(R, &OscarParams { blend: 2e-4, ..p }).unwrap();
+        assert!(blended.corners().is_empty());
+        assert_eq!(blended.radii().min_convex, Some(2e-4));
+        // the fillets' falling parts lengthen the advance a little, as with lines
+        let adv = blended.duty().advance;
+        assert!(adv > 0.085 && adv < 0.09, "{adv}");
     }
 
     #[test]
@@ -755,6 +1222,8 @@ mod tests {
             advance_fraction: 0.085,
             dwell_fraction: 0.0,
             blend: 0.0,
+            rise_law: crate::MotionLaw::Line,
+            fall_law: crate::MotionLaw::Line,
         };
         assert!(oscar(R, &OscarParams { jumps: 0, ..ok }).is_err());
         assert!(

@@ -1,16 +1,18 @@
-//! camdesign: exact cam laws of lines and circular arcs, their kinematics, duty fractions,
-//! geometry and thrust, for spring-loaded face cams driving phase-shifted sliders.
+//! camdesign: exact cam laws of lines, circular arcs and smooth motion-law pieces (cycloidal,
+//! polynomial, …: [`smooth`]), their kinematics, duty fractions, geometry and thrust, for
+//! spring-loaded face cams driving phase-shifted sliders.
 //!
 //! Conventions (DESIGN.md §1): SI units, `θ ∈ [0, 2π)`, slider `i` of `n` sees
 //! `h(θ − 2π i / n)`, lift `h ≥ 0` is the slider's backward displacement (rising lift =
 //! retraction), thrust is positive forward. A law lives in the developed plane of the pitch
-//! cylinder, `s = r_p θ`, where its segments are true lines and arcs.
+//! cylinder, `s = r_p θ`, where its segments are true lines, arcs and motion-law pieces.
 //!
 //! ```
-//! use camdesign::{oscar, OscarParams, ideal_mean_thrust};
+//! use camdesign::{oscar, MotionLaw, OscarParams, ideal_mean_thrust};
 //! // The paper's single-jump cam: n = 12, stroke 10 mm, r_p = 10 mm.
 //! let law = oscar(0.010, &OscarParams {
 //!     jumps: 1, stroke: 0.010, advance_fraction: 0.085, dwell_fraction: 0.005714, blend: 0.0,
+//!     rise_law: MotionLaw::Line, fall_law: MotionLaw::Line,
 //! }).unwrap();
 //! let duty = law.duty();
 //! assert!((duty.asymmetry() - 0.824286).abs() < 1e-6);
@@ -38,15 +40,16 @@ pub mod tissue;
 mod torque;
 
 pub use crate::arc::{Arc, Bend};
-pub use crate::builders::{MIN_FILLET_RADIUS, OscarParams, oscar, polyline};
+pub use crate::builders::{MIN_FILLET_RADIUS, OscarParams, oscar, polyline, polyline_with_laws};
 pub use crate::duty::DutyFractions;
 pub use crate::error::{LawError, Parameter};
 pub use crate::geometry::RadiusSummary;
-pub use crate::kinematics::{Kinematics, slider_phase};
+pub use crate::kinematics::{KinematicPeak, Kinematics, slider_phase};
 pub use crate::law::{CamLaw, Corner, LiftState};
 pub use crate::line::{FLAT_SLOPE, Line};
 pub use crate::motor::{Motor, OperatingPoint};
 pub use crate::segment::{LiftCurve, Segment, SlopeSplit};
+pub use crate::smooth::{MotionLaw, Smooth, SmoothSpan};
 pub use crate::stickslip::{
     KvCoulombWall, PaperWall, SteadyState, StickSlip, StickSlipSettings, StickSlipSummary,
     StickSlipTrace, TargetSign, WallContact, WallModel, WallParams, WallSample, simulate_capsule,

@@ -93,7 +93,7 @@ pub(crate) fn motion_of_slope(m: f64) -> Motion {
 impl CamLaw {
     /// The law's motion phases covering `[0, 2π)` in order, consecutive phases differing in
     /// motion (the first and last may share one across θ = 0). Exact: lines by their slope,
-    /// arcs split at their apex.
+    /// arcs split at their apex, a smooth piece (monotone) one phase.
     pub fn motion_phases(&self) -> Vec<MotionPhase> {
         let r = self.pitch_radius();
         let mut out: Vec<MotionPhase> = Vec::new();
@@ -119,6 +119,8 @@ impl CamLaw {
                     push(a.s0, apex, before);
                     push(apex, a.s1, after);
                 }
+                // monotone: one motion over the whole clip
+                Segment::Smooth(p) => push(p.s0, p.s1, crate::torque::smooth_motion(p)),
             }
         }
         if let Some(first) = out.first_mut() {
@@ -130,11 +132,14 @@ impl CamLaw {
         out
     }
 
-    /// Motion at cam angle θ (any real).
+    /// Motion at cam angle θ (any real); a smooth piece's one motion over its whole span.
     pub fn motion_at(&self, theta: f64) -> Motion {
         let (i, s) = self.locate(theta);
-        let g = &self.segments()[i];
-        motion_of_slope(g.dh(s))
+        match &self.segments()[i] {
+            // one motion over the whole span, flat ends included
+            Segment::Smooth(p) => crate::torque::smooth_motion(p),
+            g => motion_of_slope(g.dh(s)),
+        }
     }
 }
 
@@ -578,6 +583,8 @@ mod tests {
                         advance_fraction: 0.1 / k as f64,
                         dwell_fraction: 0.02 / k as f64,
                         blend: 0.0,
+                        rise_law: crate::MotionLaw::Line,
+                        fall_law: crate::MotionLaw::Line,
                     },
                 )
                 .unwrap();

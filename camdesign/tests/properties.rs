@@ -117,6 +117,8 @@ fn oscar_case_with(fill: impl Strategy<Value = f64>) -> impl Strategy<Value = Os
                 advance_fraction: fa * per,
                 dwell_fraction: fw.unwrap_or(0.0) * per,
                 blend: 0.0,
+                rise_law: camdesign::MotionLaw::Line,
+                fall_law: camdesign::MotionLaw::Line,
             };
             params.blend = fill * max_uniform_blend(r_p, &oscar_corners(&params));
             OscarCase { r_p, params, fill }
@@ -444,6 +446,7 @@ fn check_extremes(law: &CamLaw, radius: f64) -> TestResult {
 /// Distance from a point of the developed plane to a segment (closed form).
 fn distance_to(g: &Segment, p: (f64, f64)) -> f64 {
     match g {
+        Segment::Smooth(_) => panic!("a fit or fixture holds lines and arcs only"),
         Segment::Line(l) => {
             let (ds, dh) = (l.s1 - l.s0, l.h1 - l.h0);
             let t = (((p.0 - l.s0) * ds + (p.1 - l.h0) * dh) / (ds * ds + dh * dh)).clamp(0.0, 1.0);
@@ -646,6 +649,8 @@ fn builders_accept_tiny_fillets() {
         advance_fraction: 0.0034,
         dwell_fraction: 0.01 / 6.0,
         blend: 1e-7,
+        rise_law: camdesign::MotionLaw::Line,
+        fall_law: camdesign::MotionLaw::Line,
     };
     for (r_p, p) in [(0.010, paper), (0.005, steep)] {
         if let Err(e) = oscar(r_p, &p) {

@@ -62,6 +62,7 @@ impl CamBody {
     /// radius where the lift is 0). Returns the thinnest height of the body, m.
     pub fn check_surface(&self, surface: &CamLaw) -> Result<f64, ExportError> {
         self.validate()?;
+        crate::error::refuse_smooth(surface, "solid (STL, STEP)")?;
         let (s, lowest) = lowest_point(surface);
         let thin = self.base_height + lowest;
         if !(thin >= MIN_WALL) {
@@ -132,6 +133,8 @@ mod tests {
                 advance_fraction: 0.085,
                 dwell_fraction: 0.03,
                 blend: 0.001,
+                rise_law: camdesign::MotionLaw::Line,
+                fall_law: camdesign::MotionLaw::Line,
             },
         )
         .unwrap()

@@ -82,6 +82,7 @@ fn exact_length(law: &CamLaw, k: f64) -> f64 {
     let mut sum = 0.0;
     for seg in law.segments() {
         match seg {
+            Segment::Smooth(_) => panic!("the fixtures have lines and arcs only"),
             Segment::Line(l) => sum += (k * (l.s1 - l.s0)).hypot(l.h1 - l.h0),
             Segment::Arc(a) => {
                 let (lo, hi) = crate::plane::arc_span(a);
@@ -153,6 +154,8 @@ fn dxf_round_trip_rebuilds_every_segment() {
             advance_fraction: 0.085,
             dwell_fraction: 0.03,
             blend: 0.0015,
+            rise_law: camdesign::MotionLaw::Line,
+            fall_law: camdesign::MotionLaw::Line,
         },
     )
     .unwrap();
@@ -581,6 +584,8 @@ fn dxf_counts_jumps_and_rejects_bad_input() {
             advance_fraction: 0.085,
             dwell_fraction: 0.01,
             blend: 0.0,
+            rise_law: camdesign::MotionLaw::Line,
+            fall_law: camdesign::MotionLaw::Line,
         },
     )
     .unwrap();

@@ -62,7 +62,6 @@ impl CamBody {
     /// radius where the lift is 0). Returns the thinnest height of the body, m.
     pub fn check_surface(&self, surface: &CamLaw) -> Result<f64, ExportError> {
         self.validate()?;
-        crate::error::refuse_smooth(surface, "solid (STL, STEP)")?;
         let (s, lowest) = lowest_point(surface);
         let thin = self.base_height + lowest;
         if !(thin >= MIN_WALL) {
@@ -78,14 +77,34 @@ impl CamBody {
     }
 
     /// Exact volume of the body, m³: `½ (R_out² − R_in²) ∫₀^{2π} (base + surface(θ)) dθ`,
-    /// with `∫ surface dθ = 2π · mean_lift` computed exactly from the segments.
+    /// with `∫ surface dθ = 2π · mean_lift` computed exactly from the segments (closed form
+    /// on lines, arcs and smooth pieces of the pitch curve; on the exact offset of a smooth
+    /// piece an adaptive Gauss–Kronrod quadrature to a relative 1e-14, whose error estimate
+    /// [`CamBody::volume_error`] gives).
     pub fn exact_volume(&self, surface: &CamLaw) -> f64 {
         let (ri, ro) = (self.inner_radius, self.outer_radius);
         PI * (ro * ro - ri * ri) * (self.base_height + surface.mean_lift())
     }
+
+    /// The error estimate of [`CamBody::exact_volume`], m³: `½ (R_out² − R_in²) / r_p` times
+    /// the quadratures' error estimates of the areas of the offset smooth segments (0 for a
+    /// law of lines, arcs and pitch smooth pieces, whose areas are closed form).
+    pub fn volume_error(&self, surface: &CamLaw) -> f64 {
+        let (ri, ro) = (self.inner_radius, self.outer_radius);
+        let area_error: f64 = surface
+            .segments()
+            .iter()
+            .map(|g| match g {
+                Segment::Smooth(p) => p.area_with_error().1,
+                _ => 0.0,
+            })
+            .sum();
+        0.5 * (ro * ro - ri * ri) * area_error / surface.pitch_radius()
+    }
 }
 
-/// Lowest point `(s, h)` of a law: at a segment end or at the bottom of a valley arc.
+/// Lowest point `(s, h)` of a law: at a segment end or at the bottom of a valley arc (a
+/// smooth segment, whole or clipped, offset or not, is monotone: lowest at an end).
 pub(crate) fn lowest_point(law: &CamLaw) -> (f64, f64) {
     let mut best = (0.0, f64::INFINITY);
     let mut take = |s: f64, h: f64| {

@@ -27,27 +27,6 @@ impl Quantity {
     }
 }
 
-/// Refuses a law with a smooth motion-law piece (issue 13): the `what` export draws lines and
-/// arcs only, until the arc-spline fit of smooth pieces is wired in. The error names the
-/// piece's law and start angle.
-pub(crate) fn refuse_smooth(law: &camdesign::CamLaw, what: &str) -> Result<(), ExportError> {
-    match law.segments().iter().find_map(|g| match g {
-        camdesign::Segment::Smooth(p) => Some(p),
-        _ => None,
-    }) {
-        Some(p) => Err(ExportError::InvalidInput {
-            name: "smooth piece start",
-            value: law.theta_of(p.s0),
-            quantity: Quantity::Angle,
-            rule: format!(
-                "the law has a {} piece here; the {what} does not export smooth motion-law pieces yet (lines and arcs only)",
-                p.piece.law.name()
-            ),
-        }),
-        None => Ok(()),
-    }
-}
-
 /// A number computed in mm, rounded for a message.
 fn n(v: f64) -> String {
     LawError::format_number(v)
@@ -144,6 +123,9 @@ pub enum ExportError {
         /// Distance from the tool centre to the surface there, mm.
         clearance_mm: f64,
     },
+    /// The arc-spline fit of a smooth motion-law piece failed (see [`crate::smooth`]).
+    #[error("arc-spline fit of the smooth pieces: {0}")]
+    SmoothFit(#[from] camdesign::smooth::LawFitError),
     /// The DXF writer failed.
     #[error("writing the DXF: {0}")]
     Dxf(#[from] ::dxf::DxfError),

@@ -53,6 +53,7 @@ mod error;
 pub mod frame;
 pub mod gcode;
 mod plane;
+pub mod smooth;
 pub mod step;
 pub mod stl;
 mod tool;

@@ -34,10 +34,8 @@ pub(crate) fn distance_to_segment(g: &Segment, x: f64, y: f64) -> f64 {
             let t = (((x - l.s0) * ds + (y - l.h0) * dh) / (ds * ds + dh * dh)).clamp(0.0, 1.0);
             (x - l.s0 - t * ds).hypot(y - l.h0 - t * dh)
         }
-        // not exported yet (`refuse_smooth`): the distance to its nearer end, an upper bound
-        Segment::Smooth(p) => (x - p.s0)
-            .hypot(y - p.h(p.s0))
-            .min((x - p.s1).hypot(y - p.h(p.s1))),
+        // minimised numerically over the clip (to ~1e-13 of its length)
+        Segment::Smooth(p) => crate::smooth::distance_to_smooth(p, 1.0, x, y),
         Segment::Arc(a) => {
             let (lo, hi) = arc_span(a);
             let psi = (y - a.ch).atan2(x - a.cs);
@@ -52,8 +50,9 @@ pub(crate) fn distance_to_segment(g: &Segment, x: f64, y: f64) -> f64 {
 }
 
 /// Distance from `(x, y)` to the curve of a law in the developed plane of radius `k r_p`
-/// (`k = 1`: the pitch plane, exact; otherwise lines are exact and the elliptical arcs are
-/// minimised numerically to ~1e-12 of their size), over the periodic copies of the law.
+/// (`k = 1`: the pitch plane, exact on lines and arcs; otherwise lines are exact and the
+/// elliptical arcs are minimised numerically to ~1e-12 of their size; smooth segments are
+/// minimised numerically at every `k`), over the periodic copies of the law.
 ///
 /// O(log n + m) for a law of n segments, m of which lie within the answer of `x` along the
 /// abscissa: a binary search finds the segment above `x`, and the walk outwards in both
@@ -94,10 +93,9 @@ pub(crate) fn distance_to_law(law: &CamLaw, k: f64, x: f64, y: f64) -> f64 {
                     distance_to_segment(&Segment::Line(scaled), x, y)
                 }
                 Segment::Arc(a) => distance_to_ellipse_arc(a, k, x - wrap, y),
-                // not exported yet (`refuse_smooth`): the nearer end, an upper bound
-                Segment::Smooth(p) => (x - k * p.s0 - wrap)
-                    .hypot(y - p.h(p.s0))
-                    .min((x - k * p.s1 - wrap).hypot(y - p.h(p.s1))),
+                Segment::Smooth(p) => {
+                    crate::smooth::distance_to_smooth(&p.shifted(wrap / k), k, x, y)
+                }
             }
         };
         best = best.min(d);
@@ -170,7 +168,10 @@ pub(crate) fn overlapping(
 }
 
 /// Largest vertical gap between `h(θ)` and its chord over `[a, b]`, m: on every segment at
-/// the ends of its overlap, and on an arc also where it runs parallel to the chord.
+/// the ends of its overlap, and on an arc also where it runs parallel to the chord (exact);
+/// on a smooth segment an upper bound, the larger end gap plus `M w²/8` (`w` the overlap,
+/// `M` the proven bound of `|h''|`, [`crate::smooth::second_derivative_bound`]: the gap less
+/// its linear interpolation between the ends has that remainder).
 pub(crate) fn chord_gap(surface: &CamLaw, a: f64, b: f64) -> f64 {
     let rp = surface.pitch_radius();
     let (sa, sb) = (a * rp, b * rp);
@@ -180,6 +181,10 @@ pub(crate) fn chord_gap(surface: &CamLaw, a: f64, b: f64) -> f64 {
     overlapping(surface, a, b)
         .map(|(g, s0, s1)| {
             let mut e = gap(g, s0).max(gap(g, s1));
+            if let Segment::Smooth(p) = g {
+                let w = s1 - s0;
+                e += crate::smooth::second_derivative_bound(p) * w * w / 8.0;
+            }
             if let Segment::Arc(arc) = g {
                 // h' = m where s − s_c = −sign · m R / √(1 + m²)
                 let s = arc.cs - arc.bend.sign() * m * arc.radius / m.hypot(1.0);

@@ -3,12 +3,14 @@
 
 mod biarc;
 mod error;
+mod fit_law;
 mod law;
 mod piece;
 mod span;
 
 pub use biarc::{ArcFit, DEFAULT_FIT_TOLERANCE, MAX_FIT_PIECES, fit_arc_spline};
 pub use error::SmoothError;
+pub use fit_law::{LawFit, LawFitError, SLIVER, fit_law};
 pub use law::{LawValue, MotionLaw};
 pub use piece::{RADIUS_REL_TOLERANCE, RadiusBound, Smooth};
 pub use span::SmoothSpan;

@@ -62,7 +62,12 @@ pub(super) fn mm(x: f64) -> String {
 pub const MAX_LINE: usize = 80;
 
 /// The lines of the text, each at most [`MAX_LINE`] characters (a longer title is cut).
-pub(super) fn lines(law: &CamLaw, surface: &CamLaw, p: &DxfParams) -> Vec<String> {
+pub(super) fn lines(
+    law: &CamLaw,
+    surface: &CamLaw,
+    p: &DxfParams,
+    fit: Option<f64>,
+) -> Vec<String> {
     let duty = law.duty();
     let (ri, ro) = (p.inner_contact_radius, p.outer_contact_radius);
     let radii = law.radii();
@@ -120,6 +125,12 @@ pub(super) fn lines(law: &CamLaw, surface: &CamLaw, p: &DxfParams) -> Vec<String
             mm(surface.lift_range().1)
         ),
     ];
+    if let Some(dev) = fit {
+        out.push(format!(
+            "smooth pieces: arc splines within {} mm of the exact curves (certified)",
+            mm(dev)
+        ));
+    }
     out.extend(crate::frame::FRAME_LINES.iter().map(|l| l.to_string()));
     out
 }

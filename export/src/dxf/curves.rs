@@ -267,7 +267,7 @@ pub(crate) fn developed_entities(law: &CamLaw, k: f64) -> Vec<Drawn> {
                 p0: [k * l.s0, l.h0],
                 p1: [k * l.s1, l.h1],
             }),
-            // refused by `drawing` (`refuse_smooth`): the chord, until the arc-spline fit
+            // `drawing` draws the arc-spline fit (`drawn_laws`): never here
             Segment::Smooth(p) => all.push(Drawn::Line {
                 p0: [k * p.s0, p.h(p.s0)],
                 p1: [k * p.s1, p.h(p.s1)],

@@ -100,6 +100,11 @@ pub(super) fn fix_header(d: &mut Drawing, law: &CamLaw, surface: &CamLaw, p: &Dx
         h.f64(v);
     }
     h.bytes(p.title.as_bytes());
+    // the fitted geometry also depends on the fit tolerance (left out without smooth pieces,
+    // so that those drawings keep their bytes)
+    if crate::smooth::has_smooth(law) || crate::smooth::has_smooth(surface) {
+        h.f64(p.fit_tolerance);
+    }
     let guid = |salt: u64| {
         let (x, y) = (h.with(salt), h.with(salt ^ 0x9e37_79b9_7f4a_7c15));
         format!(

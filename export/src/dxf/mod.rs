@@ -125,6 +125,10 @@ pub struct DxfParams {
     /// The jumps `k` of an OSCAR law, as `analysis.json` states them (`law.jumps`); `None`
     /// for other laws, which the text then does not give a `k`.
     pub jumps: Option<u32>,
+    /// Tolerance of the arc-spline fit of smooth motion-law pieces, m (default
+    /// [`crate::smooth::DEFAULT_FIT_TOLERANCE`], the spec's `[export] fit_tolerance_mm`);
+    /// unused by a law of lines and arcs.
+    pub fit_tolerance: f64,
 }
 
 impl DxfParams {
@@ -142,6 +146,7 @@ impl DxfParams {
             tip_radius,
             title: "camforge face cam".into(),
             jumps: None,
+            fit_tolerance: crate::smooth::DEFAULT_FIT_TOLERANCE,
         }
     }
 
@@ -174,8 +179,25 @@ impl DxfParams {
                 rule: "must be a finite radius ≥ 0".into(),
             });
         }
+        crate::smooth::check_fit_tolerance(self.fit_tolerance)?;
         self.body.validate()
     }
+}
+
+/// The pitch law and the surface as drawn: each with its smooth segments replaced by their
+/// arc-spline fits within `params.fit_tolerance` ([`crate::smooth::fitted`]; the laws
+/// themselves when they have none), and the largest certified deviation of a fitted curve
+/// from the exact one, m (`None` without smooth segments).
+pub fn drawn_laws(
+    law: &CamLaw,
+    surface: &CamLaw,
+    params: &DxfParams,
+) -> Result<(CamLaw, CamLaw, Option<f64>), ExportError> {
+    crate::smooth::check_fit_tolerance(params.fit_tolerance)?;
+    let a = crate::smooth::fitted(law, params.fit_tolerance)?;
+    let b = crate::smooth::fitted(surface, params.fit_tolerance)?;
+    let dev = crate::smooth::max_deviation(a.deviation, b.deviation);
+    Ok((a.law, b.law, dev))
 }
 
 /// Builds the drawing of `law` (the pitch curve) and `surface` (the cam surface,
@@ -183,8 +205,7 @@ impl DxfParams {
 pub fn drawing(law: &CamLaw, surface: &CamLaw, params: &DxfParams) -> Result<Drawing, ExportError> {
     check_same_pitch(law, surface)?;
     params.validate()?;
-    crate::error::refuse_smooth(law, "DXF")?;
-    crate::error::refuse_smooth(surface, "DXF")?;
+    let (drawn_law, drawn_surface, fit) = drawn_laws(law, surface, params)?;
     let rp = law.pitch_radius();
     let mut d = Drawing::new();
     d.header.version = AcadVersion::R2000;
@@ -210,17 +231,17 @@ pub fn drawing(law: &CamLaw, surface: &CamLaw, params: &DxfParams) -> Result<Dra
         });
     }
     let right = [
-        developed(&mut d, law, 1.0, LAYER_PITCH),
-        developed(&mut d, surface, 1.0, LAYER_SURFACE),
+        developed(&mut d, &drawn_law, 1.0, LAYER_PITCH),
+        developed(&mut d, &drawn_surface, 1.0, LAYER_SURFACE),
         developed(
             &mut d,
-            surface,
+            &drawn_surface,
             params.inner_contact_radius / rp,
             LAYER_SURFACE_RIN,
         ),
         developed(
             &mut d,
-            surface,
+            &drawn_surface,
             params.outer_contact_radius / rp,
             LAYER_SURFACE_ROUT,
         ),
@@ -252,7 +273,7 @@ pub fn drawing(law: &CamLaw, surface: &CamLaw, params: &DxfParams) -> Result<Dra
     let width = TAU * rp.max(params.outer_contact_radius) * 1e3;
     let height = (width / 60.0).clamp(0.5, 5.0);
     let top = (slo.min(lo) * 1e3).min(centre.1 - big) - 2.0 * height;
-    let lines = annotation::lines(law, surface, params);
+    let lines = annotation::lines(law, surface, params, fit);
     for (i, s) in lines.iter().enumerate() {
         add(
             &mut d,

@@ -32,7 +32,7 @@ use camdesign::{LiftCurve, Segment};
 pub fn sixth_derivative_bound(segment: &Segment, rp: f64, a: f64, b: f64) -> Option<f64> {
     match segment {
         Segment::Line(_) => Some(0.0),
-        // not derived for smooth pieces yet (the solids refuse them: `refuse_smooth`)
+        // not derived for smooth pieces (the solid draws their arc-spline fits instead)
         Segment::Smooth(_) => None,
         Segment::Arc(arc) => {
             let r = arc.radius;

@@ -15,6 +15,13 @@
 //!   their joint (the crests and valleys), and the top face shares its two B-spline edges with
 //!   the walls.
 //!
+//! A smooth segment of the surface (a motion-law piece offset by the tip) is replaced by its
+//! arc-spline fit ([`camdesign::smooth::fit_law`], fitted to the exact offset curve, with a
+//! certified deviation) within half the tolerance, and its lines and arcs are fitted as above
+//! within the other half: the two bounds add ([`CamSolid::fit_error`]), so every top face
+//! stays within the tolerance of the exact one. A surface without smooth segments is fitted
+//! as before, with the whole tolerance.
+//!
 //! A law piece shorter than [`MIN_PIECE_LENGTH`] joins the piece before it (its faces would be
 //! narrower than the law's own joint tolerance); a law of one piece is cut in two at its middle,
 //! so that no face meets itself.
@@ -77,6 +84,7 @@ pub struct CamSolid {
     faces: Vec<TopFace>,
     joints: Vec<End>,
     tolerance: f64,
+    arc_deviation: Option<f64>,
 }
 
 use self::fit::End;
@@ -97,6 +105,19 @@ impl CamSolid {
                 max_mm: MAX_FIT_TOLERANCE * 1e3,
             });
         }
+        // Smooth segments: half of the tolerance to their arc-spline fit, half to the
+        // B-splines of its lines and arcs (see the module docs).
+        let (fitted, arc_deviation, tolerance_of_faces) = if crate::smooth::has_smooth(surface)
+        {
+            let fit = camdesign::smooth::fit_law(surface, 0.5 * tolerance)
+                .map_err(|e| StepError::Body(e.into()))?;
+            (Some(fit.law), fit.deviation, 0.5 * tolerance)
+        } else {
+            (None, None, tolerance)
+        };
+        let surface = fitted.as_ref().unwrap_or(surface);
+        let tolerance_asked = tolerance;
+        let tolerance = tolerance_of_faces;
         let rp = surface.pitch_radius();
         let segs = surface.segments();
         // (segment, s_start, s_end) of each face
@@ -175,7 +196,8 @@ impl CamSolid {
             body: *body,
             faces,
             joints,
-            tolerance,
+            tolerance: tolerance_asked,
+            arc_deviation,
         })
     }
 
@@ -196,12 +218,19 @@ impl CamSolid {
 
     /// The largest distance of a written top face from the exact one, m: the lift error
     /// (proven on lines and arcs, [`PieceFit::lift_error`]) plus the proven bound of the circle
-    /// at `R_out`.
+    /// at `R_out`, plus [`CamSolid::arc_deviation`] where the surface has smooth segments.
     pub fn fit_error(&self) -> f64 {
         self.faces
             .iter()
             .map(|f| f.fit.lift_error() + f.fit.circle_error(self.body.outer_radius))
             .fold(0.0, f64::max)
+            + self.arc_deviation.unwrap_or(0.0)
+    }
+
+    /// The certified deviation of the arc-spline fit of the surface's smooth segments, which
+    /// the top faces follow, from the exact surface, m; `None` without smooth segments.
+    pub fn arc_deviation(&self) -> Option<f64> {
+        self.arc_deviation
     }
 
     /// Volume enclosed by the written B-rep, m³ (exact for its polynomials; see the module

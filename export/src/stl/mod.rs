@@ -23,7 +23,11 @@
 //! cell size; the tests measure it on the mesh by sampling every face):
 //!
 //! - along θ, the chord of `z(θ)` over one step: on a line of the law 0 (z is linear in θ),
-//!   on an arc the exact vertical gap of its chord, kept `≤ tol/2` by bisecting the arc;
+//!   on an arc the exact vertical gap of its chord, kept `≤ tol/2` by bisecting the arc; on
+//!   a smooth segment of the exact surface (a motion-law piece, offset by the tip) the
+//!   proven bound `M Δs²/8` of the chord's vertical gap, `M` a proven bound of `|S''|`
+//!   (`c_a |Δh|/Δs² / (1 − ρ/r_min)`, with the certified smallest pitch radius `r_min`),
+//!   kept `≤ tol/2` by equal steps;
 //! - across a cell: on the top face `F(x, y) = S(atan2(y, x))` has, in the radial/tangential
 //!   frame, the Hessian `[[0, −S'/r²], [−S'/r², S''/r²]]` (`S' = dS/dθ`); its twist term
 //!   leaves `|S'| Δr Δθ / (4 r)` in a cell of `Δr × r Δθ`. The radial vertices are spaced in
@@ -55,6 +59,7 @@
 use std::f64::consts::{PI, TAU};
 use std::io::Write;
 
+use camdesign::smooth::SmoothSpan;
 use camdesign::{Arc, CamLaw, LiftCurve, Segment};
 
 use crate::body::CamBody;
@@ -238,11 +243,12 @@ pub fn header(name: &str) -> [u8; 80] {
 
 /// The volume error a tessellation to `tolerance` allows, m³: `tolerance` times the area of
 /// the faces whose position it bounds (the top face, projected, and both walls at their
-/// highest).
+/// highest), plus the error estimate of the exact volume's quadratures
+/// ([`CamBody::volume_error`], 0 without offset smooth segments).
 pub fn volume_tolerance(surface: &CamLaw, body: &CamBody, tolerance: f64) -> f64 {
     let (ri, ro) = (body.inner_radius, body.outer_radius);
     let top = body.base_height + surface.lift_range().1;
-    tolerance * (PI * (ro * ro - ri * ri) + TAU * (ro + ri) * top)
+    tolerance * (PI * (ro * ro - ri * ri) + TAU * (ro + ri) * top) + body.volume_error(surface)
 }
 
 /// Tessellates the cam `body` whose top face is `base + surface(θ)` to the chordal
@@ -542,11 +548,15 @@ fn plan(surface: &CamLaw, body: &CamBody, tol: f64) -> Result<Vec<LinePlan>, Exp
 }
 
 /// Steepest `|dS/dθ|` (m/rad) of the surface over the band `[a, b]`: on each segment at an
-/// end of the overlap (a line has one slope, and along an arc the slope is monotone).
+/// end of the overlap (a line has one slope, and along an arc the slope is monotone); on a
+/// smooth segment the exact steepest slope of the overlapping clip.
 fn band_slope(surface: &CamLaw, a: f64, b: f64) -> f64 {
     let rp = surface.pitch_radius();
     overlapping(surface, a, b)
-        .map(|(g, s0, s1)| g.dh(s0).abs().max(g.dh(s1).abs()))
+        .map(|(g, s0, s1)| match g {
+            Segment::Smooth(p) if s1 > s0 => SmoothSpan { s0, s1, ..*p }.steepest_slope(),
+            _ => g.dh(s0).abs().max(g.dh(s1).abs()),
+        })
         .fold(0.0, f64::max)
         * rp
 }
@@ -698,8 +708,20 @@ impl Steps {
                     out.push((l.s0 + l.length() * j as f64 / m as f64) / rp);
                 }
             }
-            // refused by `check_surface` (`refuse_smooth`): its start only
-            Segment::Smooth(p) => out.push(p.s0 / rp),
+            Segment::Smooth(p) => {
+                // The chord of z(θ) over a step of Δs along s is within M Δs²/8 of it
+                // vertically (linear interpolation of a function with |Y''| ≤ M, the proven
+                // bound of `second_derivative_bound`); and the step keeps the twist limit at
+                // the clip's steepest slope (exact).
+                let m = crate::smooth::second_derivative_bound(p);
+                let chord = (8.0 * self.half_tol / m).sqrt() / rp;
+                let step = chord.min(self.limit(rp * p.steepest_slope()));
+                let span = p.length() / rp;
+                let n = (span / step).ceil().clamp(1.0, 1e9) as usize;
+                for j in 0..n {
+                    out.push((p.s0 + p.length() * j as f64 / n as f64) / rp);
+                }
+            }
             Segment::Arc(a) => {
                 out.push(a.s0 / rp);
                 let (p0, p1) = (arc_angle(a, a.s0), arc_angle(a, a.s1));

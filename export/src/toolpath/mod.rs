@@ -58,6 +58,19 @@
 //! radius. Distances to lines are exact; to the elliptical arcs they are minimised numerically
 //! (to about 1e-12 of their size).
 
+//!
+//! # Smooth motion-law pieces
+//!
+//! A smooth segment of the surface (a cycloidal, polynomial, … piece offset by the tip) has an
+//! exact tool path too: the piece offset by `ρ − d` ([`CamLaw::offset_up`]). The table fits
+//! that exact path directly with tangent-continuous lines and arcs within
+//! `[export] fit_tolerance_mm` ([`crate::smooth`], [`machining_table_fitted`]), with a
+//! certified deviation `ε`, and spaces the rows on the fitted path as above with the chord
+//! budget `(1 − ROUNDING_BUDGET) · tolerance − ε`: every straight move is within its sagitta of
+//! the fitted path, which is within `ε` of the exact one, so within `tolerance` less the
+//! rounding budget of it ([`Table::deviation`] reports sagitta + `ε`). The gouge check measures
+//! the rows against the exact surface, allowing them `ε` closer than the tool radius.
+
 use std::f64::consts::TAU;
 use std::io::Write;
 
@@ -111,6 +124,7 @@ pub struct Table {
     path: CamLaw,
     deviation: f64,
     interpolation_error: f64,
+    fit_deviation: Option<f64>,
 }
 
 impl Table {
@@ -129,20 +143,35 @@ impl Table {
         &self.rows
     }
 
-    /// The exact tool-centre path the rows sample ([`CamLaw::offset_up`] of the surface).
+    /// The tool-centre path of lines and arcs the rows sample: [`CamLaw::offset_up`] of the
+    /// surface, exact on a law of lines and arcs; its smooth segments replaced by their
+    /// arc-spline fits ([`Table::fit_deviation`]) otherwise.
     pub fn path(&self) -> &CamLaw {
         &self.path
     }
 
     /// Largest distance between the straight moves through the rows and the exact path, in
-    /// the developed plane at `r_p`, m: the largest sagitta of a step (exact; 0 on lines).
-    /// The written numbers' rounding adds at most [`rounding_error`].
+    /// the developed plane at `r_p`, m: the largest sagitta of a step from [`Table::path`]
+    /// (exact; 0 on lines), plus [`Table::fit_deviation`] where the path has smooth
+    /// segments (a proven bound then). The written numbers' rounding adds at most
+    /// [`rounding_error`].
     pub fn deviation(&self) -> f64 {
+        self.deviation + self.fit_deviation.unwrap_or(0.0)
+    }
+
+    /// The largest sagitta of a step from [`Table::path`], m (exact).
+    pub fn chord_deviation(&self) -> f64 {
         self.deviation
     }
 
-    /// Largest vertical gap between the path and the straight lines between rows, m (at
-    /// least [`Table::deviation`]: it is measured along z, not normal to the path).
+    /// The certified deviation of [`Table::path`]'s arc-spline fits from the exact tool path,
+    /// m; `None` when the path has no smooth segment (then [`Table::path`] is exact).
+    pub fn fit_deviation(&self) -> Option<f64> {
+        self.fit_deviation
+    }
+
+    /// Largest vertical gap between [`Table::path`] and the straight lines between rows, m
+    /// (at least [`Table::chord_deviation`]: it is measured along z, not normal to the path).
     pub fn interpolation_error(&self) -> f64 {
         self.interpolation_error
     }
@@ -195,6 +224,31 @@ pub fn machining_table(
     tolerance: f64,
     max_step: f64,
 ) -> Result<Table, ExportError> {
+    machining_table_fitted(
+        surface,
+        tool_radius,
+        tolerance,
+        crate::smooth::DEFAULT_FIT_TOLERANCE,
+        max_step,
+    )
+}
+
+/// [`machining_table`] with the tolerance `fit_tolerance` (m) of the arc-spline fit of the
+/// smooth segments of the tool path (see the [module docs](self#smooth-motion-law-pieces)):
+/// the chords are spaced to `(1 − ROUNDING_BUDGET) · tolerance` less the fit's certified
+/// deviation, so the moves stay within `tolerance` of the exact path. Unused by a surface of
+/// lines and arcs.
+///
+/// Errors: those of [`machining_table`]; a fit tolerance outside
+/// [`crate::smooth::MIN_FIT_TOLERANCE`]..=[`crate::smooth::MAX_FIT_TOLERANCE`], or (with
+/// smooth segments) not below `(1 − ROUNDING_BUDGET) · tolerance`.
+pub fn machining_table_fitted(
+    surface: &CamLaw,
+    tool_radius: f64,
+    tolerance: f64,
+    fit_tolerance: f64,
+    max_step: f64,
+) -> Result<Table, ExportError> {
     if !(max_step.is_finite() && (MIN_STEP..=TAU).contains(&max_step)) {
         return Err(ExportError::InvalidInput {
             name: "table step",
@@ -206,7 +260,7 @@ pub fn machining_table(
             ),
         });
     }
-    crate::error::refuse_smooth(surface, "machining table")?;
+    crate::smooth::check_fit_tolerance(fit_tolerance)?;
     let rp = surface.pitch_radius();
     let rounding = rounding_error(rp, crate::gcode::DECIMALS, crate::gcode::DECIMALS);
     if !(tolerance.is_finite()
@@ -227,15 +281,32 @@ pub fn machining_table(
             ),
         });
     }
-    let path = tool_path(surface, tool_radius)?;
-    let sagitta_max = (1.0 - ROUNDING_BUDGET) * tolerance;
+    let chord_budget = (1.0 - ROUNDING_BUDGET) * tolerance;
+    let smooth = crate::smooth::has_smooth(surface);
+    if smooth && !(fit_tolerance < chord_budget) {
+        return Err(ExportError::InvalidInput {
+            name: "fit tolerance",
+            value: fit_tolerance,
+            quantity: Quantity::Length,
+            rule: format!(
+                "must be below {} mm, three quarters of the path tolerance {} mm: the arc-spline fit of the smooth pieces and the chords through the rows share that budget",
+                camdesign::LawError::format_mm(chord_budget),
+                camdesign::LawError::format_mm(tolerance)
+            ),
+        });
+    }
+    let exact_path = tool_path(surface, tool_radius)?;
+    let fit = crate::smooth::fitted(&exact_path, fit_tolerance)?;
+    let fit_deviation = fit.deviation;
+    let path = fit.law;
+    let sagitta_max = chord_budget - fit_deviation.unwrap_or(0.0);
     let mut theta: Vec<f64> = Vec::new();
     let mut deviation: f64 = 0.0;
     for g in path.segments() {
         let (t0, t1) = (g.start() / rp, g.end() / rp);
         // equal arc angles on arcs, then equal θ on what is still longer than max_step
         let (pieces, sag) = match g {
-            // refused above (`refuse_smooth`): one row span, as a line
+            // (the fitted path has lines and arcs only)
             Segment::Line(_) | Segment::Smooth(_) => (1, 0.0),
             Segment::Arc(a) => {
                 let (lo, hi) = crate::plane::arc_span(a);
@@ -302,9 +373,11 @@ pub fn machining_table(
         })
         .collect();
     if tool_radius > 0.0 {
+        // a row of a fitted path may lie its fit deviation nearer the exact surface
+        let slack = 1e-10 + fit_deviation.unwrap_or(0.0);
         for r in &rows {
             let clearance = distance_to_law(surface, 1.0, r.theta * rp, r.axial);
-            if clearance < tool_radius - 1e-10 {
+            if clearance < tool_radius - slack {
                 return Err(ExportError::Gouge {
                     theta_deg: r.theta.to_degrees(),
                     tool_mm: tool_radius * 1e3,
@@ -324,6 +397,7 @@ pub fn machining_table(
         path,
         deviation,
         interpolation_error,
+        fit_deviation,
     })
 }
 

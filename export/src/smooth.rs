@@ -1,0 +1,137 @@
+//! Smooth motion-law pieces in the exports: the arc-spline fit of a law for the files that
+//! draw lines and arcs (DXF, machining table and G-code, STEP), and the bounds the files that
+//! sample the exact law use (STL).
+//!
+//! The fit is [`camdesign::smooth::fit_law`]: every smooth segment — of the pitch law, of the
+//! cam surface (offset by the tip radius) and of the tool path (offset further by the tool)
+//! — is replaced by tangent-continuous lines and arcs fitted to that exact curve directly,
+//! with a certified vertical deviation (which bounds the normal distance), so every exact
+//! routine for lines and arcs applies unchanged, and a law without smooth segments is
+//! exported exactly as before.
+
+use camdesign::smooth::{LawFit, RADIUS_REL_TOLERANCE, SmoothSpan, fit_law};
+use camdesign::{CamLaw, LawError, Segment};
+
+use crate::error::{ExportError, Quantity};
+
+/// Default arc-spline fit tolerance, m (0.0005 mm): the spec's `[export] fit_tolerance_mm`.
+pub const DEFAULT_FIT_TOLERANCE: f64 = camdesign::smooth::DEFAULT_FIT_TOLERANCE;
+
+/// Finest fit tolerance accepted, m (1 nm).
+pub const MIN_FIT_TOLERANCE: f64 = 1e-9;
+
+/// Coarsest fit tolerance accepted, m (0.1 mm).
+pub const MAX_FIT_TOLERANCE: f64 = 1e-4;
+
+/// True when the law has a smooth segment.
+pub fn has_smooth(law: &CamLaw) -> bool {
+    law.segments()
+        .iter()
+        .any(|g| matches!(g, Segment::Smooth(_)))
+}
+
+/// Checks a fit tolerance: finite, from [`MIN_FIT_TOLERANCE`] to [`MAX_FIT_TOLERANCE`].
+pub fn check_fit_tolerance(tolerance: f64) -> Result<(), ExportError> {
+    if tolerance.is_finite() && (MIN_FIT_TOLERANCE..=MAX_FIT_TOLERANCE).contains(&tolerance) {
+        return Ok(());
+    }
+    Err(ExportError::InvalidInput {
+        name: "fit tolerance",
+        value: tolerance,
+        quantity: Quantity::Length,
+        rule: format!(
+            "must be a length from {} mm to {} mm",
+            LawError::format_mm(MIN_FIT_TOLERANCE),
+            LawError::format_mm(MAX_FIT_TOLERANCE)
+        ),
+    })
+}
+
+/// The law of lines and arcs that the DXF, the machining path and the STEP draw for `law`,
+/// every smooth segment fitted within `tolerance` (m); see the [module docs](self).
+pub fn fitted(law: &CamLaw, tolerance: f64) -> Result<LawFit, ExportError> {
+    check_fit_tolerance(tolerance)?;
+    Ok(fit_law(law, tolerance)?)
+}
+
+/// The certified deviation of the arc-spline fit of `law` within `tolerance` (m), m; `None`
+/// when the law has no smooth segment (nothing is fitted).
+pub fn fit_deviation(law: &CamLaw, tolerance: f64) -> Result<Option<f64>, ExportError> {
+    if !has_smooth(law) {
+        check_fit_tolerance(tolerance)?;
+        return Ok(None);
+    }
+    Ok(fitted(law, tolerance)?.deviation)
+}
+
+/// The larger of two optional deviations.
+pub(crate) fn max_deviation(a: Option<f64>, b: Option<f64>) -> Option<f64> {
+    match (a, b) {
+        (Some(x), Some(y)) => Some(x.max(y)),
+        (x, None) => x,
+        (None, y) => y,
+    }
+}
+
+/// A proven bound of `|d²Y/dx²|` over a smooth segment (its whole piece), 1/m:
+/// `Y'' = h''(σ) / (1 + δκ(σ))` with `|h''| ≤ c_a |Δh|/Δs²` (exact) and
+/// `1 + δκ ≥ 1 − |δ|/r_min` (`r_min` the certified lower bound of the pitch radius of
+/// curvature, [`camdesign::smooth::Smooth::min_radius`]). Infinite where the offset is not
+/// proven regular.
+pub(crate) fn second_derivative_bound(p: &SmoothSpan) -> f64 {
+    let peak = p.piece.peak_d2h();
+    if p.offset == 0.0 || peak == 0.0 {
+        return peak;
+    }
+    let r = p.piece.min_radius(RADIUS_REL_TOLERANCE).lower;
+    let stretch = 1.0 - p.offset.abs() / r;
+    if stretch > 0.0 {
+        peak / stretch
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// The point of a smooth segment at the pitch abscissa `sigma`, scaled along x by `k`.
+fn scaled_point(p: &SmoothSpan, k: f64, sigma: f64) -> (f64, f64) {
+    let (x, y) = p.piece.offset_point(sigma, p.offset);
+    (k * x, y)
+}
+
+/// Distance from `(x, y)` to a smooth segment scaled along its abscissa by `k`, by sampling
+/// its pitch parameter σ over the clip and refining the best bracket with a golden-section
+/// search (to about 1e-13 of the clip), as for the elliptical arcs: numerical, not a bound.
+pub(crate) fn distance_to_smooth(p: &SmoothSpan, k: f64, x: f64, y: f64) -> f64 {
+    let (lo, hi) = (p.sigma(p.s0), p.sigma(p.s1));
+    let d2 = |sigma: f64| {
+        let (px, py) = scaled_point(p, k, sigma);
+        (px - x).powi(2) + (py - y).powi(2)
+    };
+    const N: usize = 32;
+    let at = |j: usize| lo + (hi - lo) * j as f64 / N as f64;
+    let (mut jbest, mut vbest) = (0, d2(lo));
+    for j in 1..=N {
+        let v = d2(at(j));
+        if v < vbest {
+            (jbest, vbest) = (j, v);
+        }
+    }
+    let (mut a0, mut b0) = (at(jbest.saturating_sub(1)), at((jbest + 1).min(N)));
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut c, mut d) = (b0 - g * (b0 - a0), a0 + g * (b0 - a0));
+    let (mut fc, mut fd) = (d2(c), d2(d));
+    while b0 - a0 > 1e-13 * (1.0 + (hi - lo).abs()) {
+        if fc < fd {
+            b0 = d;
+            (d, fd) = (c, fc);
+            c = b0 - g * (b0 - a0);
+            fc = d2(c);
+        } else {
+            a0 = c;
+            (c, fc) = (d, fd);
+            d = a0 + g * (b0 - a0);
+            fd = d2(d);
+        }
+    }
+    vbest.min(fc).min(fd).sqrt()
+}

@@ -3,6 +3,8 @@
 //! approach and retract stay clear of the part, the feed is what was asked, the header says
 //! units, tool, datum and frame; and the STL header holds the name and "mm".
 
+mod common;
+
 use std::f64::consts::TAU;
 
 use camdesign::{Bend, CamLaw, LiftCurve, OscarParams, Segment, oscar, polyline};
@@ -125,7 +127,8 @@ fn interpret(text: &str) -> Run {
 /// Exact distance from `(x, y)` to one segment of the pitch plane (written here again).
 fn distance(g: &Segment, x: f64, y: f64) -> f64 {
     match g {
-        Segment::Smooth(_) => panic!("the fixtures have lines and arcs only"),
+        // the exact smooth segments of a smooth law's path, sampled densely (`common`)
+        Segment::Smooth(_) => common::distance_to_segment(g, 1.0, x, y),
         Segment::Line(l) => {
             let (dx, dy) = (l.s1 - l.s0, l.h1 - l.h0);
             let t = (((x - l.s0) * dx + (y - l.h0) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
@@ -160,14 +163,28 @@ fn distance(g: &Segment, x: f64, y: f64) -> f64 {
 
 fn distance_to_path(path: &CamLaw, x: f64, y: f64) -> f64 {
     let p = path.period();
-    path.segments()
-        .iter()
-        .flat_map(|g| [-p, 0.0, p].map(|w| distance(&g.shifted(w), x, y)))
-        .fold(f64::MAX, f64::min)
+    let mut best = f64::MAX;
+    for g in path.segments() {
+        for w in [-p, 0.0, p] {
+            let g = g.shifted(w);
+            // a segment whose span along x is already farther than the best cannot be nearer
+            let gap = (g.start() - x).max(x - g.end()).max(0.0);
+            if gap < best {
+                best = best.min(distance(&g, x, y));
+            }
+        }
+    }
+    best
 }
 
 /// Checks a program for `table` and returns its cutting moves.
 fn check(table: &Table, params: &GcodeParams) -> Vec<Move> {
+    check_against(table, params, table.path())
+}
+
+/// Checks a program for `table` against the exact tool path `exact` and returns its cutting
+/// moves.
+fn check_against(table: &Table, params: &GcodeParams, exact: &CamLaw) -> Vec<Move> {
     let text = gcode::program(table, params).unwrap();
     let run = interpret(&text);
     assert!(run.ended);
@@ -196,7 +213,7 @@ fn check(table: &Table, params: &GcodeParams) -> Vec<Move> {
         for j in 0..=32 {
             let u = j as f64 / 32.0;
             let (x, y) = (p.0 + u * (q.0 - p.0), p.1 + u * (q.1 - p.1));
-            worst = worst.max(distance_to_path(table.path(), x, y));
+            worst = worst.max(distance_to_path(exact, x, y));
         }
         // time at the feed along the chord at r_p: F = feed / length
         let len = (q.0 - p.0).hypot(q.1 - p.1) * 1e3;
@@ -217,7 +234,7 @@ fn check(table: &Table, params: &GcodeParams) -> Vec<Move> {
     let mut k = 0;
     for i in 0..=n {
         let th = (TAU * i as f64 / n as f64).min(TAU - 1e-15);
-        let (x, y) = (th * rp, table.path().h(th));
+        let (x, y) = (th * rp, exact.h(th));
         while k + 1 < chords.len() && chords[k].1.0 < x {
             k += 1;
         }
@@ -367,4 +384,25 @@ fn stl_header_names_the_cam_and_its_unit() {
     );
     let long = export::stl::header(&"solid ".repeat(30));
     assert!(!long.starts_with(b"solid") && long.len() == 80);
+}
+
+#[test]
+fn gcode_of_smooth_laws_stays_within_the_tolerance_of_the_exact_path() {
+    use camdesign::smooth::MotionLaw;
+    for law in [
+        common::dwell_rise_dwell_fall(MotionLaw::Cycloidal, MotionLaw::Cycloidal),
+        common::dwell_rise_dwell_fall(MotionLaw::ModifiedSine, MotionLaw::ModifiedSine),
+        common::fall_across_the_seam(MotionLaw::ModifiedSine, MotionLaw::Cycloidal),
+    ] {
+        let surface = law.surface(0.0005).unwrap();
+        // the exact tool path of the exact surface (camdesign's exact offset of the pieces)
+        let exact = surface.offset_up(0.000145).unwrap();
+        for tol in [1e-6, 1e-5] {
+            let table =
+                toolpath::machining_table(&surface, 0.000145, tol, 10f64.to_radians()).unwrap();
+            assert!(table.fit_deviation().is_some());
+            let cuts = check_against(&table, &params("smooth law", 0.003), &exact);
+            assert_eq!(cuts.len(), table.rows().len() - 1);
+        }
+    }
 }

@@ -1,6 +1,8 @@
 //! The STEP export re-read by an independent parser (ruststep): one closed shell, the fit
 //! within its tolerance of the exact surface, the volume of the written B-rep against the exact.
 
+mod common;
+
 use std::collections::HashMap;
 use std::f64::consts::{PI, TAU};
 
@@ -577,4 +579,28 @@ fn step_refuses_bad_input_with_reasons() {
     let e = CamSolid::new(&k1_sharp(), &K1_BODY, 1e-3).unwrap_err();
     assert!(e.to_string().contains("STEP fit tolerance = 1 mm"), "{e}");
     assert!(CamSolid::new(&k1_sharp(), &K1_BODY, f64::NAN).is_err());
+}
+
+#[test]
+fn step_of_smooth_laws_closes_and_follows_the_exact_surface() {
+    use camdesign::smooth::MotionLaw;
+    for (name, law) in [
+        (
+            "cycloidal",
+            common::dwell_rise_dwell_fall(MotionLaw::Cycloidal, MotionLaw::Cycloidal),
+        ),
+        (
+            "modified sine across the seam",
+            common::fall_across_the_seam(MotionLaw::Cycloidal, MotionLaw::ModifiedSine),
+        ),
+    ] {
+        for tip in [0.0, 0.0005] {
+            let surface = law.surface(tip).unwrap();
+            // measured against the exact surface (`surface.h` evaluates the exact offset)
+            check_law(&format!("{name}, tip {tip}"), &surface, &POLY_BODY);
+            let solid = CamSolid::new(&surface, &POLY_BODY, DEFAULT_FIT_TOLERANCE).unwrap();
+            let arcs = solid.arc_deviation().unwrap();
+            assert!(arcs > 0.0 && arcs <= 0.5 * DEFAULT_FIT_TOLERANCE, "{arcs:e}");
+        }
+    }
 }

@@ -72,6 +72,8 @@ pub enum SpecKey {
     WireRadius,
     /// `export.path_tolerance_mm`.
     PathTolerance,
+    /// `export.fit_tolerance_mm`.
+    FitTolerance,
     /// `export.feed_mm_per_min`.
     Feed,
 }
@@ -110,6 +112,7 @@ impl SpecKey {
             K::ChordalTolerance => "export.chordal_tolerance_mm",
             K::WireRadius => "export.wire_radius_mm",
             K::PathTolerance => "export.path_tolerance_mm",
+            K::FitTolerance => "export.fit_tolerance_mm",
             K::Feed => "export.feed_mm_per_min",
         }
     }
@@ -144,6 +147,7 @@ pub const INPUT_KEYS: &[(&str, SpecKey)] = &[
     ("table step", SpecKey::TableStep),
     ("tessellation tolerance", SpecKey::ChordalTolerance),
     ("path tolerance", SpecKey::PathTolerance),
+    ("fit tolerance", SpecKey::FitTolerance),
     ("feed", SpecKey::Feed),
 ];
 
@@ -210,6 +214,9 @@ pub fn export_error_key(e: &ExportError) -> Option<SpecKey> {
         E::MeshTooLarge { .. } => Some(SpecKey::ChordalTolerance),
         E::Law(_) | E::Gouge { .. } => Some(SpecKey::WireRadius),
         E::InvalidInput { name, .. } => Some(input_key(name).unwrap_or(SpecKey::Export)),
+        // an arc-spline fit the tolerance could not certify within its budget
+        E::SmoothFit(camdesign::smooth::LawFitError::Fit { .. }) => Some(SpecKey::FitTolerance),
+        E::SmoothFit(_) => Some(SpecKey::Law),
         _ => None,
     }
 }

@@ -64,8 +64,8 @@ pub fn fit_deviation(law: &CamLaw, tolerance: f64) -> Result<Option<f64>, Export
     Ok(fitted(law, tolerance)?.deviation)
 }
 
-/// The larger of two optional deviations.
-pub(crate) fn max_deviation(a: Option<f64>, b: Option<f64>) -> Option<f64> {
+/// The larger of two optional deviations (`None` only when both are).
+pub fn max_deviation(a: Option<f64>, b: Option<f64>) -> Option<f64> {
     match (a, b) {
         (Some(x), Some(y)) => Some(x.max(y)),
         (x, None) => x,

@@ -170,7 +170,10 @@ fn dxf_of_smooth_laws_is_within_the_fit_tolerance_of_the_exact_curves() {
                 );
                 // not trivially: the fit does use its tolerance
                 if k == 1.0 {
-                    assert!(out > 0.05 * DEFAULT_FIT_TOLERANCE, "{name} {layer}: {out:e}");
+                    assert!(
+                        out > 0.05 * DEFAULT_FIT_TOLERANCE,
+                        "{name} {layer}: {out:e}"
+                    );
                 }
             }
             // the text states the fit
@@ -181,7 +184,10 @@ fn dxf_of_smooth_laws_is_within_the_fit_tolerance_of_the_exact_curves() {
                     _ => None,
                 })
                 .collect();
-            assert!(text.iter().any(|t| t.contains("arc splines within")), "{text:?}");
+            assert!(
+                text.iter().any(|t| t.contains("arc splines within")),
+                "{text:?}"
+            );
         }
     }
 }
@@ -196,7 +202,10 @@ fn dxf_fit_tolerance_is_followed_and_checked() {
         p.fit_tolerance = tol;
         let d = dxf::drawing(&law, &surface, &p).unwrap();
         let (out, back) = layer_deviation(&d, dxf::LAYER_SURFACE, &surface, 1.0);
-        assert!(out <= tol + 1e-12 && back <= tol + 1e-12, "{tol:e}: {out:e} {back:e}");
+        assert!(
+            out <= tol + 1e-12 && back <= tol + 1e-12,
+            "{tol:e}: {out:e} {back:e}"
+        );
         counts.push(
             d.entities()
                 .filter(|e| e.common.layer == dxf::LAYER_SURFACE)
@@ -204,12 +213,21 @@ fn dxf_fit_tolerance_is_followed_and_checked() {
         );
     }
     // the arc count of a biarc fit grows like tol^(−1/3): 10× finer, about 2.15× as many
-    assert!(counts[1] > 2 * counts[0] - 10 && counts[1] < 3 * counts[0], "{counts:?}");
+    assert!(
+        counts[1] > 2 * counts[0] - 10 && counts[1] < 3 * counts[0],
+        "{counts:?}"
+    );
     for bad in [0.0, -1e-6, f64::NAN, 1e-12, 1.0] {
         p.fit_tolerance = bad;
         let e = dxf::dxf_bytes(&law, &surface, &p).unwrap_err();
         assert!(
-            matches!(e, export::ExportError::InvalidInput { name: "fit tolerance", .. }),
+            matches!(
+                e,
+                export::ExportError::InvalidInput {
+                    name: "fit tolerance",
+                    ..
+                }
+            ),
             "{e}"
         );
     }
@@ -228,7 +246,11 @@ fn machining_table_of_smooth_laws_is_within_the_path_tolerance_of_the_exact_path
                     .unwrap();
             let dev = table.fit_deviation().unwrap();
             assert!(dev > 0.0 && dev <= fit, "{name}: {dev:e}");
-            assert!(table.deviation() <= 0.75 * tol, "{name}: {:e}", table.deviation());
+            assert!(
+                table.deviation() <= 0.75 * tol,
+                "{name}: {:e}",
+                table.deviation()
+            );
             // re-read the CSV: θ (deg), axial (mm)
             let csv = table.to_csv();
             let rows: Vec<(f64, f64)> = csv
@@ -269,7 +291,10 @@ fn machining_table_of_smooth_laws_is_within_the_path_tolerance_of_the_exact_path
             for (x, y) in exact_points(&exact_path, 1.0).into_iter().step_by(7) {
                 back = back.max(distance_to_exact(&polyline, 1.0, x, y));
             }
-            assert!(back <= tol + rounding, "{name}: path {back:e} m from the chords");
+            assert!(
+                back <= tol + rounding,
+                "{name}: path {back:e} m from the chords"
+            );
         }
     }
 }
@@ -279,7 +304,11 @@ fn machining_table_refuses_a_fit_tolerance_that_leaves_no_budget() {
     let law = dwell_rise_dwell_fall(MotionLaw::Cycloidal, MotionLaw::Cycloidal);
     let surface = law.surface(0.0005).unwrap();
     let e = toolpath::machining_table_fitted(&surface, 0.0001, 1e-6, 8e-7, 0.1).unwrap_err();
-    assert!(e.to_string().contains("three quarters of the path tolerance"), "{e}");
+    assert!(
+        e.to_string()
+            .contains("three quarters of the path tolerance"),
+        "{e}"
+    );
     // a law of lines and arcs does not use it
     let plain = oscar(0.010, &OscarParams::paper(1, 0.00015)).unwrap();
     let s = plain.surface(0.0001).unwrap();
@@ -329,8 +358,9 @@ fn stl_of_smooth_laws_keeps_the_exact_volume_and_the_chordal_tolerance() {
         mesh.validate().unwrap();
         let exact = BODY.exact_volume(&surface);
         let (ri, ro) = (BODY.inner_radius, BODY.outer_radius);
-        let independent =
-            std::f64::consts::PI * (ro * ro - ri * ri) * (BODY.base_height + mean_lift_by_simpson(&surface));
+        let independent = std::f64::consts::PI
+            * (ro * ro - ri * ri)
+            * (BODY.base_height + mean_lift_by_simpson(&surface));
         assert!(
             (exact - independent).abs() <= 1e-9 * exact,
             "{name}: exact {exact:e} vs Simpson {independent:e}"
@@ -363,7 +393,10 @@ fn stl_of_smooth_laws_keeps_the_exact_volume_and_the_chordal_tolerance() {
         for w in tops.windows(2) {
             let ((a, za), (b, zb)) = (w[0], w[1]);
             let exact_z = |t: f64| BODY.base_height + surface.h(t);
-            assert!((za - exact_z(a)).abs() < 1e-12, "{name}: vertex off the surface");
+            assert!(
+                (za - exact_z(a)).abs() < 1e-12,
+                "{name}: vertex off the surface"
+            );
             for j in 1..8 {
                 let u = j as f64 / 8.0;
                 let t = a + u * (b - a);

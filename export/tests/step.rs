@@ -600,7 +600,10 @@ fn step_of_smooth_laws_closes_and_follows_the_exact_surface() {
             check_law(&format!("{name}, tip {tip}"), &surface, &POLY_BODY);
             let solid = CamSolid::new(&surface, &POLY_BODY, DEFAULT_FIT_TOLERANCE).unwrap();
             let arcs = solid.arc_deviation().unwrap();
-            assert!(arcs > 0.0 && arcs <= 0.5 * DEFAULT_FIT_TOLERANCE, "{arcs:e}");
+            assert!(
+                arcs > 0.0 && arcs <= 0.5 * DEFAULT_FIT_TOLERANCE,
+                "{arcs:e}"
+            );
         }
     }
 }

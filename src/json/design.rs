@@ -12,7 +12,7 @@ pub struct WrittenFile {
 }
 
 /// What `design` or `export` wrote.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DesignSummary {
     /// `design` or `export`.
     pub command: String,
@@ -24,4 +24,8 @@ pub struct DesignSummary {
     pub verdict: String,
     /// The caveats of the report, one line each.
     pub caveats: Vec<String>,
+    /// The largest certified deviation, mm, of the arc splines fitted to the smooth
+    /// motion-law pieces (and their offsets) in the DXF and the machining path from the exact
+    /// curves; `null` when the law has no smooth piece (or nothing was exported).
+    pub fit_deviation_mm: Option<f64>,
 }

@@ -72,6 +72,7 @@ pub fn summary(built: &DesignOutput, out: &Path, optimise: bool) -> DesignSummar
             .collect(),
         verdict: built.verdict.clone(),
         caveats: built.caveats.clone(),
+        fit_deviation_mm: built.report.fit_deviation.map(|d| d * 1e3),
     }
 }
 
@@ -116,8 +117,14 @@ fn export_files(
         base_height: ex.base_height,
     };
     let tool = ex.wire_radius + ex.spark_gap;
-    let table = toolpath::machining_table(&d.surface, tool, ex.path_tolerance, ex.table_step)
-        .map_err(|e| export_error(spec, d, &ex, e))?;
+    let table = toolpath::machining_table_fitted(
+        &d.surface,
+        tool,
+        ex.path_tolerance,
+        ex.fit_tolerance,
+        ex.table_step,
+    )
+    .map_err(|e| export_error(spec, d, &ex, e))?;
     files.push(file("machining.csv", table.to_csv().into_bytes()));
     let mut nc = gcode::GcodeParams::new(&d.name, ex.base_height, ex.wire_radius, ex.spark_gap);
     nc.feed = ex.feed;
@@ -125,6 +132,7 @@ fn export_files(
     files.push(file("machining.nc", program.into_bytes()));
     let mut params = dxf::DxfParams::new(d.inner_radius, d.outer_radius, body, d.tip_radius);
     params.title = d.name.clone();
+    params.fit_tolerance = ex.fit_tolerance;
     // the jumps as analysis.json states them (`law.jumps`)
     params.jumps = match &d.law_kind {
         LawKind::Oscar(p) => Some(p.jumps),
@@ -133,6 +141,9 @@ fn export_files(
     let dxf_bytes =
         dxf::dxf_bytes(&d.law, &d.surface, &params).map_err(|e| export_error(spec, d, &ex, e))?;
     files.push(file("cam.dxf", dxf_bytes));
+    let (_, _, dxf_fit) =
+        dxf::drawn_laws(&d.law, &d.surface, &params).map_err(|e| export_error(spec, d, &ex, e))?;
+    data.fit_deviation = export::smooth::max_deviation(dxf_fit, table.fit_deviation());
     let mesh = stl::tessellate(&d.surface, &body, ex.chordal_tolerance)
         .map_err(|e| export_error(spec, d, &ex, e))?;
     mesh.validate().map_err(|e| export_error(spec, d, &ex, e))?;
@@ -171,6 +182,14 @@ fn export_files(
         toolpath::rounding_error(d.pitch_radius, gcode::DECIMALS, gcode::DECIMALS) * 1e3,
         crate::format::mm(ex.feed * 60.0)
     ));
+    if let Some(fit) = table.fit_deviation() {
+        data.notes.push(format!(
+            "Machining path: the smooth pieces' exact tool path is fitted with arcs within {:.2e} mm (certified; [export] fit_tolerance_mm = {} mm), and the chords through the rows keep within the rest of the path tolerance (chords {:.2e} mm from the fitted path).",
+            fit * 1e3,
+            crate::format::mm(ex.fit_tolerance),
+            table.chord_deviation() * 1e3
+        ));
+    }
     data.frame = Some(export::frame::frame_text());
     if tool > 0.0 {
         let [inner, outer] =

@@ -645,6 +645,13 @@ fn files_section(md: &mut Md, d: &ReportData) {
         md.line(&format!("Frame of the DXF, STL, STEP and G-code: {frame}"));
         md.blank();
     }
+    if let Some(dev) = d.fit_deviation {
+        md.line(&format!(
+            "Smooth motion-law pieces: the DXF and the machining path draw arc splines (tangent-continuous lines and arcs) within {:.2e} mm of the exact curves (`fit_deviation_mm`, certified); the STL and everything else use the exact law.",
+            dev * 1e3
+        ));
+        md.blank();
+    }
     if !d.plots.is_empty() {
         let links: Vec<String> = d
             .plots

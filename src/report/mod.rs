@@ -46,6 +46,10 @@ pub struct ReportData {
     /// The frame the exported files share (origin, z datum, θ and the sense of rotation),
     /// stated under the files; `None` when nothing was exported.
     pub frame: Option<String>,
+    /// The largest certified deviation of the arc splines fitted to the smooth motion-law
+    /// pieces (and their offsets) in the DXF and the machining path from the exact curves, m;
+    /// `None` when the law has no smooth piece or nothing was exported.
+    pub fit_deviation: Option<f64>,
 }
 
 /// The kinds of plot a report places in its sections.

@@ -28,6 +28,10 @@ pub const MAX_TABLE_STEP_DEG: f64 = 10.0;
 pub const MIN_PATH_TOLERANCE_MM: f64 = 0.0001;
 /// Coarsest path tolerance, mm: the export's [`export::toolpath::MAX_PATH_TOLERANCE`].
 pub const MAX_PATH_TOLERANCE_MM: f64 = 0.1;
+/// Finest arc-spline fit tolerance, mm: the export's [`export::smooth::MIN_FIT_TOLERANCE`].
+pub const MIN_FIT_TOLERANCE_MM: f64 = 0.000001;
+/// Coarsest arc-spline fit tolerance, mm: the export's [`export::smooth::MAX_FIT_TOLERANCE`].
+pub const MAX_FIT_TOLERANCE_MM: f64 = 0.1;
 /// Fastest feed, mm/min.
 pub const MAX_FEED_MM_PER_MIN: f64 = 100_000.0;
 

@@ -64,6 +64,10 @@ pub struct ExportSection {
     /// Largest distance of the G-code's straight moves (and the table's rows) from the exact
     /// offset path at r_p, mm (default 0.001).
     pub path_tolerance_mm: f64,
+    /// Largest deviation of the arc splines (tangent-continuous lines and arcs) fitted to the
+    /// smooth motion-law pieces, and to their offsets, for the DXF and the machining path, mm
+    /// (default 0.0005).
+    pub fit_tolerance_mm: f64,
     /// Feed of the G-code along the path at r_p, mm/min (default 20: a finishing pass of a
     /// 0.25 mm EDM wire through a 6 mm ring; set it for the machine).
     pub feed_mm_per_min: f64,
@@ -77,6 +81,7 @@ impl Default for ExportSection {
             spark_gap_mm: 0.02,
             table_step_deg: 10.0,
             path_tolerance_mm: 0.001,
+            fit_tolerance_mm: 0.0005,
             feed_mm_per_min: 20.0,
         }
     }
@@ -101,6 +106,8 @@ pub struct ExportSettings {
     pub table_step: f64,
     /// Path tolerance of the table and the G-code, m.
     pub path_tolerance: f64,
+    /// Arc-spline fit tolerance of the smooth pieces (DXF, machining path), m.
+    pub fit_tolerance: f64,
     /// G-code feed along the path at r_p, m/s.
     pub feed: f64,
 }

@@ -91,6 +91,38 @@ const BODY: &str =
     "[cam_body]\ninner_radius_mm = 6.0\nouter_radius_mm = 12.0\nbase_height_mm = 4.0\n";
 
 #[test]
+fn spec_fit_tolerance_is_checked_at_load_with_its_key_and_line() {
+    let with = |extra: &str| format!("{K1}{BODY}{extra}");
+    let d = parse(Path::new("s.toml"), &with(""), "s").unwrap();
+    assert_eq!(d.export.unwrap().fit_tolerance, 5e-7);
+    let src = with("[export]\nfit_tolerance_mm = 0.002\n");
+    let ex = parse(Path::new("s.toml"), &src, "s")
+        .unwrap()
+        .export
+        .unwrap();
+    assert!((ex.fit_tolerance - 2e-6).abs() < 1e-21);
+    // a law of lines and arcs does not fit anything: a fit tolerance above the path's is fine
+    let src = with("[export]\npath_tolerance_mm = 0.0001\nfit_tolerance_mm = 0.05\n");
+    assert!(parse(Path::new("s.toml"), &src, "s").is_ok());
+    for bad in ["0", "-0.001", "1e-7", "0.5", "nan"] {
+        let e = err(&with(&format!("[export]\nfit_tolerance_mm = {bad}\n")));
+        assert_eq!(e.key.as_deref(), Some("export.fit_tolerance_mm"), "{bad}");
+        assert_eq!(e.at, Some((18, 1)), "{bad}");
+        assert!(
+            e.message.ends_with("must lie from 0.000001 mm to 0.1 mm"),
+            "{bad}: {}",
+            e.message
+        );
+    }
+    let key = crate::keys::input_key("fit tolerance");
+    assert_eq!(key, Some(crate::keys::SpecKey::FitTolerance));
+    assert_eq!(
+        crate::keys::SpecKey::FitTolerance.as_str(),
+        "export.fit_tolerance_mm"
+    );
+}
+
+#[test]
 fn spec_export_settings_are_checked_at_load_in_spec_units() {
     let with = |extra: &str| format!("{K1}{BODY}{extra}");
     let d = parse(Path::new("s.toml"), &with(""), "s").unwrap();

@@ -223,6 +223,32 @@ impl SpecFile {
                 ),
             ));
         }
+        let fit_tol = e.fit_tolerance_mm;
+        if !(fit_tol.is_finite()
+            && (MIN_FIT_TOLERANCE_MM..=MAX_FIT_TOLERANCE_MM).contains(&fit_tol))
+        {
+            return Err(invalid(
+                "export.fit_tolerance_mm",
+                format!(
+                    "{} mm must lie from {MIN_FIT_TOLERANCE_MM} mm to {MAX_FIT_TOLERANCE_MM} mm",
+                    show(fit_tol)
+                ),
+            ));
+        }
+        // the machining path's chords and the fit of its smooth pieces share the path
+        // tolerance less the rounding budget (`export::toolpath::machining_table_fitted`)
+        let budget = (1.0 - export::toolpath::ROUNDING_BUDGET) * path_tol;
+        if export::smooth::has_smooth(&d.surface) && !(fit_tol < budget) {
+            return Err(invalid(
+                "export.fit_tolerance_mm",
+                format!(
+                    "{} mm must be below {} mm, three quarters of export.path_tolerance_mm = {} mm: the machining path's chords need the rest",
+                    show(fit_tol),
+                    show(budget),
+                    show(path_tol)
+                ),
+            ));
+        }
         let feed = e.feed_mm_per_min;
         if !(feed.is_finite() && feed > 0.0 && feed <= MAX_FEED_MM_PER_MIN) {
             return Err(invalid(
@@ -314,6 +340,10 @@ impl SpecFile {
             path_tolerance: m(path_tol).clamp(
                 export::toolpath::MIN_PATH_TOLERANCE,
                 export::toolpath::MAX_PATH_TOLERANCE,
+            ),
+            fit_tolerance: m(fit_tol).clamp(
+                export::smooth::MIN_FIT_TOLERANCE,
+                export::smooth::MAX_FIT_TOLERANCE,
             ),
             feed: feed * 1e-3 / 60.0,
         }))

@@ -162,14 +162,15 @@ pub fn fit_law(law: &CamLaw, tolerance: f64) -> Result<LawFit, LawFitError> {
         let at = match found {
             Some(i) => i,
             None => {
-                let fit = fit_arc_spline(&canonical.piece, span.offset, tolerance).map_err(
-                    |source| LawFitError::Fit {
-                        index,
-                        theta_start_deg: deg(span.s0),
-                        theta_end_deg: deg(span.s1),
-                        source,
-                    },
-                )?;
+                let fit =
+                    fit_arc_spline(&canonical.piece, span.offset, tolerance).map_err(|source| {
+                        LawFitError::Fit {
+                            index,
+                            theta_start_deg: deg(span.s0),
+                            theta_end_deg: deg(span.s1),
+                            source,
+                        }
+                    })?;
                 cache.push((
                     canonical,
                     fit.segments,
@@ -262,5 +263,137 @@ fn snap_joints(segs: &mut [Segment], period: f64) {
         if segs[k].start() != e && (segs[k].start() - e).abs() <= SLIVER {
             set_start(&mut segs[k], e);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::smooth::{DEFAULT_FIT_TOLERANCE, MotionLaw, Smooth};
+
+    const RP: f64 = 0.01;
+
+    /// A cycloidal rise, a dwell, and a modified-sine fall across θ = 0 (two clips).
+    fn seam_law() -> CamLaw {
+        let l = TAU * RP;
+        let rise = Smooth::new(0.2 * l, 0.0, 0.6 * l, 0.004, MotionLaw::Cycloidal).unwrap();
+        let fall = Smooth::new(0.8 * l, 0.004, 1.1 * l, 0.0, MotionLaw::ModifiedSine).unwrap();
+        CamLaw::new(
+            RP,
+            vec![
+                Segment::Smooth(SmoothSpan {
+                    s0: 0.0,
+                    s1: 0.1 * l,
+                    ..SmoothSpan::new(fall.shifted(-l))
+                }),
+                Segment::Line(Line::new(0.1 * l, 0.0, 0.2 * l, 0.0)),
+                Segment::Smooth(SmoothSpan::new(rise)),
+                Segment::Line(Line::new(0.6 * l, 0.004, 0.8 * l, 0.004)),
+                Segment::Smooth(SmoothSpan {
+                    s0: 0.8 * l,
+                    s1: l,
+                    ..SmoothSpan::new(fall)
+                }),
+            ],
+        )
+        .unwrap()
+    }
+
+    /// Largest vertical gap between the fitted and the exact law over 20 000 angles.
+    fn vertical_gap(exact: &CamLaw, fitted: &CamLaw) -> f64 {
+        (0..20_000)
+            .map(|i| {
+                let th = TAU * i as f64 / 20_000.0;
+                (exact.h(th) - fitted.h(th)).abs()
+            })
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn fit_law_keeps_lines_and_fits_the_clips_within_the_tolerance() {
+        let law = seam_law();
+        for tip in [0.0, 0.0005] {
+            let exact = law.surface(tip).unwrap();
+            let fit = fit_law(&exact, DEFAULT_FIT_TOLERANCE).unwrap();
+            let dev = fit.deviation.unwrap();
+            assert!(dev > 0.0 && dev <= DEFAULT_FIT_TOLERANCE, "{dev:e}");
+            assert!(fit.sampled_deviation.unwrap() <= dev);
+            // (the surface's re-wrap may cut one more clip)
+            assert!(fit.smooth_segments >= 3, "{}", fit.smooth_segments);
+            assert!(
+                fit.law
+                    .segments()
+                    .iter()
+                    .all(|g| !matches!(g, Segment::Smooth(_)))
+            );
+            assert!(fit.law.corners().is_empty(), "{:?}", fit.law.corners());
+            let gap = vertical_gap(&exact, &fit.law);
+            assert!(
+                gap <= dev * (1.0 + 1e-9) && gap > 0.1 * dev,
+                "{gap:e} vs {dev:e}"
+            );
+            // the two clips of the fall are cut from the same primitives: the chain's seam
+            // joint is exact
+            let segs = fit.law.segments();
+            let (first, last) = (segs[0], segs[segs.len() - 1]);
+            assert!((first.h_start() - last.h_end()).abs() < 1e-15);
+            assert_eq!(first.start(), 0.0);
+            assert_eq!(last.end(), TAU * RP);
+            // the lines of the exact law are kept as they are
+            let lines: Vec<&Segment> = exact
+                .segments()
+                .iter()
+                .filter(|g| matches!(g, Segment::Line(_)))
+                .collect();
+            for l in lines {
+                assert!(segs.contains(l), "{l:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn fit_law_of_lines_and_arcs_is_the_law_itself() {
+        let law = crate::oscar(0.010, &crate::OscarParams::paper(2, 0.0002)).unwrap();
+        let fit = fit_law(&law, DEFAULT_FIT_TOLERANCE).unwrap();
+        assert_eq!(fit.law, law);
+        assert_eq!((fit.deviation, fit.sampled_deviation), (None, None));
+        assert_eq!((fit.smooth_segments, fit.primitives), (0, 0));
+    }
+
+    #[test]
+    fn fit_law_refuses_bad_tolerances_and_corners_beside_smooth_pieces() {
+        let law = seam_law();
+        for bad in [0.0, -1e-6, f64::NAN, f64::INFINITY] {
+            assert!(matches!(
+                fit_law(&law, bad),
+                Err(LawFitError::Fit {
+                    source: SmoothError::InvalidInput { .. },
+                    ..
+                })
+            ));
+        }
+        // a cycloidal rise straight into a sloped line: a sharp corner at its end
+        let l = TAU * RP;
+        let rise = Smooth::new(0.0, 0.0, 0.5 * l, 0.004, MotionLaw::Cycloidal).unwrap();
+        let kinked = CamLaw::new(
+            RP,
+            vec![
+                Segment::Smooth(SmoothSpan::new(rise)),
+                Segment::Line(Line::new(0.5 * l, 0.004, l, 0.0)),
+            ],
+        )
+        .unwrap();
+        assert!(!kinked.corners().is_empty());
+        let e = fit_law(&kinked, DEFAULT_FIT_TOLERANCE).unwrap_err();
+        // the corners at θ = 0 (line into the rise) and 180° (rise into the line)
+        assert!(
+            matches!(e, LawFitError::SmoothCorner { theta_deg }
+                if theta_deg.abs() < 1e-9 || (theta_deg - 180.0).abs() < 1e-9),
+            "{e}"
+        );
+        assert!(e.to_string().contains("next to a smooth piece"), "{e}");
+        // a tolerance the fitter cannot certify within its budget names the segment
+        let e = fit_law(&law, 1e-300).unwrap_err();
+        assert!(matches!(e, LawFitError::Fit { .. }), "{e}");
     }
 }

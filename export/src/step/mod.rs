@@ -107,8 +107,7 @@ impl CamSolid {
         }
         // Smooth segments: half of the tolerance to their arc-spline fit, half to the
         // B-splines of its lines and arcs (see the module docs).
-        let (fitted, arc_deviation, tolerance_of_faces) = if crate::smooth::has_smooth(surface)
-        {
+        let (fitted, arc_deviation, tolerance_of_faces) = if crate::smooth::has_smooth(surface) {
             let fit = camdesign::smooth::fit_law(surface, 0.5 * tolerance)
                 .map_err(|e| StepError::Body(e.into()))?;
             (Some(fit.law), fit.deviation, 0.5 * tolerance)

@@ -119,7 +119,10 @@ fn to_smooth(p: &SmoothSpan, k: f64, x: f64, y: f64) -> f64 {
             (best, i) = (d, j);
         }
     }
-    let (mut a, mut b) = (pts[i.saturating_sub(1)].0, pts[(i + 1).min(pts.len() - 1)].0);
+    let (mut a, mut b) = (
+        pts[i.saturating_sub(1)].0,
+        pts[(i + 1).min(pts.len() - 1)].0,
+    );
     let g = 0.5 * (5f64.sqrt() - 1.0);
     let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
     let (mut fc, mut fd) = (d2(c), d2(d));

@@ -271,7 +271,13 @@ fn check_extremes(case: &Case) -> Result<(), TestCaseError> {
             exact.value,
             (v - b) / v.abs()
         );
-        prop_assert!(exact.gap <= 2e-10 * v.abs() + 1e-14 * scale + floor);
+        // the proven gap (2e-10 relative) plus the round-off allowance (1e-10 relative)
+        prop_assert!(
+            exact.gap <= 3.01e-10 * v.abs() + 1e-14 * scale + floor,
+            "{name}: gap {} of {} (scale {scale})",
+            exact.gap,
+            exact.value
+        );
         prop_assert!((0.0..TAU).contains(&exact.at_theta));
         // its angle gives it (or, at a jump of the torque, approaches it from one side: a few
         // ulps and up to 1e-13 rad away)

@@ -10,6 +10,13 @@ use super::quad::integrate_all;
 /// which is attained, and the proven bound of the true extreme).
 pub const EXTREME_TOLERANCE: f64 = 2e-10;
 
+/// Relative allowance (of the extreme's magnitude) every gap includes for
+/// round-off: the breakpoints where contact is lost or regained are roots found in floating
+/// point, and a misplaced root puts the wrong branch of one slider's torque on the few ulps
+/// between the true and the computed root. The brute-force property tests
+/// (`tests/torque_properties.rs`) have seen up to 2e-11 of it on falls near 88° with inertia.
+const ROUNDING_ALLOWANCE: f64 = 1e-10;
+
 /// An extreme of the motor torque, proven to `EXTREME_TOLERANCE`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TorqueExtreme {
@@ -291,7 +298,7 @@ impl<'a> TorqueSweep<'a> {
         TorqueExtreme {
             value: sign * best,
             at_theta: if at >= TAU { 0.0 } else { at },
-            gap: gap.max(0.0),
+            gap: gap.max(0.0) + ROUNDING_ALLOWANCE * best.abs(),
         }
     }
 

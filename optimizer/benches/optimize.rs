@@ -7,7 +7,7 @@ use camdesign::SliderLoads;
 use camdesign::stickslip::WallParams;
 use criterion::{Criterion, criterion_group, criterion_main};
 use optimizer::lp::{Angles, JumpLp, solve_sequential};
-use optimizer::{Capsule, Family, Limits, Objective, Problem, optimize};
+use optimizer::{Capsule, Family, JumpLaws, Limits, Objective, Problem, optimize};
 
 fn jump_lp() -> JumpLp {
     JumpLp {
@@ -57,9 +57,11 @@ fn problem(family: Family, torque: Option<f64>) -> Problem {
             max_brake_torque: None,
             max_ripple_cv: None,
             min_separation_margin: Some(0.1),
+            max_rocking_moment: None,
         },
         objective: Objective::Asymmetry,
         family,
+        laws: JumpLaws::default(),
         jumps: vec![1, 2, 3],
     }
 }

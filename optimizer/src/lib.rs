@@ -28,11 +28,14 @@ mod error;
 pub mod lp;
 mod outcome;
 mod problem;
+mod rocking;
 pub mod search;
+mod smooth_jump;
 mod verify;
 
 pub use crate::error::OptimizeError;
 pub use crate::outcome::{JumpStatus, SearchStop};
-pub use crate::problem::{Capsule, Family, Limits, Objective, Problem};
+pub use crate::problem::{Capsule, Family, JumpLaws, Limits, Objective, Problem};
+pub use crate::rocking::{ROCKING_SAMPLES, rocking_amplitude, rocking_samples};
 pub use crate::search::{Binding, Check, JumpResult, OptimizeResult, optimize};
 pub use crate::verify::verify;

@@ -1,8 +1,8 @@
 //! The optimisation problem as data: fixed data of the capsule, the limits, the objective and
 //! the law family.
 
-use camdesign::SliderLoads;
 use camdesign::stickslip::WallParams;
+use camdesign::{MotionLaw, SliderLoads};
 
 use crate::error::OptimizeError;
 
@@ -19,6 +19,9 @@ pub enum Objective {
     MinRipple,
     /// Minimise the peak motor (drive) torque.
     MinPeakTorque,
+    /// Minimise the amplitude of the rocking moment of the sliders' inertial forces
+    /// ([`crate::rocking_amplitude`], sampled), N·m.
+    MinRocking,
 }
 
 impl Objective {
@@ -30,7 +33,67 @@ impl Objective {
             Objective::ViscoelasticThrust => "viscoelastic-thrust",
             Objective::MinRipple => "min-ripple",
             Objective::MinPeakTorque => "min-peak-torque",
+            Objective::MinRocking => "min-rocking",
         }
+    }
+
+    /// True for the objectives that are minimised (min-ripple, min-peak-torque, min-rocking):
+    /// their report value is the figure itself, and the best jump count has the least.
+    pub fn minimises(self) -> bool {
+        matches!(
+            self,
+            Objective::MinRipple | Objective::MinPeakTorque | Objective::MinRocking
+        )
+    }
+}
+
+/// The motion laws of the oscar family's rise and fall ([`MotionLaw::Line`] for the straight
+/// pieces of lines and fillets).
+///
+/// A smooth piece (any law but the line) runs from corner to corner with zero slope at both
+/// ends: its steepest slope is `c_v H / L` (`c_v` = [`MotionLaw::peak_velocity`]), still
+/// linear in the lengths for a fixed law, so the fall and rise angle limits stay linear rows.
+/// It meets a dwell or another smooth piece tangentially (no fillet there); its smallest
+/// radius of curvature (certified, [`camdesign::Smooth::min_radius`]) is what `min_blend`
+/// and the follower tip radius bound. A smooth piece meeting a line piece makes a sharp slope
+/// corner (its fillet is not solved), so a line rise with a smooth fall (or the reverse)
+/// needs `min_blend = 0` and no follower tip radius.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct JumpLaws {
+    /// Law of every rise (retraction).
+    pub rise: MotionLaw,
+    /// Law of every fall (advance).
+    pub fall: MotionLaw,
+}
+
+impl JumpLaws {
+    /// Both pieces lines: the lines-and-fillets family of the LP ([`crate::lp`]).
+    pub fn is_lines(&self) -> bool {
+        self.rise == MotionLaw::Line && self.fall == MotionLaw::Line
+    }
+
+    /// Both pieces smooth: no corner anywhere.
+    pub fn is_smooth(&self) -> bool {
+        self.rise.has_flat_ends() && self.fall.has_flat_ends()
+    }
+
+    /// The motion law of every piece of a closed polyline of `corners` (piece `i` from corner
+    /// `i` to corner `i + 1`, the last closing to the first): the rise law where the height
+    /// grows, the fall law where it drops, a line where it stays (a dwell).
+    pub fn for_pieces(&self, corners: &[(f64, f64)]) -> Vec<MotionLaw> {
+        let n = corners.len();
+        (0..n)
+            .map(|i| {
+                let (h0, h1) = (corners[i].1, corners[(i + 1) % n].1);
+                if h1 > h0 {
+                    self.rise
+                } else if h1 < h0 {
+                    self.fall
+                } else {
+                    MotionLaw::Line
+                }
+            })
+            .collect()
     }
 }
 
@@ -76,6 +139,9 @@ pub struct Limits {
     pub max_ripple_cv: Option<f64>,
     /// Smallest follower contact margin at the operating speed, N (`None` = no check).
     pub min_separation_margin: Option<f64>,
+    /// Largest rocking-moment amplitude ([`crate::rocking_amplitude`], sampled), N·m
+    /// (`None` = no limit).
+    pub max_rocking_moment: Option<f64>,
 }
 
 /// Everything fixed about the capsule (SI).
@@ -112,6 +178,8 @@ pub struct Problem {
     pub objective: Objective,
     /// Family.
     pub family: Family,
+    /// Motion laws of the oscar family's rise and fall (lines by default).
+    pub laws: JumpLaws,
     /// Jump counts to try.
     pub jumps: Vec<u32>,
 }
@@ -180,6 +248,38 @@ impl Problem {
             && !(2..=12).contains(&segments)
         {
             return bad("fall_segments", segments as f64, "must lie in 2..=12");
+        }
+        if !self.laws.is_lines() {
+            if self.family != Family::Oscar {
+                return bad(
+                    "fall_segments",
+                    0.0,
+                    "the fall-chain family is a chain of lines: smooth rise and fall laws belong to the oscar family",
+                );
+            }
+            if !self.laws.is_smooth() && (l.min_blend > 0.0 || self.capsule.tip_radius > 0.0) {
+                return bad(
+                    "min_blend_mm",
+                    l.min_blend * 1e3,
+                    &format!(
+                        "a {} rise meets a {} fall at sharp slope corners (a fillet next to a smooth piece is not solved), so the smallest radius is 0: set min_blend_mm = 0 and no follower tip radius, or make both laws smooth",
+                        self.laws.rise, self.laws.fall
+                    ),
+                );
+            }
+        }
+        if let Some(m) = l.max_rocking_moment
+            && !(m.is_finite() && m > 0.0)
+        {
+            return bad("max_rocking_moment_mnm", m * 1e3, "must be a finite number > 0");
+        }
+        let rocking = self.objective == Objective::MinRocking || l.max_rocking_moment.is_some();
+        if rocking && !(self.capsule.loads.mass > 0.0) {
+            return bad(
+                "mass_g",
+                self.capsule.loads.mass * 1e3,
+                "the rocking moment is the sliders' mass times their acceleration: give the follower a mass (follower.mass_g > 0)",
+            );
         }
         let c = &self.capsule;
         if c.sliders == 0 || !(c.pitch_radius > 0.0) || !(c.inner_radius > 0.0) || !(c.omega > 0.0)

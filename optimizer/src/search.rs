@@ -8,7 +8,9 @@ use std::f64::consts::TAU;
 use argmin::core::{CostFunction, Error as ArgminError, Executor, State};
 use argmin::solver::neldermead::NelderMead;
 use camdesign::stickslip::{StickSlipSettings, WallModel, simulate_capsule};
-use camdesign::{CamLaw, DriveModel, IdealThrust, SliderLoads, TorqueExtreme, polyline};
+use camdesign::{
+    CamLaw, DriveModel, IdealThrust, MotionLaw, SliderLoads, TorqueExtreme, polyline_with_laws,
+};
 use serde::Serialize;
 
 use crate::error::OptimizeError;
@@ -55,6 +57,9 @@ pub struct JumpResult {
     pub law: Option<CamLaw>,
     /// Its corners `(θ, h)`, rad and m.
     pub corners: Vec<(f64, f64)>,
+    /// The motion law of each piece (piece `i` from corner `i` to `i + 1`); all lines for the
+    /// lines-and-fillets laws.
+    pub laws: Vec<MotionLaw>,
     /// Its fillet radius per corner, m.
     pub fillets: Vec<f64>,
     /// The chosen preload, N.
@@ -100,6 +105,8 @@ struct Metrics {
     brake_torque: Option<TorqueExtreme>,
     min_margin: Option<f64>,
     visco: Option<f64>,
+    /// Sampled rocking-moment amplitude, N·m (when the objective or a limit needs it).
+    rocking: Option<f64>,
 }
 
 #[derive(Debug, Clone)]
@@ -190,7 +197,7 @@ impl<'a> Search<'a> {
     fn searches_dwell(&self) -> bool {
         matches!(
             self.problem.objective,
-            Objective::MinRipple | Objective::MinPeakTorque
+            Objective::MinRipple | Objective::MinPeakTorque | Objective::MinRocking
         )
     }
 
@@ -367,7 +374,10 @@ impl<'a> Search<'a> {
                 _ => f64::NEG_INFINITY,
             }
         });
+        let rocking = (p.objective == Objective::MinRocking || p.limits.max_rocking_moment.is_some())
+            .then(|| crate::rocking::rocking_amplitude(law, c.sliders, c.loads.mass, c.omega));
         Metrics {
+            rocking,
             asymmetry: duty.asymmetry(),
             ideal_mean: ideal.mean,
             ripple_cv: ideal.ripple_cv().unwrap_or(f64::INFINITY),
@@ -385,9 +395,19 @@ impl<'a> Search<'a> {
             Objective::ViscoelasticThrust => m.visco.unwrap_or(f64::NEG_INFINITY),
             Objective::MinRipple => -m.ripple_cv,
             Objective::MinPeakTorque => -m.peak_torque.map_or(f64::INFINITY, |t| t.value),
+            Objective::MinRocking => -m.rocking.unwrap_or(f64::INFINITY) / self.rocking_unit(),
         };
         // ties go to the lower preload (less torque, same geometry)
         base - 1e-9 * preload / self.problem.limits.preload_max.max(1.0)
+    }
+
+    /// The moment the rocking objective is scored in, N·m: `m ω² r_p H_max` (the sliders'
+    /// mass at the speed over the pitch radius and the stroke), so that the search's cost is
+    /// of order 1 whatever the units make of it (its convergence test is absolute).
+    fn rocking_unit(&self) -> f64 {
+        let c = &self.problem.capsule;
+        let unit = c.loads.mass * c.omega * c.omega * c.pitch_radius * self.problem.limits.stroke_max;
+        if unit > 0.0 { unit } else { 1.0 }
     }
 
     /// Nonlinear violations (normalised) with the limit names.
@@ -413,6 +433,12 @@ impl<'a> Search<'a> {
         {
             v += (m.ripple_cv - max) / max.max(1e-6);
             names.push("max_ripple_cv".to_string());
+        }
+        if let (Some(max), Some(r)) = (l.max_rocking_moment, m.rocking)
+            && r > max * (1.0 - TORQUE_SLACK)
+        {
+            v += ((r - max * (1.0 - TORQUE_SLACK)) / max).min(1e6);
+            names.push("max_rocking_moment_mnm".to_string());
         }
         if let (Some(min), Some(g)) = (l.min_separation_margin, m.min_margin)
             && g < min + MARGIN_SLACK
@@ -440,13 +466,25 @@ impl<'a> Search<'a> {
         // the design depend on the search's history)
         let start = cold;
         let lp_for_bounds = lp.clone();
-        let (out, _) = solve_sequential(&mut lp, start, |s, a| {
-            self.separation_bounds(preload, s, a, &lp_for_bounds)
-        });
+        let laws = &self.problem.laws;
+        let out = if laws.is_lines() {
+            solve_sequential(&mut lp, start, |s, a| {
+                self.separation_bounds(preload, s, a, &lp_for_bounds)
+            })
+            .0
+        } else {
+            crate::smooth_jump::solve(&lp, laws)
+        };
         match out {
             LpOutcome::Solved(s) => {
                 let (corners, fillets) = self.law_of(&s);
-                match polyline(self.problem.capsule.pitch_radius, &corners, &fillets) {
+                let pieces = laws.for_pieces(&corners);
+                match polyline_with_laws(
+                    self.problem.capsule.pitch_radius,
+                    &corners,
+                    &fillets,
+                    &pieces,
+                ) {
                     Ok(law) => Ok(Built {
                         solution: s,
                         corners,
@@ -569,8 +607,13 @@ fn explain_infeasible(problem: &Problem, jumps: u32, rows: &[RowKind]) -> String
         .collect();
     let deg_per_mm = 360.0 / (TAU * mm(c.pitch_radius));
     let slope = |a: f64| c.inner_radius * a.tan() / c.pitch_radius;
-    let fall = mm(l.stroke_min) / slope(l.max_fall_angle) * deg_per_mm;
-    let rise = mm(l.stroke_min) / slope(l.max_rise_angle) * deg_per_mm;
+    // a smooth piece is c_v times longer than a line of the same steepest slope
+    let (c_f, c_r) = (
+        problem.laws.fall.peak_velocity(),
+        problem.laws.rise.peak_velocity(),
+    );
+    let fall = c_f * mm(l.stroke_min) / slope(l.max_fall_angle) * deg_per_mm;
+    let rise = c_r * mm(l.stroke_min) / slope(l.max_rise_angle) * deg_per_mm;
     let per_jump = 360.0 / jumps as f64;
     let dwell = l.min_dwell_fraction * per_jump;
     let stroke = if l.stroke_min == l.stroke_max {
@@ -645,6 +688,7 @@ fn optimize_jumps(problem: &Problem, jumps: u32) -> JumpResult {
             message: None,
             law: None,
             corners: Vec::new(),
+            laws: Vec::new(),
             fillets: Vec::new(),
             preload: problem.limits.preload_min,
             asymmetry: None,
@@ -781,12 +825,23 @@ fn optimize_jumps(problem: &Problem, jumps: u32) -> JumpResult {
                 source: "finite-difference",
             });
         }
+        if let (Some(max), Some(r)) = (l.max_rocking_moment, m.rocking)
+            && r > 0.97 * max
+        {
+            binding.push(Binding {
+                limit: "max_rocking_moment_mnm".into(),
+                gain_per_unit: f64::NAN,
+                source: "finite-difference",
+            });
+        }
     }
-    let value = m.map(|m| search.score(&m, 0.0));
-    let value = value.map(|v| match problem.objective {
-        Objective::MinRipple | Objective::MinPeakTorque => -v,
-        _ => v,
-    });
+    let unit = if problem.objective == Objective::MinRocking {
+        search.rocking_unit()
+    } else {
+        1.0
+    };
+    let value = m.map(|m| search.score(&m, 0.0) * unit);
+    let value = value.map(|v| if problem.objective.minimises() { -v } else { v });
     let outcome = if verified {
         JumpStatus::Optimal
     } else {
@@ -807,6 +862,7 @@ fn optimize_jumps(problem: &Problem, jumps: u32) -> JumpResult {
         }),
         asymmetry: law.as_ref().map(|l| l.duty().asymmetry()),
         law: if verified { law } else { None },
+        laws: problem.laws.for_pieces(&spec_corners),
         corners: spec_corners,
         fillets: spec_fillets,
         preload: best.preload,
@@ -840,6 +896,7 @@ pub fn optimize(problem: &Problem) -> Result<OptimizeResult, OptimizeError> {
                 "max_motor_torque_mnm" => l.max_motor_torque.as_mut().map(|m| (m, 1e3)),
                 "max_brake_torque_mnm" => l.max_brake_torque.as_mut().map(|m| (m, 1e3)),
                 "max_ripple_cv" => l.max_ripple_cv.as_mut().map(|m| (m, 1.0)),
+                "max_rocking_moment_mnm" => l.max_rocking_moment.as_mut().map(|m| (m, 1e3)),
                 _ => None,
             }
             .map(|(max, unit)| {
@@ -853,9 +910,12 @@ pub fn optimize(problem: &Problem) -> Result<OptimizeResult, OptimizeError> {
             }
         }
     }
-    let better = |a: f64, b: f64| match problem.objective {
-        Objective::MinRipple | Objective::MinPeakTorque => a < b,
-        _ => a > b,
+    let better = |a: f64, b: f64| {
+        if problem.objective.minimises() {
+            a < b
+        } else {
+            a > b
+        }
     };
     let mut best: Option<(usize, f64)> = None;
     for (i, r) in per_jumps.iter().enumerate() {

@@ -1,7 +1,7 @@
 //! Verification of a design from scratch: the law rebuilt from its corners and fillets (what a
 //! spec carries), re-analysed, and every limit checked on the exact figures.
 
-use camdesign::{CamLaw, DriveModel, IdealThrust, SliderLoads, polyline};
+use camdesign::{CamLaw, DriveModel, IdealThrust, SliderLoads, polyline_with_laws};
 use serde::Serialize;
 
 use crate::problem::Problem;
@@ -38,7 +38,8 @@ pub fn verify(
     let c = &problem.capsule;
     let l = &problem.limits;
     let mut checks = Vec::new();
-    let law = match polyline(c.pitch_radius, corners, fillets) {
+    let laws = problem.laws.for_pieces(corners);
+    let law = match polyline_with_laws(c.pitch_radius, corners, fillets, &laws) {
         Ok(law) => law,
         Err(e) => {
             checks.push(Check {
@@ -181,13 +182,27 @@ pub fn verify(
                 }
             }
         }
-        Err(e) => push(&format!("drive model ({e})"), 0.0, 0.0, 0.0, false),
+        // only a limit that needs the drive model fails without it (it does not yet take
+        // smooth motion laws)
+        Err(e)
+            if l.min_separation_margin.is_some()
+                || l.max_motor_torque.is_some()
+                || l.max_brake_torque.is_some() =>
+        {
+            push(&format!("drive model ({e})"), 0.0, 0.0, 0.0, false)
+        }
+        Err(_) => {}
     }
     if let Some(max) = l.max_ripple_cv {
         let cv = IdealThrust::new(&law, c.sliders, c.loads.wall_friction, c.wall_loss)
             .ripple_cv()
             .unwrap_or(f64::INFINITY);
         push("max_ripple_cv", cv, max, 1e-9, cv <= max + 1e-9);
+    }
+    if let Some(max) = l.max_rocking_moment {
+        // sampled (see `rocking_amplitude`), so checked with no allowance on the samples
+        let r = crate::rocking::rocking_amplitude(&law, c.sliders, c.loads.mass, c.omega);
+        push("max_rocking_moment_mnm", r * 1e3, max * 1e3, 0.0, r <= max);
     }
     (Some(law), checks)
 }

@@ -1,6 +1,6 @@
 //! The `[law]` section: the OSCAR family or a polyline, built into a [`CamLaw`].
 
-use camdesign::{CamLaw, LawError, OscarParams};
+use camdesign::{CamLaw, LawError, MotionLaw, OscarParams};
 
 use super::error::{Invalid, invalid};
 use super::limits::*;
@@ -31,8 +31,11 @@ impl LawSection {
             &[
                 ("points", self.points.is_some()),
                 ("blends_mm", self.blends_mm.is_some()),
+                ("laws", self.laws.is_some()),
             ],
         )?;
+        let rise_law = motion_law("law.rise_law", self.rise_law.as_deref())?;
+        let fall_law = motion_law("law.fall_law", self.fall_law.as_deref())?;
         let jumps = self
             .jumps
             .ok_or_else(|| invalid("law.jumps", "is required for family \"oscar\""))?;
@@ -84,8 +87,8 @@ impl LawSection {
             advance_fraction: a,
             dwell_fraction: w,
             blend: m(blend),
-            rise_law: camdesign::MotionLaw::Line,
-            fall_law: camdesign::MotionLaw::Line,
+            rise_law,
+            fall_law,
         };
         let law =
             camdesign::oscar(pitch_radius, &p).map_err(|e| law_error(e, "law.blend_mm", None))?;
@@ -100,6 +103,8 @@ impl LawSection {
                 ("stroke_mm", self.stroke_mm.is_some()),
                 ("advance_fraction", self.advance_fraction.is_some()),
                 ("dwell_fraction", self.dwell_fraction.is_some()),
+                ("rise_law", self.rise_law.is_some()),
+                ("fall_law", self.fall_law.is_some()),
             ],
         )?;
         let pts = self
@@ -167,10 +172,69 @@ impl LawSection {
         } else {
             "law.blend_mm"
         };
-        let law = camdesign::polyline(pitch_radius, &corners, &fillets)
-            .map_err(|e| law_error(e, blend_key, Some("law.points")))?;
+        let laws = match &self.laws {
+            None => vec![MotionLaw::Line; pts.len()],
+            Some(names) => {
+                if names.len() != pts.len() {
+                    return Err(invalid(
+                        "law.laws",
+                        format!(
+                            "has {} motion law{} but law.points has {} corners, so the polyline has {} pieces (piece i from corner i to corner i + 1, the last closing to 360°): give one law per piece",
+                            names.len(),
+                            if names.len() == 1 { "" } else { "s" },
+                            pts.len(),
+                            pts.len()
+                        ),
+                    ));
+                }
+                names
+                    .iter()
+                    .enumerate()
+                    .map(|(i, n)| motion_law(&format!("law.laws[{i}]"), Some(n)))
+                    .collect::<Result<_, _>>()?
+            }
+        };
+        let law = camdesign::polyline_with_laws(pitch_radius, &corners, &fillets, &laws)
+            .map_err(|e| {
+                // a fillet refused next to a smooth piece is the blend's fault, not the corner's
+                if let LawError::BadCorner { corner, .. } = &e {
+                    let n = laws.len();
+                    let next_to_smooth = laws[*corner % n].has_flat_ends()
+                        || laws[(*corner + n - 1) % n].has_flat_ends();
+                    if next_to_smooth && fillets[*corner % n] >= camdesign::MIN_FILLET_RADIUS {
+                        let key = if self.blends_mm.is_some() {
+                            format!("law.blends_mm[{corner}]")
+                        } else {
+                            "law.blend_mm".to_string()
+                        };
+                        return invalid(key, e.to_string());
+                    }
+                }
+                law_error(e, blend_key, Some("law.points"))
+            })?;
         Ok((law, LawKind::Polyline { corners: pts.len() }))
     }
+}
+
+/// The motion law named `name` at `key` (`line` when the key is absent), or an error listing
+/// the valid names.
+fn motion_law(key: &str, name: Option<&str>) -> Result<MotionLaw, Invalid> {
+    let Some(name) = name else {
+        return Ok(MotionLaw::Line);
+    };
+    name.parse::<MotionLaw>().map_err(|_| {
+        let valid: Vec<String> = MotionLaw::ALL
+            .iter()
+            .map(|l| format!("\"{}\"", l.name()))
+            .collect();
+        invalid(
+            key,
+            format!(
+                "unknown motion law \"{name}\": expected one of {}",
+                valid.join(", ")
+            ),
+        )
+    })
 }
 
 /// Attaches a builder error to the spec key it comes from.
@@ -202,6 +266,8 @@ fn law_error(e: LawError, blend_key: &str, points_key: Option<&str>) -> Invalid 
             }
         }
         (LawError::BadCorner { corner, .. }, Some(p)) => format!("{p}[{corner}]"),
+        // the oscar family's corners are not in the spec: its blend is what a corner refuses
+        (LawError::BadCorner { .. }, None) => blend_key.to_string(),
         (_, Some(p)) => p.to_string(),
         (_, None) => "law".to_string(),
     };

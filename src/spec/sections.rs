@@ -229,6 +229,14 @@ pub struct LawSection {
     /// polyline: corners `[theta_deg, h_mm]` (read as lists of any length so that a corner
     /// of one or three numbers gets a message naming it).
     pub points: Option<Vec<Vec<f64>>>,
+    /// polyline: the motion law of every piece, piece `i` from corner `i` to corner `i + 1`
+    /// (the last closes to 360°): `line` (default), `cycloidal`, `harmonic`, `poly345`,
+    /// `poly4567`, `modified-sine`, `modified-trapezoid`.
+    pub laws: Option<Vec<String>>,
+    /// oscar: the motion law of every rise (default `line`).
+    pub rise_law: Option<String>,
+    /// oscar: the motion law of every fall (default `line`).
+    pub fall_law: Option<String>,
 }
 
 /// `[wall]`: friction limits per slider.

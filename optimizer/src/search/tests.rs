@@ -1,7 +1,7 @@
 //! Tests of the outer search and the verification (brute forces and closed forms).
 
 use super::*;
-use crate::problem::{Capsule, Limits};
+use crate::problem::{Capsule, JumpLaws, Limits};
 use crate::verify::verify;
 use camdesign::stickslip::WallParams;
 use camdesign::{OscarParams, oscar};
@@ -41,6 +41,7 @@ fn limits() -> Limits {
         max_brake_torque: None,
         max_ripple_cv: None,
         min_separation_margin: None,
+        max_rocking_moment: None,
     }
 }
 
@@ -50,6 +51,7 @@ fn problem(limits: Limits, jumps: Vec<u32>) -> Problem {
         limits,
         objective: Objective::Asymmetry,
         family: Family::Oscar,
+        laws: JumpLaws::default(),
         jumps,
     }
 }

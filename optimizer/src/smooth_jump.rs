@@ -1,0 +1,304 @@
+//! The convex core of the oscar family when its rise or fall follows a smooth motion law: one
+//! jump of a dwell `Lw`, a rise `Lr` and a fall `Lf` of height `H` (mm, developed plane),
+//! solved in closed form.
+//!
+//! A smooth piece runs from corner to corner with no fillet (it meets a dwell or another
+//! smooth piece tangentially; a line next to it meets it at a sharp corner, which
+//! [`crate::Problem::validate`] allows only with `min_blend = 0` and no tip radius). With the
+//! slope factors `c_f`, `c_r` ([`camdesign::MotionLaw::peak_velocity`], 1 for a line) the rows
+//! are those of the lines' LP without fillets:
+//!
+//! - `period`: `Lw + Lr + Lf = P`; `stroke`: `H` exact or in `[H_min, H_max]`;
+//! - `max_fall_angle_deg`: `c_f H ≤ r m_f Lf` (`r ≤ 1` the outer layer's shape);
+//!   `max_rise_angle_deg`: `c_r H ≤ m_r Lr`; `min_dwell_fraction`: `Lw ≥ W`;
+//! - `min_blend_mm` and the follower tip radius: the certified smallest radius of curvature
+//!   ([`Smooth::min_radius`]'s lower bound) of each smooth piece at least `min_blend` and above
+//!   the tip radius — not linear, but a piece's radius grows with its length at a fixed
+//!   height, so it is a lower bound on `Lf` (and `Lr`) found by bisection.
+//!
+//! `Δd = (Lr − Lf)/P` grows as `Lf` and `Lw` shrink and `Lr` takes the rest, and every lower
+//! bound on `Lf` grows with `H`: the optimum is `H = H_min`, `Lw = W`, `Lf` its least value,
+//! `Lr = P − W − Lf`, feasible when `Lr` meets its own bounds. The duals (`d Δd / d b` of each
+//! row written `a·x ≤ b`, as the lines' LP gives them) are closed form where the slope binds
+//! and central differences of the bisection where the radius does.
+//!
+//! The radius's growth with the length is what the bisection assumes (it holds for every law
+//! at the slopes a cam uses; the verification checks the certified radius of the result, so a
+//! law where it failed would give a conservative fall, never an unverified one).
+
+use camdesign::Smooth;
+use camdesign::smooth::RADIUS_REL_TOLERANCE;
+
+use crate::lp::{Angles, JumpLp, JumpSolution, LpOutcome, RowKind};
+use crate::problem::JumpLaws;
+
+/// Bisection steps on a length (mm): to the last bits of a double.
+const BISECTION_STEPS: usize = 200;
+/// Relative step of the central differences of the radius-bound duals.
+const FD_STEP: f64 = 1e-6;
+
+/// The least radius the smooth pieces must reach: `min_blend` (≥) and the tip radius (>).
+#[derive(Debug, Clone, Copy)]
+struct RadiusNeed {
+    blend: f64,
+    tip: f64,
+}
+
+impl RadiusNeed {
+    fn any(&self) -> bool {
+        self.blend > 0.0 || self.tip > 0.0
+    }
+
+    /// True when a smooth piece of `law` over `length` and `height` (mm) has a certified
+    /// smallest radius meeting the need.
+    fn met(&self, law: camdesign::MotionLaw, length: f64, height: f64) -> bool {
+        if !law.has_flat_ends() || !self.any() {
+            return true;
+        }
+        let Ok(piece) = Smooth::new(0.0, 0.0, length, height, law) else {
+            return false;
+        };
+        let r = piece.min_radius(RADIUS_REL_TOLERANCE).lower;
+        r >= self.blend && (self.tip == 0.0 || r > self.tip)
+    }
+
+    /// The row kind that binds: the tip radius where it is the larger need.
+    fn kind(&self) -> RowKind {
+        if self.tip > self.blend {
+            RowKind::TipRadius
+        } else {
+            RowKind::MinBlend
+        }
+    }
+}
+
+/// The least length in `[lo, hi]` (mm) at which `ok` holds, by bisection, given `ok(hi)`.
+fn least_length(mut lo: f64, mut hi: f64, ok: impl Fn(f64) -> bool) -> f64 {
+    if ok(lo) {
+        return lo;
+    }
+    for _ in 0..BISECTION_STEPS {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if ok(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    hi
+}
+
+/// Solves one jump of the oscar family with the motion laws `laws` (at least one smooth) on
+/// the rows of `lp` (its `fall_ratio[0]` is the shape, its fillet rows become the radius
+/// bounds; separation bounds are not used: the outer search checks separation exactly).
+pub(crate) fn solve(lp: &JumpLp, laws: &JumpLaws) -> LpOutcome {
+    let p = lp.period;
+    let (h_min, h_max) = lp.stroke;
+    let exact = (h_max - h_min).abs() <= 1e-12 * h_min.max(1.0);
+    let h = h_min;
+    let ratio = lp.fall_ratio.first().copied().unwrap_or(1.0).min(1.0);
+    let fall_kind = if ratio >= 1.0 {
+        RowKind::FallAngle
+    } else {
+        RowKind::FallShape
+    };
+    let m_f = ratio * lp.fall_slope_max;
+    let m_r = lp.rise_slope_max;
+    let (c_f, c_r) = (laws.fall.peak_velocity(), laws.rise.peak_velocity());
+    let w = lp.min_dwell;
+    let need = RadiusNeed {
+        blend: lp.min_blend,
+        tip: lp.min_crest,
+    };
+    let stroke_kinds = if exact {
+        vec![RowKind::Stroke]
+    } else {
+        vec![RowKind::StrokeMin]
+    };
+    let infeasible = |extra: &[RowKind]| {
+        let mut rows = stroke_kinds.clone();
+        rows.extend_from_slice(extra);
+        LpOutcome::Infeasible(rows)
+    };
+    if !(h > 0.0 && m_f > 0.0 && m_r > 0.0 && p > 0.0) {
+        return LpOutcome::Failed("the jump LP needs a stroke, slopes and a period > 0".into());
+    }
+    let room = p - w;
+    // the least fall length at a height, and the room the rise leaves it
+    let lf_max = |h: f64| room - c_r * h / m_r;
+    let lf_at = |h: f64, need: RadiusNeed| -> Option<f64> {
+        let slope = c_f * h / m_f;
+        let hi = lf_max(h);
+        if !(hi >= slope) {
+            return None;
+        }
+        let ok = |l: f64| need.met(laws.fall, l, h);
+        if !ok(hi) {
+            return None;
+        }
+        Some(least_length(slope, hi, ok))
+    };
+    let slope_lf = c_f * h / m_f;
+    if !(lf_max(h) >= slope_lf) {
+        return infeasible(&[fall_kind, RowKind::RiseAngle, RowKind::MinDwell]);
+    }
+    let Some(lf) = lf_at(h, need) else {
+        return infeasible(&[need.kind(), fall_kind, RowKind::RiseAngle, RowKind::MinDwell]);
+    };
+    let lr = room - lf;
+    if !need.met(laws.rise, lr, h) {
+        return infeasible(&[need.kind(), RowKind::MinDwell]);
+    }
+    // duals, d Δd / d b per row `a·x ≤ b`
+    let radius_binds = lf > slope_lf;
+    let fd = |f: &dyn Fn(f64) -> Option<f64>, x: f64| -> f64 {
+        let dx = FD_STEP * x.abs().max(1e-9);
+        match (f(x + dx), f(x - dx)) {
+            (Some(a), Some(b)) => (a - b) / (2.0 * dx),
+            _ => f64::NAN,
+        }
+    };
+    let dlf_dh = if radius_binds {
+        fd(&|hh: f64| lf_at(hh, need), h)
+    } else {
+        c_f / m_f
+    };
+    let dd_dh = -2.0 / p * dlf_dh;
+    let mut duals = Vec::new();
+    if exact {
+        duals.push((RowKind::Stroke, 0, dd_dh));
+    } else {
+        duals.push((RowKind::StrokeMin, 0, -dd_dh));
+        duals.push((RowKind::StrokeMax, 0, 0.0));
+    }
+    if radius_binds {
+        let kind = need.kind();
+        let dlf_dr = if kind == RowKind::TipRadius {
+            fd(&|t: f64| lf_at(h, RadiusNeed { tip: t, ..need }), need.tip)
+        } else {
+            fd(&|b: f64| lf_at(h, RadiusNeed { blend: b, ..need }), need.blend)
+        };
+        // row −ρ ≤ −ρ_min: d Δd / d(−ρ_min) = (2/P) dLf/dρ_min
+        duals.push((kind, 0, 2.0 / p * dlf_dr));
+        duals.push((fall_kind, 0, 0.0));
+    } else {
+        // row c_f H − m_f Lf ≤ b: Lf shrinks by b/m_f and Lr grows by as much
+        duals.push((fall_kind, 0, 2.0 / (m_f * p)));
+    }
+    duals.push((RowKind::RiseAngle, 0, 0.0));
+    duals.push((RowKind::MinDwell, 0, 1.0 / p));
+    LpOutcome::Solved(JumpSolution {
+        lw: w,
+        lr,
+        h,
+        l: vec![lf],
+        hj: vec![h],
+        rho: vec![0.0; 3],
+        asymmetry: (lr - lf) / p,
+        duals,
+        angles: Angles {
+            rise: (c_r * h / lr).atan(),
+            falls: vec![(c_f * h / lf).atan()],
+        },
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+    use camdesign::MotionLaw;
+    use std::f64::consts::TAU;
+
+    fn lp(min_blend: f64) -> JumpLp {
+        let (r_in, r_p) = (9.0f64, 10.0);
+        JumpLp {
+            period: TAU * r_p,
+            stroke: (10.0, 10.0),
+            fall_slope_max: r_in * 80f64.to_radians().tan() / r_p,
+            rise_slope_max: r_in * 45f64.to_radians().tan() / r_p,
+            fall_ratio: vec![1.0],
+            fall_share: vec![1.0],
+            min_blend,
+            min_crest: 0.0,
+            min_dwell: 0.0,
+            separation_bounds: vec![None],
+        }
+    }
+
+    const CYCLOIDAL: JumpLaws = JumpLaws {
+        rise: MotionLaw::Cycloidal,
+        fall: MotionLaw::Cycloidal,
+    };
+
+    fn solved(out: LpOutcome) -> JumpSolution {
+        match out {
+            LpOutcome::Solved(s) => s,
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn the_slope_bound_gives_the_closed_form() {
+        let lp = lp(0.0);
+        let s = solved(solve(&lp, &CYCLOIDAL));
+        let lf = 2.0 * 10.0 / lp.fall_slope_max;
+        assert_relative_eq!(s.l[0], lf, max_relative = 1e-15);
+        assert_eq!(s.lw, 0.0);
+        assert_relative_eq!(s.asymmetry, 1.0 - 2.0 * lf / lp.period, max_relative = 1e-15);
+        // the fall-angle dual is the derivative of Δd in the slope limit
+        let z = s
+            .duals
+            .iter()
+            .find(|d| d.0 == RowKind::FallAngle)
+            .unwrap()
+            .2;
+        let mut up = lp.clone();
+        let dm = 1e-6 * lp.fall_slope_max;
+        up.fall_slope_max += dm;
+        let s1 = solved(solve(&up, &CYCLOIDAL));
+        assert_relative_eq!((s1.asymmetry - s.asymmetry) / dm, z * s.l[0], max_relative = 1e-5);
+    }
+
+    #[test]
+    fn a_binding_radius_lengthens_the_fall_to_exactly_the_radius() {
+        let free = solved(solve(&lp(0.0), &CYCLOIDAL));
+        let r0 = Smooth::new(0.0, 0.0, free.l[0], 10.0, MotionLaw::Cycloidal)
+            .unwrap()
+            .min_radius(RADIUS_REL_TOLERANCE)
+            .lower;
+        let blend = 2.0 * r0;
+        let s = solved(solve(&lp(blend), &CYCLOIDAL));
+        assert!(s.l[0] > free.l[0]);
+        let r = Smooth::new(0.0, 0.0, s.l[0], 10.0, MotionLaw::Cycloidal)
+            .unwrap()
+            .min_radius(RADIUS_REL_TOLERANCE);
+        assert!(r.lower >= blend);
+        assert_relative_eq!(r.lower, blend, max_relative = 1e-8);
+        // the min-blend dual against a re-solve
+        let z = s.duals.iter().find(|d| d.0 == RowKind::MinBlend).unwrap().2;
+        let s1 = solved(solve(&lp(blend * (1.0 + 1e-4)), &CYCLOIDAL));
+        assert_relative_eq!(
+            (s1.asymmetry - s.asymmetry) / (blend * 1e-4),
+            -z,
+            max_relative = 1e-3
+        );
+    }
+
+    #[test]
+    fn no_room_is_infeasible_naming_the_rows() {
+        let mut lp = lp(0.0);
+        lp.stroke = (60.0, 60.0);
+        let LpOutcome::Infeasible(rows) = solve(&lp, &CYCLOIDAL) else {
+            panic!()
+        };
+        assert!(rows.contains(&RowKind::Stroke) && rows.contains(&RowKind::RiseAngle));
+        let LpOutcome::Infeasible(rows) = solve(&self::lp(50.0), &CYCLOIDAL) else {
+            panic!()
+        };
+        assert!(rows.contains(&RowKind::MinBlend), "{rows:?}");
+    }
+}

@@ -77,8 +77,8 @@ pub struct OptimizeArgs {
     #[arg(long)]
     pub emit_spec: Option<PathBuf>,
     /// Sweep one limit from the unconstrained optimum's value down and write the front
-    /// (objective against the limit) as CSV: `ripple` (`max_ripple_cv`) or `torque`
-    /// (`max_motor_torque_mnm`).
+    /// (objective against the limit) as CSV: `ripple` (`max_ripple_cv`), `torque`
+    /// (`max_motor_torque_mnm`) or `rocking` (`max_rocking_moment_mnm`, sampled).
     #[arg(long, value_enum)]
     pub pareto: Option<Pareto>,
     /// Points of the Pareto front (with `--pareto`).
@@ -193,6 +193,8 @@ pub enum Pareto {
     Ripple,
     /// `max_motor_torque_mnm`.
     Torque,
+    /// `max_rocking_moment_mnm` (the sliders' rocking moment, sampled).
+    Rocking,
 }
 
 impl From<Pareto> for ParetoLimit {
@@ -200,6 +202,7 @@ impl From<Pareto> for ParetoLimit {
         match p {
             Pareto::Ripple => ParetoLimit::Ripple,
             Pareto::Torque => ParetoLimit::Torque,
+            Pareto::Rocking => ParetoLimit::Rocking,
         }
     }
 }

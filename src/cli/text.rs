@@ -140,6 +140,9 @@ pub fn optimize(r: &OptimizeReport, d: &Design) -> String {
         for (p, b) in law.points.iter().zip(&law.blends_mm) {
             o += &format!("  {:>12.6} {:>10.6} {:>9.6}\n", p[0], p[1], b);
         }
+        if law.laws.iter().any(|l| *l != "line") {
+            o += &format!("piece laws (corner i to i + 1): {}\n", law.laws.join(", "));
+        }
         if !r.binding.is_empty() {
             o += "binding limits (d objective / d limit, per unit of the key: + where raising the limit helps, − where it costs):\n";
             for b in &r.binding {

@@ -11,6 +11,9 @@ pub struct LawOut {
     pub points: Vec<[f64; 2]>,
     /// One fillet radius per corner, mm.
     pub blends_mm: Vec<f64>,
+    /// The motion law of each piece (piece `i` from corner `i` to corner `i + 1`, the last
+    /// closing to 360°): `line` for lines and fillets, else the smooth law's name.
+    pub laws: Vec<&'static str>,
 }
 
 /// A binding limit.

@@ -64,6 +64,14 @@ pub fn pareto(spec: &Spec, which: ParetoLimit, points: usize) -> anyhow::Result<
             )
             .into());
     }
+    if which == ParetoLimit::Rocking && !(p.capsule.loads.mass > 0.0) {
+        return Err(spec
+            .error_at(
+                "follower.mass_g",
+                "a rocking front needs the sliders' mass (the moment is mass times acceleration): give follower.mass_g",
+            )
+            .into());
+    }
     pareto_csv(&p, which, points)
 }
 
@@ -74,6 +82,8 @@ pub enum ParetoLimit {
     Ripple,
     /// `max_motor_torque_mnm`.
     Torque,
+    /// `max_rocking_moment_mnm`.
+    Rocking,
 }
 
 /// The value of the swept quantity for a verified optimum (cv, or peak torque in N·m).
@@ -94,16 +104,21 @@ fn pareto_metric(p: &Problem, j: &JumpResult, which: ParetoLimit) -> Option<f64>
                 .ok()
                 .map(|m| m.peak_drive(c.omega).value)
         }
+        ParetoLimit::Rocking => {
+            let r = optimizer::rocking_amplitude(law, c.sliders, c.loads.mass, c.omega);
+            r.is_finite().then_some(r)
+        }
     }
 }
 
 /// The Pareto front as CSV: the limit from the value of the optimum without it (where it does
-/// not bind) down to 30 % of that value (torque) or 10 % (ripple), in `points` steps.
+/// not bind) down to 30 % of that value (torque) or 10 % (ripple, rocking), in `points` steps.
 pub fn pareto_csv(p: &Problem, which: ParetoLimit, points: usize) -> anyhow::Result<String> {
     let mut free = p.clone();
     match which {
         ParetoLimit::Ripple => free.limits.max_ripple_cv = None,
         ParetoLimit::Torque => free.limits.max_motor_torque = None,
+        ParetoLimit::Rocking => free.limits.max_rocking_moment = None,
     }
     let r0 = optimizer::optimize(&free)?;
     let Some(b0) = r0.best else {
@@ -117,6 +132,7 @@ pub fn pareto_csv(p: &Problem, which: ParetoLimit, points: usize) -> anyhow::Res
     let (key, scale, low) = match which {
         ParetoLimit::Ripple => ("max_ripple_cv", 1.0, 0.1),
         ParetoLimit::Torque => ("max_motor_torque_mnm", 1e3, 0.3),
+        ParetoLimit::Rocking => ("max_rocking_moment_mnm", 1e3, 0.1),
     };
     let mut csv = format!("{key},status,value,jumps,asymmetry\n");
     for i in 0..points {
@@ -125,6 +141,7 @@ pub fn pareto_csv(p: &Problem, which: ParetoLimit, points: usize) -> anyhow::Res
         match which {
             ParetoLimit::Ripple => q.limits.max_ripple_cv = Some(limit),
             ParetoLimit::Torque => q.limits.max_motor_torque = Some(limit),
+            ParetoLimit::Rocking => q.limits.max_rocking_moment = Some(limit),
         }
         let r = optimizer::optimize(&q)?;
         match r.best.map(|b| &r.per_jumps[b]) {
@@ -152,6 +169,16 @@ fn law_out(j: &JumpResult) -> LawOut {
             .map(|&(t, h)| [t.to_degrees(), h * 1e3])
             .collect(),
         blends_mm: j.fillets.iter().map(|r| r * 1e3).collect(),
+        laws: piece_laws(j).iter().map(|l| l.name()).collect(),
+    }
+}
+
+/// The motion law of each piece of a result (lines where the optimiser gave none).
+fn piece_laws(j: &JumpResult) -> Vec<camdesign::MotionLaw> {
+    if j.laws.len() == j.corners.len() {
+        j.laws.clone()
+    } else {
+        vec![camdesign::MotionLaw::Line; j.corners.len()]
     }
 }
 
@@ -235,6 +262,13 @@ pub fn emitted_spec(src: &str, best: &JumpResult) -> anyhow::Result<String> {
         "blends_mm".into(),
         toml::Value::Array(best.fillets.iter().map(|r| (r * 1e3).into()).collect()),
     );
+    let laws = piece_laws(best);
+    if laws.iter().any(|l| l.has_flat_ends()) {
+        law.insert(
+            "laws".into(),
+            toml::Value::Array(laws.iter().map(|l| l.name().into()).collect()),
+        );
+    }
     doc.insert("law".into(), toml::Value::Table(law));
     doc.remove("optimize");
     if let Some(toml::Value::Table(spring)) = doc.get_mut("spring") {

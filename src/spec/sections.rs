@@ -119,7 +119,8 @@ pub enum JumpsSpec {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OptimizeSection {
-    /// `asymmetry` (default), `ideal-thrust`, `viscoelastic-thrust`, `min-ripple`, `min-peak-torque`.
+    /// `asymmetry` (default), `ideal-thrust`, `viscoelastic-thrust`, `min-ripple`,
+    /// `min-peak-torque`, `min-rocking`.
     #[serde(default = "default_objective")]
     pub objective: String,
     /// `oscar` (default) or `fall-chain`.
@@ -178,6 +179,8 @@ pub struct LimitsSection {
     pub max_ripple_cv: Option<f64>,
     /// Smallest follower contact margin at the speed, N.
     pub min_separation_margin_n: Option<f64>,
+    /// Largest amplitude of the sliders' rocking moment at the speed (sampled), mN·m.
+    pub max_rocking_moment_mnm: Option<f64>,
 }
 
 fn default_rise() -> f64 {

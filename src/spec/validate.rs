@@ -334,11 +334,12 @@ impl SpecFile {
             "viscoelastic-thrust" => optimizer::Objective::ViscoelasticThrust,
             "min-ripple" => optimizer::Objective::MinRipple,
             "min-peak-torque" => optimizer::Objective::MinPeakTorque,
+            "min-rocking" => optimizer::Objective::MinRocking,
             other => {
                 return Err(invalid(
                     "optimize.objective",
                     format!(
-                        "unknown objective \"{other}\": expected asymmetry, ideal-thrust, viscoelastic-thrust, min-ripple or min-peak-torque"
+                        "unknown objective \"{other}\": expected asymmetry, ideal-thrust, viscoelastic-thrust, min-ripple, min-peak-torque or min-rocking"
                     ),
                 ));
             }
@@ -363,6 +364,25 @@ impl SpecFile {
                 ));
             }
         };
+        // the motion laws of the oscar family come from the starting [law]
+        let laws = match &d.law_kind {
+            LawKind::Oscar(p) => optimizer::JumpLaws {
+                rise: p.rise_law,
+                fall: p.fall_law,
+            },
+            LawKind::Polyline { .. } => optimizer::JumpLaws::default(),
+        };
+        if !laws.is_lines() && family != optimizer::Family::Oscar {
+            let key = if laws.fall != camdesign::MotionLaw::Line {
+                "law.fall_law"
+            } else {
+                "law.rise_law"
+            };
+            return Err(invalid(
+                key,
+                "the optimiser's fall-chain family is a chain of lines: smooth rise and fall laws belong to its oscar family (optimize.family = \"oscar\")",
+            ));
+        }
         let jumps: Vec<i64> = match &o.jumps {
             None => vec![1, 2, 3],
             Some(JumpsSpec::One(k)) => vec![*k],
@@ -416,6 +436,30 @@ impl SpecFile {
             0.0,
             "mm",
         )?);
+        if !laws.is_lines() && !laws.is_smooth() {
+            let why = format!(
+                "a {} rise meets a {} fall at sharp slope corners (a fillet next to a smooth piece is not solved), so the law's smallest radius is 0",
+                laws.rise, laws.fall
+            );
+            if min_blend > 0.0 {
+                return Err(invalid(
+                    "limits.min_blend_mm",
+                    format!(
+                        "{} mm: {why}; set it to 0 or make both law.rise_law and law.fall_law smooth",
+                        show(l.min_blend_mm)
+                    ),
+                ));
+            }
+            if d.tip_radius > 0.0 {
+                return Err(invalid(
+                    "follower.tip_radius_mm",
+                    format!(
+                        "{} mm: {why}, which no round tip follows; make both law.rise_law and law.fall_law smooth",
+                        show(self.follower.tip_radius_mm)
+                    ),
+                ));
+            }
+        }
         let w = finite_at_least("limits.min_dwell_fraction", l.min_dwell_fraction, 0.0, "")?;
         if w >= 1.0 {
             return Err(invalid(
@@ -480,6 +524,25 @@ impl SpecFile {
             }
             None => None,
         };
+        let rocking = match l.max_rocking_moment_mnm {
+            Some(v) => Some(positive("limits.max_rocking_moment_mnm", v, "mN·m")? / 1000.0),
+            None => None,
+        };
+        let mass = self.follower.mass_g / 1000.0;
+        if (rocking.is_some() || objective == optimizer::Objective::MinRocking) && !(mass > 0.0) {
+            return Err(invalid(
+                "follower.mass_g",
+                format!(
+                    "{} g: the rocking moment is the sliders' mass times their acceleration; give the follower its mass for {}",
+                    show(self.follower.mass_g),
+                    if objective == optimizer::Objective::MinRocking {
+                        "optimize.objective = \"min-rocking\""
+                    } else {
+                        "limits.max_rocking_moment_mnm"
+                    }
+                ),
+            ));
+        }
         let needs_spring = torque.is_some()
             || brake.is_some()
             || margin.is_some()
@@ -491,7 +554,7 @@ impl SpecFile {
             ));
         }
         let loads = d.loads.unwrap_or(camdesign::SliderLoads {
-            mass: 0.0,
+            mass,
             spring_rate: 0.0,
             preload: 0.0,
             wall_friction: d.friction_limit,
@@ -523,9 +586,11 @@ impl SpecFile {
                 max_brake_torque: brake,
                 max_ripple_cv: ripple,
                 min_separation_margin: margin,
+                max_rocking_moment: rocking,
             },
             objective,
             family,
+            laws,
             jumps: jumps.into_iter().map(|k| k as u32).collect(),
         }))
     }

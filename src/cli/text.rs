@@ -106,6 +106,30 @@ pub fn analyze(r: &AnalysisReport, d: &Design) -> String {
             sm.lambda, sm.mean_n, sm.std_n, sm.peak_to_peak_n
         );
     }
+    o + &kinematics_text(&r.kinematics)
+}
+
+/// The kinematics lines of `analyze`.
+fn kinematics_text(k: &camforge::json::analysis::KinematicsReport) -> String {
+    let mut o = format!("\nslider kinematics at {} rpm\n", k.speed_rpm);
+    o += &match (k.max_acceleration_m_s2, k.acceleration_sup_m_s2) {
+        (Some(a), _) => format!("  peak acceleration {a:.6} m/s² (continuous)\n"),
+        (None, Some(s)) => format!(
+            "  acceleration steps (lines meeting arcs): up to {s:.6} m/s², impulsive jerk\n"
+        ),
+        (None, None) => "  acceleration impulsive at the sharp corners\n".to_string(),
+    };
+    if let Some(j) = k.max_jerk_m_s3 {
+        o += &format!("  peak jerk {j:.6} m/s³\n");
+    }
+    o += &match k.rocking_moment_nm {
+        Some(m) => format!(
+            "  rocking moment amplitude {:.6} mN·m (sampled, {} per revolution)\n",
+            m * 1e3,
+            k.rocking_samples
+        ),
+        None => "  rocking moment impulsive at the sharp corners\n".to_string(),
+    };
     o
 }
 

@@ -23,6 +23,35 @@ pub struct AnalysisReport {
     pub wall: WallReport,
     /// Ideal friction-limited thrust.
     pub ideal: IdealReport,
+    /// A slider's acceleration and jerk, and the capsule's rocking moment, at the spec's
+    /// speed.
+    pub kinematics: KinematicsReport,
+}
+
+/// Peaks of a slider's motion at `[drive] speed_rpm`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct KinematicsReport {
+    /// The cam speed, rpm.
+    pub speed_rpm: f64,
+    /// True when the acceleration is continuous around the revolution: no sharp corner and no
+    /// step of `d²h/ds²` at any joint (lines meeting arcs, arcs of different radii and a
+    /// harmonic piece meeting a dwell make it step).
+    pub acceleration_continuous: bool,
+    /// Exact peak `|acceleration|` of a slider, m/s²; null where the acceleration steps (see
+    /// `acceleration_continuous`).
+    pub max_acceleration_m_s2: Option<f64>,
+    /// Exact peak `|jerk|` of a slider (counting its one-sided values at the joints, where it
+    /// may step), m/s³; null where the acceleration steps (the jerk is then impulsive).
+    pub max_jerk_m_s3: Option<f64>,
+    /// Exact largest `|acceleration|` whether or not it steps (for lines and arcs, the value it
+    /// steps to at a fillet's steep end), m/s²; null with sharp corners (impulses).
+    pub acceleration_sup_m_s2: Option<f64>,
+    /// Amplitude of the rocking moment of the sliders' inertial forces (`follower.mass_g`),
+    /// N·m, **sampled** at `rocking_samples` angles per revolution; null with sharp corners
+    /// (impulses); 0 without a mass.
+    pub rocking_moment_nm: Option<f64>,
+    /// Samples per revolution of `rocking_moment_nm`.
+    pub rocking_samples: usize,
 }
 
 /// Wall friction per slider.

@@ -38,6 +38,9 @@ pub const MAX_POINTS_PER_SERIES: usize = 4000;
 pub const LAW_SAMPLES: usize = 2880;
 /// Interior samples per arc segment, on top of the uniform grid.
 pub const ARC_SAMPLES: usize = 24;
+/// Interior samples on each smooth motion-law piece, on top of the uniform grid (its
+/// continuous acceleration and jerk drawn as curves, however short the piece).
+pub const SMOOTH_SAMPLES: usize = 96;
 /// Offset from a joint at which a curve is evaluated on either side of it, rad.
 const JOINT_EPS: f64 = 1e-9;
 
@@ -278,9 +281,12 @@ fn law_angles(law: &CamLaw) -> Vec<f64> {
         let (a, b) = (g.start() / r, g.end() / r);
         t.push(a + JOINT_EPS.min(0.25 * (b - a)));
         t.push(b - JOINT_EPS.min(0.25 * (b - a)));
-        if let Segment::Arc(_) = g {
-            t.extend((1..ARC_SAMPLES).map(|j| a + (b - a) * j as f64 / ARC_SAMPLES as f64));
-        }
+        let inner = match g {
+            Segment::Arc(_) => ARC_SAMPLES,
+            Segment::Smooth(_) => SMOOTH_SAMPLES,
+            Segment::Line(_) => 0,
+        };
+        t.extend((1..inner).map(|j| a + (b - a) * j as f64 / inner as f64));
     }
     t.retain(|v| (0.0..TAU).contains(v));
     t.sort_by(f64::total_cmp);

@@ -237,3 +237,44 @@ fn ripple_map_svg_rows_by_n_or_k() {
     let with_dwell = [camdesign::sweep::evaluate(1, 12, 0.5, 0.2)];
     assert!(ripple_map_svg(&with_dwell, None).is_err());
 }
+
+#[test]
+fn kinematics_svg_of_smooth_laws_draws_the_continuous_acceleration() {
+    let law = oscar(
+        0.01,
+        &OscarParams {
+            rise_law: camdesign::MotionLaw::Cycloidal,
+            fall_law: camdesign::MotionLaw::ModifiedSine,
+            ..OscarParams::paper(1, 0.0)
+        },
+    )
+    .unwrap();
+    let omega = TAU * 10.0 / 60.0;
+    let svg = kinematics_svg(&law, omega).unwrap();
+    assert_eq!(check(&svg, "Slider kinematics"), 4);
+    assert!(svg.contains("continuous, peak"), "no peak note");
+    assert!(!svg.contains("not drawn"));
+    // the smooth pieces are sampled densely: every one has its interior samples
+    let angles = law_angles(&law);
+    for g in law.segments() {
+        if !matches!(g, camdesign::Segment::Smooth(_)) {
+            continue;
+        }
+        let (a, b) = (g.start() / 0.01, g.end() / 0.01);
+        let inside = angles.iter().filter(|&&t| t > a && t < b).count();
+        assert!(inside >= SMOOTH_SAMPLES - 1, "{inside} samples in [{a}, {b}]");
+    }
+    // a harmonic piece meets the dwell with an acceleration step: the jerk's impulses noted
+    let harmonic = oscar(
+        0.01,
+        &OscarParams {
+            rise_law: camdesign::MotionLaw::Harmonic,
+            fall_law: camdesign::MotionLaw::Harmonic,
+            ..OscarParams::paper(1, 0.0)
+        },
+    )
+    .unwrap();
+    let svg = kinematics_svg(&harmonic, omega).unwrap();
+    assert!(svg.contains("impulses where the acceleration jumps not drawn"));
+    assert!(!svg.contains("continuous, peak"));
+}

@@ -3,16 +3,19 @@
 use std::f64::consts::TAU;
 
 use anyhow::bail;
-use camdesign::{CamLaw, DriveModel, IdealThrust, MotorTorque, Segment};
+use camdesign::{CamLaw, DriveModel, IdealThrust, MotorTorque};
 use plotters::prelude::*;
 
 use super::*;
 
 /// Lift (mm), velocity (mm/s), acceleration (m/s²) and jerk (m/s³) of one slider over a
 /// revolution at constant cam speed `omega` (rad/s), in four stacked panels (one series each,
-/// no legend). Sharp corners show as vertical jumps of the velocity; the impulses of the
-/// acceleration at a sharp corner, and of the jerk where the acceleration jumps (a line
-/// meeting an arc), are outside the model and not drawn — the panels say so.
+/// no legend), sampled (smooth motion-law pieces densely, so their continuous acceleration and
+/// jerk are drawn as curves). Sharp corners show as vertical jumps of the velocity; the
+/// impulses of the acceleration at a sharp corner, and of the jerk where the acceleration
+/// jumps (a line meeting an arc, a harmonic piece meeting a dwell), are outside the model and
+/// not drawn — the panels say so. Where the acceleration is continuous its panel gives the
+/// exact peak.
 pub fn kinematics_svg(law: &CamLaw, omega: f64) -> anyhow::Result<String> {
     let angles = law_angles(law);
     let ks: Vec<(f64, camdesign::Kinematics)> = angles
@@ -26,13 +29,18 @@ pub fn kinematics_svg(law: &CamLaw, omega: f64) -> anyhow::Result<String> {
         )
     };
     let corners = law.corners().len();
-    let has_arcs = law.segments().iter().any(|g| matches!(g, Segment::Arc(_)));
+    let peaks = crate::pipeline::analyze::kinematic_peaks(law, omega);
     let notes = [
         None,
         (corners > 0).then(|| format!("jumps at the {corners} sharp corner(s)")),
-        (corners > 0).then(|| format!("impulses at the {corners} sharp corner(s) not drawn")),
-        (corners > 0 || has_arcs)
-            .then(|| "impulses where the acceleration jumps not drawn".to_string()),
+        if corners > 0 {
+            Some(format!("impulses at the {corners} sharp corner(s) not drawn"))
+        } else {
+            peaks
+                .acceleration
+                .map(|a| format!("continuous, peak {} m/s² (exact)", num(a)))
+        },
+        (!peaks.continuous).then(|| "impulses where the acceleration jumps not drawn".to_string()),
     ];
     let panels = [
         ("lift h (mm)", pick(|k| k.displacement * 1e3)),

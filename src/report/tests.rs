@@ -70,6 +70,7 @@ fn minimal() -> ReportData {
                 advancing_max: 2,
                 smoothed: None,
             },
+            kinematics: analyze::KinematicsReport::default(),
         },
         ..ReportData::default()
     }

@@ -61,6 +61,8 @@ pub struct Design {
     pub tissue: Tissue,
     /// Loads of each slider, when a `[spring]` is given.
     pub loads: Option<camdesign::SliderLoads>,
+    /// Moving mass per slider (`follower.mass_g`), kg, with or without a `[spring]`.
+    pub mass: f64,
     /// The motor, when given.
     pub motor: Option<camdesign::Motor>,
     /// Bearing loss at the cam, N·m.

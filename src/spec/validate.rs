@@ -164,6 +164,7 @@ impl SpecFile {
             surface,
             tissue,
             loads,
+            mass,
             motor,
             bearing_loss,
             speed_rpm: speed,
@@ -528,7 +529,7 @@ impl SpecFile {
             Some(v) => Some(positive("limits.max_rocking_moment_mnm", v, "mN·m")? / 1000.0),
             None => None,
         };
-        let mass = self.follower.mass_g / 1000.0;
+        let mass = d.mass;
         if (rocking.is_some() || objective == optimizer::Objective::MinRocking) && !(mass > 0.0) {
             return Err(invalid(
                 "follower.mass_g",

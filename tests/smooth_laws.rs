@@ -52,8 +52,14 @@ fn exact_peaks_bound_and_meet_a_brute_force_sampling() {
         assert!(p.continuous, "{rise} {fall}");
         let (a, j) = (p.acceleration.unwrap(), p.jerk.unwrap());
         let (sa, sj) = sampled(&l, omega, 400_000);
-        assert!(sa <= a * (1.0 + 1e-12) && sa >= a * (1.0 - 1e-6), "{rise} {fall}: {sa} vs {a}");
-        assert!(sj <= j * (1.0 + 1e-12) && sj >= j * (1.0 - 1e-6), "{rise} {fall}: {sj} vs {j}");
+        assert!(
+            sa <= a * (1.0 + 1e-12) && sa >= a * (1.0 - 1e-6),
+            "{rise} {fall}: {sa} vs {a}"
+        );
+        assert!(
+            sj <= j * (1.0 + 1e-12) && sj >= j * (1.0 - 1e-6),
+            "{rise} {fall}: {sj} vs {j}"
+        );
         assert_eq!(p.acceleration_sup, p.acceleration);
     }
     // lines and arcs: the acceleration steps, its sup is the arcs' steep ends
@@ -62,9 +68,15 @@ fn exact_peaks_bound_and_meet_a_brute_force_sampling() {
     assert!(!p.continuous && p.acceleration.is_none() && p.jerk.is_none());
     let (sa, _) = sampled(&l, omega, 400_000);
     let sup = p.acceleration_sup.unwrap();
-    assert!(sa <= sup * (1.0 + 1e-12) && sa >= sup * (1.0 - 1e-6), "{sa} vs {sup}");
+    assert!(
+        sa <= sup * (1.0 + 1e-12) && sa >= sup * (1.0 - 1e-6),
+        "{sa} vs {sup}"
+    );
     // a harmonic piece steps its acceleration at the dwell; sharp corners have no figure
-    let p = kinematic_peaks(&law(MotionLaw::Harmonic, MotionLaw::Harmonic, 0.0, 0.02), omega);
+    let p = kinematic_peaks(
+        &law(MotionLaw::Harmonic, MotionLaw::Harmonic, 0.0, 0.02),
+        omega,
+    );
     assert!(!p.continuous && p.acceleration.is_none() && p.acceleration_sup.is_some());
     let p = kinematic_peaks(&law(MotionLaw::Line, MotionLaw::Line, 0.0, 0.02), omega);
     assert!(p.acceleration_sup.is_none());
@@ -108,7 +120,10 @@ fn the_smooth_optimum_reproduces_from_its_spec_and_the_rocking_front_trades_asym
         emitted.to_str().unwrap(),
     ]);
     assert_eq!(v["status"], "optimal");
-    assert_eq!(v["law"]["laws"], serde_json::json!(["cycloidal", "cycloidal"]));
+    assert_eq!(
+        v["law"]["laws"],
+        serde_json::json!(["cycloidal", "cycloidal"])
+    );
     let best = v["asymmetry"].as_f64().unwrap();
     let a = json(&["analyze", emitted.to_str().unwrap(), "--json"]);
     assert!((a["duty"]["asymmetry"].as_f64().unwrap() - best).abs() < 1e-9);
@@ -122,7 +137,11 @@ fn the_smooth_optimum_reproduces_from_its_spec_and_the_rocking_front_trades_asym
         "3",
     ]);
     let csv = String::from_utf8(out.stdout).unwrap();
-    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
     assert!(csv.starts_with("max_rocking_moment_mnm,status,value,jumps,asymmetry"));
     assert_eq!(rows.len(), 3);
     let dd: Vec<f64> = rows.iter().map(|r| r[2].parse().unwrap()).collect();

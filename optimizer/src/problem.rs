@@ -271,7 +271,11 @@ impl Problem {
         if let Some(m) = l.max_rocking_moment
             && !(m.is_finite() && m > 0.0)
         {
-            return bad("max_rocking_moment_mnm", m * 1e3, "must be a finite number > 0");
+            return bad(
+                "max_rocking_moment_mnm",
+                m * 1e3,
+                "must be a finite number > 0",
+            );
         }
         let rocking = self.objective == Objective::MinRocking || l.max_rocking_moment.is_some();
         if rocking && !(self.capsule.loads.mass > 0.0) {

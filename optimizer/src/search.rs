@@ -374,8 +374,9 @@ impl<'a> Search<'a> {
                 _ => f64::NEG_INFINITY,
             }
         });
-        let rocking = (p.objective == Objective::MinRocking || p.limits.max_rocking_moment.is_some())
-            .then(|| crate::rocking::rocking_amplitude(law, c.sliders, c.loads.mass, c.omega));
+        let rocking = (p.objective == Objective::MinRocking
+            || p.limits.max_rocking_moment.is_some())
+        .then(|| crate::rocking::rocking_amplitude(law, c.sliders, c.loads.mass, c.omega));
         Metrics {
             rocking,
             asymmetry: duty.asymmetry(),
@@ -406,7 +407,8 @@ impl<'a> Search<'a> {
     /// of order 1 whatever the units make of it (its convergence test is absolute).
     fn rocking_unit(&self) -> f64 {
         let c = &self.problem.capsule;
-        let unit = c.loads.mass * c.omega * c.omega * c.pitch_radius * self.problem.limits.stroke_max;
+        let unit =
+            c.loads.mass * c.omega * c.omega * c.pitch_radius * self.problem.limits.stroke_max;
         if unit > 0.0 { unit } else { 1.0 }
     }
 

@@ -146,7 +146,12 @@ pub(crate) fn solve(lp: &JumpLp, laws: &JumpLaws) -> LpOutcome {
         return infeasible(&[fall_kind, RowKind::RiseAngle, RowKind::MinDwell]);
     }
     let Some(lf) = lf_at(h, need) else {
-        return infeasible(&[need.kind(), fall_kind, RowKind::RiseAngle, RowKind::MinDwell]);
+        return infeasible(&[
+            need.kind(),
+            fall_kind,
+            RowKind::RiseAngle,
+            RowKind::MinDwell,
+        ]);
     };
     let lr = room - lf;
     if !need.met(laws.rise, lr, h) {
@@ -179,7 +184,10 @@ pub(crate) fn solve(lp: &JumpLp, laws: &JumpLaws) -> LpOutcome {
         let dlf_dr = if kind == RowKind::TipRadius {
             fd(&|t: f64| lf_at(h, RadiusNeed { tip: t, ..need }), need.tip)
         } else {
-            fd(&|b: f64| lf_at(h, RadiusNeed { blend: b, ..need }), need.blend)
+            fd(
+                &|b: f64| lf_at(h, RadiusNeed { blend: b, ..need }),
+                need.blend,
+            )
         };
         // row −ρ ≤ −ρ_min: d Δd / d(−ρ_min) = (2/P) dLf/dρ_min
         duals.push((kind, 0, 2.0 / p * dlf_dr));
@@ -248,7 +256,11 @@ mod tests {
         let lf = 2.0 * 10.0 / lp.fall_slope_max;
         assert_relative_eq!(s.l[0], lf, max_relative = 1e-15);
         assert_eq!(s.lw, 0.0);
-        assert_relative_eq!(s.asymmetry, 1.0 - 2.0 * lf / lp.period, max_relative = 1e-15);
+        assert_relative_eq!(
+            s.asymmetry,
+            1.0 - 2.0 * lf / lp.period,
+            max_relative = 1e-15
+        );
         // the fall-angle dual is the derivative of Δd in the slope limit
         let z = s
             .duals
@@ -260,7 +272,11 @@ mod tests {
         let dm = 1e-6 * lp.fall_slope_max;
         up.fall_slope_max += dm;
         let s1 = solved(solve(&up, &CYCLOIDAL));
-        assert_relative_eq!((s1.asymmetry - s.asymmetry) / dm, z * s.l[0], max_relative = 1e-5);
+        assert_relative_eq!(
+            (s1.asymmetry - s.asymmetry) / dm,
+            z * s.l[0],
+            max_relative = 1e-5
+        );
     }
 
     #[test]

@@ -119,8 +119,7 @@ fn cycloidal_rise_and_fall_reach_the_analytic_optimum() {
         assert_eq!(j.laws, [law, law].repeat(k as usize));
         // the fall-angle dual: Δd* = 1 − 2k c H / (2π r_in tan β) differentiated in β (per °)
         let exact_gain =
-            2.0 * k as f64 * a_min / l.max_fall_angle.tan() / l.max_fall_angle.cos().powi(2)
-                * TAU
+            2.0 * k as f64 * a_min / l.max_fall_angle.tan() / l.max_fall_angle.cos().powi(2) * TAU
                 / 360.0;
         let g = j
             .binding

@@ -262,7 +262,10 @@ fn kinematics_svg_of_smooth_laws_draws_the_continuous_acceleration() {
         }
         let (a, b) = (g.start() / 0.01, g.end() / 0.01);
         let inside = angles.iter().filter(|&&t| t > a && t < b).count();
-        assert!(inside >= SMOOTH_SAMPLES - 1, "{inside} samples in [{a}, {b}]");
+        assert!(
+            inside >= SMOOTH_SAMPLES - 1,
+            "{inside} samples in [{a}, {b}]"
+        );
     }
     // a harmonic piece meets the dwell with an acceleration step: the jerk's impulses noted
     let harmonic = oscar(

@@ -34,7 +34,9 @@ pub fn kinematics_svg(law: &CamLaw, omega: f64) -> anyhow::Result<String> {
         None,
         (corners > 0).then(|| format!("jumps at the {corners} sharp corner(s)")),
         if corners > 0 {
-            Some(format!("impulses at the {corners} sharp corner(s) not drawn"))
+            Some(format!(
+                "impulses at the {corners} sharp corner(s) not drawn"
+            ))
         } else {
             peaks
                 .acceleration

@@ -215,6 +215,31 @@ fn design_section(md: &mut Md, d: &ReportData) {
         );
         md.image(p);
     }
+    let k = &d.analysis.kinematics;
+    let peaks = match (k.max_acceleration_m_s2, k.max_jerk_m_s3, k.acceleration_sup_m_s2) {
+        (Some(a), Some(j), _) => format!(
+            "The acceleration is continuous: its peak is {} m/s² and the jerk's {} m/s³ (exact) at {} rpm.",
+            sig(a),
+            sig(j),
+            sig(k.speed_rpm)
+        ),
+        (_, _, Some(s)) => format!(
+            "The acceleration steps (lines meeting arcs) up to {} m/s² at {} rpm (exact); the jerk is impulsive there.",
+            sig(s),
+            sig(k.speed_rpm)
+        ),
+        _ => "The acceleration is impulsive at the sharp corners.".to_string(),
+    };
+    let rocking = k.rocking_moment_nm.map_or(String::new(), |m| {
+        format!(
+            " The sliders' inertial forces rock the capsule with a moment of amplitude {} mN·m (sampled, {} angles per revolution).",
+            sig(m * 1e3),
+            k.rocking_samples
+        )
+    });
+    if k.speed_rpm > 0.0 {
+        md.line(&format!("{peaks}{rocking}"));
+    }
 }
 
 fn duty_section(md: &mut Md, d: &ReportData) {

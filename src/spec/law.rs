@@ -194,8 +194,8 @@ impl LawSection {
                     .collect::<Result<_, _>>()?
             }
         };
-        let law = camdesign::polyline_with_laws(pitch_radius, &corners, &fillets, &laws)
-            .map_err(|e| {
+        let law = camdesign::polyline_with_laws(pitch_radius, &corners, &fillets, &laws).map_err(
+            |e| {
                 // a fillet refused next to a smooth piece is the blend's fault, not the corner's
                 if let LawError::BadCorner { corner, .. } = &e {
                     let n = laws.len();
@@ -211,7 +211,8 @@ impl LawSection {
                     }
                 }
                 law_error(e, blend_key, Some("law.points"))
-            })?;
+            },
+        )?;
         Ok((law, LawKind::Polyline { corners: pts.len() }))
     }
 }

@@ -55,9 +55,10 @@ impl Objective {
 /// linear in the lengths for a fixed law, so the fall and rise angle limits stay linear rows.
 /// It meets a dwell or another smooth piece tangentially (no fillet there); its smallest
 /// radius of curvature (certified, [`camdesign::Smooth::min_radius`]) is what `min_blend`
-/// and the follower tip radius bound. A smooth piece meeting a line piece makes a sharp slope
-/// corner (its fillet is not solved), so a line rise with a smooth fall (or the reverse)
-/// needs `min_blend = 0` and no follower tip radius.
+/// and the follower tip radius bound. A smooth piece meeting a line piece makes a slope
+/// corner, which the optimiser's jump model leaves sharp (the builder's fillet there is not
+/// modelled in it yet), so a line rise with a smooth fall (or the reverse) needs
+/// `min_blend = 0` and no follower tip radius.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct JumpLaws {
     /// Law of every rise (retraction).
@@ -262,7 +263,7 @@ impl Problem {
                     "min_blend_mm",
                     l.min_blend * 1e3,
                     &format!(
-                        "a {} rise meets a {} fall at sharp slope corners (a fillet next to a smooth piece is not solved), so the smallest radius is 0: set min_blend_mm = 0 and no follower tip radius, or make both laws smooth",
+                        "a {} rise meets a {} fall at slope corners, which the optimiser leaves sharp (it does not model their fillets yet), so the smallest radius is 0: set min_blend_mm = 0 and no follower tip radius, or make both laws smooth",
                         self.laws.rise, self.laws.fall
                     ),
                 );

@@ -182,8 +182,7 @@ pub fn verify(
                 }
             }
         }
-        // only a limit that needs the drive model fails without it (it does not yet take
-        // smooth motion laws)
+        // only a limit that needs the drive model fails without it
         Err(e)
             if l.min_separation_margin.is_some()
                 || l.max_motor_torque.is_some()

@@ -29,46 +29,35 @@ fn slope_at(law: &CamLaw, r: f64) -> SlopeAt {
 }
 
 /// The exact peaks of a slider's motion at cam speed `omega` (rad/s): see
-/// [`KinematicPeaks`].
+/// [`KinematicPeaks`]. The peak acceleration and jerk are camdesign's
+/// ([`CamLaw::peak_acceleration`], [`CamLaw::peak_jerk`]); the sup of a stepping acceleration
+/// is the largest of every segment's closed-form sup of `|h''|` (0 on a line, `R²/q³` at an
+/// arc's end farther from its centre, [`camdesign::SmoothSpan::peak_d2h`] on a smooth clip).
 pub fn kinematic_peaks(law: &CamLaw, omega: f64) -> KinematicPeaks {
     let r = law.pitch_radius();
-    let sharp = !law.corners().is_empty();
-    // sup |h''| and |h'''| (1/m, 1/m²) of each segment, closed form: 0 on a line; on an arc
-    // `|h''| = R²/q³` and `|h'''| = 3R²|u|/q⁵` grow with the distance `|u|` from its centre, so
-    // both peak at its farther end; a smooth piece's `c_a |Δh|/Δs²` and `c_j |Δh|/Δs³` (every
-    // clip of a pitch law is part of a piece the law holds whole, so the largest over the
-    // segments is the law's)
-    let peaks: Vec<(f64, f64)> = law
+    let sup = law
         .segments()
         .iter()
         .map(|g| match g {
-            Segment::Line(_) => (0.0, 0.0),
+            Segment::Line(_) => Some(0.0),
             Segment::Arc(a) => {
                 let s = if (a.s0 - a.cs).abs() >= (a.s1 - a.cs).abs() {
                     a.s0
                 } else {
                     a.s1
                 };
-                (a.d2h(s).abs(), a.d3h(s).abs())
+                Some(a.d2h(s).abs())
             }
-            Segment::Smooth(p) => (p.piece.peak_d2h(), p.piece.peak_d3h()),
+            Segment::Smooth(p) => p.peak_d2h().map(|(v, _)| v),
         })
-        .collect();
-    let acc = peaks.iter().map(|p| p.0).fold(0.0, f64::max);
-    let jerk = peaks.iter().map(|p| p.1).fold(0.0, f64::max);
-    let segs = law.segments();
-    let n = segs.len();
-    let continuous = !sharp
-        && (0..n).all(|j| {
-            let (prev, cur) = (&segs[(j + n - 1) % n], &segs[j]);
-            (cur.d2h(cur.start()) - prev.d2h(prev.end())).abs() <= 1e-9 * acc + 1e-300
-        });
-    let (a2, a3) = (omega * omega * r * r, (omega * r).abs().powi(3));
+        .try_fold(0.0f64, |m, v| v.map(|v| m.max(v)));
     KinematicPeaks {
-        continuous,
-        acceleration: continuous.then_some(a2 * acc),
-        jerk: continuous.then_some(a3 * jerk),
-        acceleration_sup: (!sharp).then_some(a2 * acc),
+        continuous: law.acceleration_is_continuous(),
+        acceleration: law.peak_acceleration(omega).map(|p| p.value),
+        jerk: law.peak_jerk(omega).map(|p| p.value),
+        acceleration_sup: sup
+            .filter(|_| law.corners().is_empty())
+            .map(|v| omega * omega * r * r * v),
     }
 }
 

@@ -216,7 +216,11 @@ fn design_section(md: &mut Md, d: &ReportData) {
         md.image(p);
     }
     let k = &d.analysis.kinematics;
-    let peaks = match (k.max_acceleration_m_s2, k.max_jerk_m_s3, k.acceleration_sup_m_s2) {
+    let peaks = match (
+        k.max_acceleration_m_s2,
+        k.max_jerk_m_s3,
+        k.acceleration_sup_m_s2,
+    ) {
         (Some(a), Some(j), _) => format!(
             "The acceleration is continuous: its peak is {} m/s² and the jerk's {} m/s³ (exact) at {} rpm.",
             sig(a),

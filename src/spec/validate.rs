@@ -439,7 +439,7 @@ impl SpecFile {
         )?);
         if !laws.is_lines() && !laws.is_smooth() {
             let why = format!(
-                "a {} rise meets a {} fall at sharp slope corners (a fillet next to a smooth piece is not solved), so the law's smallest radius is 0",
+                "a {} rise meets a {} fall at slope corners, which the optimiser leaves sharp (it does not model their fillets yet), so the law's smallest radius is 0",
                 laws.rise, laws.fall
             );
             if min_blend > 0.0 {

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use camdesign::{CamLaw, IdealThrust, SmoothedThrust};
+use camdesign::{CamLaw, IdealThrust, LiftCurve, Segment, SmoothedThrust};
 
 use crate::json::analysis::*;
 use crate::spec::{Design, LawKind, Spec};
@@ -26,6 +26,52 @@ fn slope_at(law: &CamLaw, r: f64) -> SlopeAt {
         max_rise_angle_deg: law.max_rise_angle(r).to_degrees(),
         max_fall_angle_deg: law.max_fall_angle(r).to_degrees(),
     }
+}
+
+/// The exact peaks of a slider's motion at cam speed `omega` (rad/s): see
+/// [`KinematicPeaks`]. The peak acceleration and jerk are camdesign's
+/// ([`CamLaw::peak_acceleration`], [`CamLaw::peak_jerk`]); the sup of a stepping acceleration
+/// is the largest of every segment's closed-form sup of `|h''|` (0 on a line, `R²/q³` at an
+/// arc's end farther from its centre, [`camdesign::SmoothSpan::peak_d2h`] on a smooth clip).
+pub fn kinematic_peaks(law: &CamLaw, omega: f64) -> KinematicPeaks {
+    let r = law.pitch_radius();
+    let sup = law
+        .segments()
+        .iter()
+        .map(|g| match g {
+            Segment::Line(_) => Some(0.0),
+            Segment::Arc(a) => {
+                let s = if (a.s0 - a.cs).abs() >= (a.s1 - a.cs).abs() {
+                    a.s0
+                } else {
+                    a.s1
+                };
+                Some(a.d2h(s).abs())
+            }
+            Segment::Smooth(p) => p.peak_d2h().map(|(v, _)| v),
+        })
+        .try_fold(0.0f64, |m, v| v.map(|v| m.max(v)));
+    KinematicPeaks {
+        continuous: law.acceleration_is_continuous(),
+        acceleration: law.peak_acceleration(omega).map(|p| p.value),
+        jerk: law.peak_jerk(omega).map(|p| p.value),
+        acceleration_sup: sup
+            .filter(|_| law.corners().is_empty())
+            .map(|v| omega * omega * r * r * v),
+    }
+}
+
+/// The peaks of a slider's motion, exact (closed form per segment).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KinematicPeaks {
+    /// No sharp corner and no step of `d²h/ds²` at any joint.
+    pub continuous: bool,
+    /// Peak `|acceleration|`, m/s², where it is continuous.
+    pub acceleration: Option<f64>,
+    /// Peak `|jerk|`, m/s³, where the acceleration is continuous.
+    pub jerk: Option<f64>,
+    /// Largest `|acceleration|` whether or not it steps, m/s²; `None` with sharp corners.
+    pub acceleration_sup: Option<f64>,
 }
 
 /// Builds the report of a validated design.
@@ -114,6 +160,21 @@ pub fn report(d: &Design, spec_path: &Path) -> AnalysisReport {
             advancing_min: ideal.advancing_range.0,
             advancing_max: ideal.advancing_range.1,
             smoothed,
+        },
+        kinematics: {
+            let omega = d.speed_rpm * std::f64::consts::TAU / 60.0;
+            let k = kinematic_peaks(law, omega);
+            let mass = d.mass;
+            let rocking = optimizer::rocking_amplitude(law, d.sliders, mass, omega);
+            KinematicsReport {
+                speed_rpm: d.speed_rpm,
+                acceleration_continuous: k.continuous,
+                max_acceleration_m_s2: k.acceleration,
+                max_jerk_m_s3: k.jerk,
+                acceleration_sup_m_s2: k.acceleration_sup,
+                rocking_moment_nm: rocking.is_finite().then_some(rocking),
+                rocking_samples: optimizer::rocking_samples(d.sliders),
+            }
         },
     }
 }

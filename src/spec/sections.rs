@@ -126,7 +126,8 @@ pub enum JumpsSpec {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OptimizeSection {
-    /// `asymmetry` (default), `ideal-thrust`, `viscoelastic-thrust`, `min-ripple`, `min-peak-torque`.
+    /// `asymmetry` (default), `ideal-thrust`, `viscoelastic-thrust`, `min-ripple`,
+    /// `min-peak-torque`, `min-rocking`.
     #[serde(default = "default_objective")]
     pub objective: String,
     /// `oscar` (default) or `fall-chain`.
@@ -185,6 +186,8 @@ pub struct LimitsSection {
     pub max_ripple_cv: Option<f64>,
     /// Smallest follower contact margin at the speed, N.
     pub min_separation_margin_n: Option<f64>,
+    /// Largest amplitude of the sliders' rocking moment at the speed (sampled), mN·m.
+    pub max_rocking_moment_mnm: Option<f64>,
 }
 
 fn default_rise() -> f64 {
@@ -236,6 +239,14 @@ pub struct LawSection {
     /// polyline: corners `[theta_deg, h_mm]` (read as lists of any length so that a corner
     /// of one or three numbers gets a message naming it).
     pub points: Option<Vec<Vec<f64>>>,
+    /// polyline: the motion law of every piece, piece `i` from corner `i` to corner `i + 1`
+    /// (the last closes to 360°): `line` (default), `cycloidal`, `harmonic`, `poly345`,
+    /// `poly4567`, `modified-sine`, `modified-trapezoid`.
+    pub laws: Option<Vec<String>>,
+    /// oscar: the motion law of every rise (default `line`).
+    pub rise_law: Option<String>,
+    /// oscar: the motion law of every fall (default `line`).
+    pub fall_law: Option<String>,
 }
 
 /// `[wall]`: friction limits per slider.

@@ -67,6 +67,29 @@ struct OnLine {
     clipped: bool,
 }
 
+/// Relative width (of the abscissae involved) within which `s = r θ − off` is taken to be a
+/// piece's end.
+const END_SNAP: f64 = 4.0 * f64::EPSILON;
+
+/// The abscissa `s = rθ − off` of a slider on piece `p`, clamped to the piece, and a piece end
+/// where it comes within a few ulps of it: `rθ − off` carries the round-off of both terms
+/// (about an ulp of `s`), and next to a steep end of a small fillet with inertia `|dτ/ds|`
+/// reaches 1e11 N·m/m, so one ulp there moves a 700 N·m torque by 1e-9 of itself. A slider
+/// that enters or leaves a piece at a breakpoint is then at that end exactly (its one-sided
+/// value there), as are sliders whose breakpoints fall within a few ulps of it.
+fn on_piece(p: &SliderPiece, r_theta: f64, off: f64) -> f64 {
+    let s = r_theta - off;
+    let tol = END_SNAP * r_theta.abs().max(off.abs()).max(p.s1.abs());
+    let (d0, d1) = ((s - p.s0).abs(), (s - p.s1).abs());
+    if d0 <= tol && d0 <= d1 {
+        p.s0
+    } else if d1 <= tol {
+        p.s1
+    } else {
+        s.clamp(p.s0, p.s1)
+    }
+}
+
 /// The motor torque of `n` sliders on one set of pieces, between its breakpoints.
 pub(crate) struct TorqueSweep<'a> {
     pieces: &'a [SliderPiece],
@@ -212,8 +235,7 @@ impl<'a> TorqueSweep<'a> {
             if clip && !p.drives {
                 continue;
             }
-            let s = (r * theta - c.off).clamp(p.s0, p.s1);
-            let (v, dv) = self.forces.torque(p, s);
+            let (v, dv) = self.forces.torque(p, on_piece(p, r * theta, c.off));
             t += v;
             d += r * dv;
         }

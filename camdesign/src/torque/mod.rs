@@ -37,6 +37,8 @@
 mod exact;
 mod pieces;
 pub(crate) mod quad;
+#[cfg(test)]
+mod regress;
 
 use std::f64::consts::TAU;
 

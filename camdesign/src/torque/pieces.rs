@@ -378,6 +378,12 @@ impl Forces {
 /// Most cells of one smooth piece's branch and bound (roots or minimum of the balance).
 const MAX_CELLS: usize = 200_000;
 
+/// Relative tolerance of the smallest force balance on a smooth piece (of the larger of it
+/// and the balance at the piece's ends). Each halving of a cell quarters its sag, so this costs
+/// a few cells more than a looser one; the property tests compare the separation margin to
+/// 1e-12 of the largest balance.
+const BALANCE_TOLERANCE: f64 = 1e-14;
+
 impl Forces {
     /// `d/ds` of the force balance, N/m.
     fn balance_slope(&self, g: &Segment, s: f64) -> f64 {
@@ -487,11 +493,14 @@ impl Forces {
     /// The smallest force balance of a smooth segment over `[x, y]` for `motion`, N, and where:
     /// branch and bound as [`Forces::smooth_balance_roots`], a cell discarded once
     /// `min(B(a), B(b)) − M w²/8` (or, where `B` is monotone, its lower end value) is within
-    /// [`super::EXTREME_TOLERANCE`] (relative, plus 1e-12 N) of the best value found.
+    /// [`BALANCE_TOLERANCE`] of the best value found (relative to the larger of it and the
+    /// balance at the ends, plus 1e-15 N): the value is attained and no more than that above
+    /// the true minimum.
     pub(crate) fn smooth_balance_min(&self, g: &Segment, x: f64, y: f64, m: Motion) -> (f64, f64) {
         let b = |s: f64| self.balance(g, s, m);
         let (bx, by) = (b(x), b(y));
         let mut best = if bx <= by { (bx, x) } else { (by, y) };
+        let scale = bx.abs().max(by.abs());
         let mut stack = vec![(x, bx, y, by)];
         let mut cells = 0usize;
         while let Some((a, ba, c, bc)) = stack.pop() {
@@ -503,7 +512,7 @@ impl Forces {
             } else {
                 ba.min(bc) - big_m * w * w / 8.0
             };
-            let tol = super::EXTREME_TOLERANCE * best.0.abs() + 1e-12;
+            let tol = BALANCE_TOLERANCE * best.0.abs().max(scale) + 1e-15;
             let mid = 0.5 * (a + c);
             if lower >= best.0 - tol || mid <= a || mid >= c || cells >= MAX_CELLS {
                 continue;

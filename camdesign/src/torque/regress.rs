@@ -1,6 +1,7 @@
 //! Regression tests of the torque extremes on laws found by the property tests.
 
 use super::*;
+use crate::smooth::{MotionLaw, Smooth, SmoothSpan};
 use crate::{Arc, Bend, Line};
 
 /// Two jumps of filleted lines with 22 µm fillets: each fall (88.6° at the inner radius) ends
@@ -151,4 +152,47 @@ fn extreme_at_a_steep_fillet_end_is_its_one_sided_value() {
         min.value
     );
     assert!(min.gap <= 3.01e-10 * min.value.abs());
+}
+
+/// A line rise and a 34 µm Poly345 fall of 3 mm: with a 0.2 g slider at 6.4 rad/s contact is
+/// lost inside the fall, and the smallest balance (−5.1 N, inside the piece) was reported
+/// 2e-10 N above the minimum a dense scan finds.
+#[test]
+fn smallest_balance_of_a_steep_smooth_fall_is_its_minimum() {
+    let r = 0.008_359_829_018_297_767;
+    let (a, b) = (0.052_492_174_069_982_56, 0.052_526_354_858_302_07);
+    let fall = Smooth::new(a, 0.003, b, 0.0, MotionLaw::Poly345).expect("a valid piece");
+    let law = CamLaw::new(
+        r,
+        vec![
+            Segment::Line(Line::new(0.0, 0.0, a, 0.003)),
+            Segment::Smooth(SmoothSpan::new(fall)),
+        ],
+    )
+    .expect("a valid law");
+    let loads = SliderLoads {
+        mass: 0.0002,
+        spring_rate: 1000.0,
+        preload: 0.5,
+        wall_friction: 0.0,
+        guide_friction: 0.0,
+        contact_friction: 0.0,
+    };
+    let omega = 6.363_990_517_177_53;
+    let model = DriveModel::new(&law, 2, loads, 0.0, 0.005).expect("no self-locking");
+    let sep = model.separation(omega);
+    let n = 400_000;
+    let lowest = (0..=n)
+        .map(|k| {
+            let s = a + (b - a) * k as f64 / n as f64;
+            model.slider_state(s / r, omega).balance
+        })
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        sep.min_margin <= lowest + 1e-12 * lowest.abs(),
+        "{} above the scanned {lowest}",
+        sep.min_margin
+    );
+    let at = model.slider_state(sep.at_theta, omega).balance;
+    assert!((at - sep.min_margin).abs() <= 1e-12 * lowest.abs());
 }

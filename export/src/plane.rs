@@ -123,16 +123,21 @@ fn distance_to_ellipse_arc(a: &Arc, k: f64, x: f64, y: f64) -> f64 {
         let py = a.ch + a.radius * phi.sin();
         (px - x).powi(2) + (py - y).powi(2)
     };
-    const N: usize = 24;
-    let at = |j: usize| lo + (hi - lo) * j as f64 / N as f64;
+    min_distance(lo, hi, 24, d2)
+}
+
+/// `sqrt(min d2)` over `[lo, hi]`: the best of `n + 1` equally spaced samples, its bracket
+/// refined by a golden-section search to about 1e-13 of the span (numerical, not a bound).
+pub(crate) fn min_distance(lo: f64, hi: f64, n: usize, d2: impl Fn(f64) -> f64) -> f64 {
+    let at = |j: usize| lo + (hi - lo) * j as f64 / n as f64;
     let (mut jbest, mut vbest) = (0, d2(lo));
-    for j in 1..=N {
+    for j in 1..=n {
         let v = d2(at(j));
         if v < vbest {
             (jbest, vbest) = (j, v);
         }
     }
-    let (mut a0, mut b0) = (at(jbest.saturating_sub(1)), at((jbest + 1).min(N)));
+    let (mut a0, mut b0) = (at(jbest.saturating_sub(1)), at((jbest + 1).min(n)));
     let g = 0.5 * (5f64.sqrt() - 1.0);
     let (mut c, mut d) = (b0 - g * (b0 - a0), a0 + g * (b0 - a0));
     let (mut fc, mut fd) = (d2(c), d2(d));

@@ -107,31 +107,5 @@ pub(crate) fn distance_to_smooth(p: &SmoothSpan, k: f64, x: f64, y: f64) -> f64 
         let (px, py) = scaled_point(p, k, sigma);
         (px - x).powi(2) + (py - y).powi(2)
     };
-    const N: usize = 32;
-    let at = |j: usize| lo + (hi - lo) * j as f64 / N as f64;
-    let (mut jbest, mut vbest) = (0, d2(lo));
-    for j in 1..=N {
-        let v = d2(at(j));
-        if v < vbest {
-            (jbest, vbest) = (j, v);
-        }
-    }
-    let (mut a0, mut b0) = (at(jbest.saturating_sub(1)), at((jbest + 1).min(N)));
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut c, mut d) = (b0 - g * (b0 - a0), a0 + g * (b0 - a0));
-    let (mut fc, mut fd) = (d2(c), d2(d));
-    while b0 - a0 > 1e-13 * (1.0 + (hi - lo).abs()) {
-        if fc < fd {
-            b0 = d;
-            (d, fd) = (c, fc);
-            c = b0 - g * (b0 - a0);
-            fc = d2(c);
-        } else {
-            a0 = c;
-            (c, fc) = (d, fd);
-            d = a0 + g * (b0 - a0);
-            fd = d2(d);
-        }
-    }
-    vbest.min(fc).min(fd).sqrt()
+    crate::plane::min_distance(lo, hi, 32, d2)
 }

@@ -532,12 +532,13 @@ pub fn solve_sequential(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use approx::assert_relative_eq;
     use std::f64::consts::TAU;
 
-    fn paper_lp(min_blend: f64) -> JumpLp {
+    /// The paper's jump LP (r_in 9 mm, r_p 10 mm, fall ≤ 80°, rise ≤ 45°, stroke 10 mm).
+    pub(crate) fn paper_lp(min_blend: f64) -> JumpLp {
         let r_in: f64 = 9.0;
         let r_p = 10.0;
         JumpLp {

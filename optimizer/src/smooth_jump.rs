@@ -219,22 +219,9 @@ mod tests {
     use super::*;
     use approx::assert_relative_eq;
     use camdesign::MotionLaw;
-    use std::f64::consts::TAU;
 
     fn lp(min_blend: f64) -> JumpLp {
-        let (r_in, r_p) = (9.0f64, 10.0);
-        JumpLp {
-            period: TAU * r_p,
-            stroke: (10.0, 10.0),
-            fall_slope_max: r_in * 80f64.to_radians().tan() / r_p,
-            rise_slope_max: r_in * 45f64.to_radians().tan() / r_p,
-            fall_ratio: vec![1.0],
-            fall_share: vec![1.0],
-            min_blend,
-            min_crest: 0.0,
-            min_dwell: 0.0,
-            separation_bounds: vec![None],
-        }
+        crate::lp::tests::paper_lp(min_blend)
     }
 
     const CYCLOIDAL: JumpLaws = JumpLaws {

@@ -452,6 +452,19 @@ impl Forces {
         roots
     }
 
+    /// A lower bound of the balance over the cell `[a, c]` from its end values: the smaller end
+    /// where the slope at `a` exceeds what the curvature bound `M` allows to turn within the
+    /// cell (monotone), else `min(B(a), B(c)) − M w²/8`.
+    fn balance_cell_lower(&self, g: &Segment, (a, ba): (f64, f64), (c, bc): (f64, f64)) -> f64 {
+        let w = c - a;
+        let big_m = self.balance_curvature_bound(g, a, c);
+        if self.balance_slope(g, a).abs() > big_m * w {
+            ba.min(bc)
+        } else {
+            ba.min(bc) - big_m * w * w / 8.0
+        }
+    }
+
     /// Whether the force balance of a smooth segment stays ≥ 0 over `[x, y]` for `motion`,
     /// proven by branch and bound as [`Forces::smooth_balance_min`] but stopping at the first
     /// negative value (false) or once every cell's lower bound is ≥ 0 (true); a cell left
@@ -466,13 +479,7 @@ impl Forces {
         let mut cells = 0usize;
         while let Some((a, ba, c, bc)) = stack.pop() {
             cells += 1;
-            let w = c - a;
-            let big_m = self.balance_curvature_bound(g, a, c);
-            let lower = if self.balance_slope(g, a).abs() > big_m * w {
-                ba.min(bc)
-            } else {
-                ba.min(bc) - big_m * w * w / 8.0
-            };
+            let lower = self.balance_cell_lower(g, (a, ba), (c, bc));
             if lower >= 0.0 {
                 continue;
             }
@@ -505,13 +512,7 @@ impl Forces {
         let mut cells = 0usize;
         while let Some((a, ba, c, bc)) = stack.pop() {
             cells += 1;
-            let w = c - a;
-            let big_m = self.balance_curvature_bound(g, a, c);
-            let lower = if self.balance_slope(g, a).abs() > big_m * w {
-                ba.min(bc)
-            } else {
-                ba.min(bc) - big_m * w * w / 8.0
-            };
+            let lower = self.balance_cell_lower(g, (a, ba), (c, bc));
             let tol = BALANCE_TOLERANCE * best.0.abs().max(scale) + 1e-15;
             let mid = 0.5 * (a + c);
             if lower >= best.0 - tol || mid <= a || mid >= c || cells >= MAX_CELLS {

@@ -1,9 +1,10 @@
 //! Tests of the outer search and the verification (brute forces and closed forms).
 
 use super::*;
-use crate::problem::{Capsule, JumpLaws, Limits};
+use crate::problem::{Capsule, Family, JumpLaws, Limits};
 use crate::verify::verify;
-use camdesign::stickslip::WallParams;
+use camdesign::stickslip::{StickSlipSettings, WallModel, WallParams, simulate_capsule};
+use camdesign::{DriveModel, IdealThrust, SliderLoads};
 use camdesign::{OscarParams, oscar};
 
 fn capsule(spring: f64, mass: f64) -> Capsule {
@@ -192,7 +193,7 @@ fn optimize_beats_brute_force_when_torque_binds() {
 #[test]
 fn fall_chain_search_beats_a_grid_of_its_outer_space() {
     // as examples/oscar-torque-limited.toml: the torque limit binds and the best fall is a
-    // chain; the two Nelder–Mead starts must reach the best point of a 25 × 25 grid over
+    // chain; the global search must reach the best point of a 25 × 25 grid over
     // the same outer space (fall shape, preload), every point meeting every limit
     let mut l = limits();
     l.min_blend = 0.0003;
@@ -205,14 +206,14 @@ fn fall_chain_search_beats_a_grid_of_its_outer_space() {
         };
         let j = &optimize(&p).unwrap().per_jumps[0];
         assert!(j.verified, "k = {k}: {:?}", j.checks);
-        let grid = Search::new(&p, k);
+        let grid = Search::with_designs(&p, k, Designs::default());
         for a in 0..25 {
             for b in 0..25 {
-                grid.evaluate(&[a as f64 / 24.0, b as f64 / 24.0]);
+                grid.point(&[a as f64 / 24.0, b as f64 / 24.0]);
             }
         }
-        let best = grid.best.borrow().as_ref().map(|c| c.score);
-        let brute = best.expect("the grid found a feasible point");
+        let best = grid.best_feasible(grid.active_limits(), 1);
+        let brute = best.first().expect("the grid found a feasible point").score;
         let v = j.value.unwrap();
         assert!(v >= brute - 1e-6, "k = {k}: search {v} < grid {brute}");
     }

@@ -1,0 +1,321 @@
+//! The global outer search: a deterministic space-filling set of starts over the outer box,
+//! evaluated in parallel, then Nelder–Mead refinements (argmin) from the best starts under the
+//! problem's nonlinear limits, under none of them (the free optimum) and under each set with
+//! one limit dropped, then a final polish from the best verified-feasible design.
+//!
+//! Every point's designs are a pure function of the point (the LP starts from the same
+//! angles whatever was evaluated before), cached by the point's bits, so the set of evaluated
+//! designs — and so the result, chosen from all of them by score with the point's bits as the
+//! tie-break — is the same for any number of threads.
+
+use argmin::core::{CostFunction, Error as ArgminError, Executor, State};
+use argmin::solver::neldermead::NelderMead;
+use rayon::prelude::*;
+
+use super::point::{Search, limit};
+use crate::outcome::SearchStop;
+
+/// Nelder–Mead iteration budget of one refinement run.
+const MAX_ITERS: u64 = 200;
+/// Refinements started per limit set, from its best distinct starts: more where a design's
+/// figures are closed forms of the law (cheap), fewer where each needs the exact torque, a
+/// rocking moment or a simulation.
+const RUNS_PER_SET: (usize, usize) = (4, 2);
+/// Weight of the normalised violation (and of a step outside the unit box) in a run's cost.
+const PENALTY: f64 = 10.0;
+
+/// The default number of space-filling starts (`[optimize] starts`) where a design's figures
+/// are closed forms of the law, and where they need the exact torque, a rocking moment or a
+/// simulation.
+pub const DEFAULT_STARTS: (usize, usize) = (256, 64);
+
+/// What the global search did for one jump count.
+#[derive(Debug, Clone)]
+pub(super) struct GlobalRun {
+    /// Why each refinement stopped, in a fixed order.
+    pub(super) stops: Vec<SearchStop>,
+    /// Space-filling starts evaluated.
+    pub(super) starts: usize,
+    /// Refinement runs.
+    pub(super) refinements: usize,
+}
+
+/// Points of the scan of one coordinate in a sweep (cheap, costly figures).
+const SCAN_POINTS: (usize, usize) = (64, 16);
+/// Coordinate sweeps after the refinements.
+const SWEEPS: usize = 2;
+/// Golden-section steps between two scan points (to about 1e-10 of the coordinate).
+const GOLDEN_STEPS: usize = 40;
+
+/// Moves coordinate `i` of `p` to the best point of a scan of `n + 1` points over [0, 1] and
+/// a golden-section search between the scan points beside it (the others fixed).
+fn sweep(cost: &RunCost, p: &mut [f64], i: usize, n: usize) {
+    let at = |x: f64, p: &[f64]| {
+        let mut q = p.to_vec();
+        q[i] = x;
+        cost.at(&q)
+    };
+    let xs: Vec<f64> = (0..=n).map(|j| j as f64 / n as f64).collect();
+    let vals: Vec<f64> = xs.par_iter().map(|&x| at(x, p)).collect();
+    let (mut best_x, mut best_v) = (p[i], at(p[i], p));
+    let mut j_best = None;
+    for (j, (&x, &v)) in xs.iter().zip(&vals).enumerate() {
+        if v < best_v {
+            (best_x, best_v, j_best) = (x, v, Some(j));
+        }
+    }
+    let centre = best_x;
+    let h = 1.0 / n as f64;
+    let (mut a, mut b) = ((centre - h).max(0.0), (centre + h).min(1.0));
+    if j_best.is_none() {
+        // the scan found nothing better: search around the current point
+        (a, b) = ((centre - h).max(0.0), (centre + h).min(1.0));
+    }
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut c, mut e) = (b - g * (b - a), a + g * (b - a));
+    let (mut fc, mut fe) = (at(c, p), at(e, p));
+    for _ in 0..GOLDEN_STEPS {
+        if fc < fe {
+            (b, e, fe) = (e, c, fc);
+            c = b - g * (b - a);
+            fc = at(c, p);
+        } else {
+            (a, c, fc) = (c, e, fe);
+            e = a + g * (b - a);
+            fe = at(e, p);
+        }
+    }
+    for (x, v) in [(c, fc), (e, fe)] {
+        if v < best_v {
+            (best_x, best_v) = (x, v);
+        }
+    }
+    p[i] = best_x;
+}
+
+/// The outer coordinates a search moves, and the value of the ones it does not.
+#[derive(Debug, Clone)]
+pub(super) struct Space {
+    /// Indices of the moving coordinates in the full point (fall shape, preload, dwell,
+    /// fillet floor).
+    active: Vec<usize>,
+    /// The full point's fixed values (the preload coordinate 0, the least preload, where
+    /// nothing depends on the preload).
+    template: Vec<f64>,
+}
+
+impl Space {
+    pub(super) fn of(search: &Search) -> Space {
+        let mut active = vec![0];
+        if search.preload_matters() {
+            active.push(1);
+        }
+        if search.searches_dwell() {
+            active.push(2);
+        }
+        if search.searches_fillets() {
+            active.push(3);
+        }
+        Space {
+            active,
+            template: vec![1.0, 0.0, 0.0, 0.0],
+        }
+    }
+
+    fn dims(&self) -> usize {
+        self.active.len()
+    }
+
+    /// The full point of active coordinates `p` (not clamped).
+    fn full(&self, p: &[f64]) -> Vec<f64> {
+        let mut u = self.template.clone();
+        for (&i, &x) in self.active.iter().zip(p) {
+            u[i] = x;
+        }
+        u
+    }
+
+    /// The space-filling starts: the box's corners, its centre and `n` Halton points
+    /// (bases 2, 3, 5, 7), as full points.
+    fn starts(&self, n: usize) -> Vec<Vec<f64>> {
+        let d = self.dims();
+        let mut pts: Vec<Vec<f64>> = (0..1usize << d)
+            .map(|c| (0..d).map(|i| ((c >> i) & 1) as f64).collect())
+            .collect();
+        pts.push(vec![0.5; d]);
+        const BASES: [u64; 4] = [2, 3, 5, 7];
+        for k in 1..=n as u64 {
+            pts.push((0..d).map(|i| radical_inverse(k, BASES[i])).collect());
+        }
+        pts.iter().map(|p| self.full(p)).collect()
+    }
+}
+
+/// The van der Corput radical inverse of `k` in `base`, in [0, 1).
+fn radical_inverse(mut k: u64, base: u64) -> f64 {
+    let (mut inv, mut f) = (0.0, 1.0 / base as f64);
+    while k > 0 {
+        inv += (k % base) as f64 * f;
+        k /= base;
+        f /= base as f64;
+    }
+    inv
+}
+
+/// A run's cost: minus the score of the point's best design under the run's limits, plus the
+/// penalty of their violation and of a step outside the unit box.
+struct RunCost<'s, 'a> {
+    search: &'s Search<'a>,
+    space: &'s Space,
+    mask: u8,
+}
+
+impl RunCost<'_, '_> {
+    fn at(&self, p: &[f64]) -> f64 {
+        let outside: f64 = p.iter().map(|&x| (x - x.clamp(0.0, 1.0)).abs()).sum();
+        let alts = self.search.point(&self.space.full(p));
+        match self.search.assess(&alts, self.mask) {
+            None => 1e3 + outside,
+            Some(a) => -a.score + PENALTY * a.violation + PENALTY * outside,
+        }
+    }
+}
+
+impl CostFunction for RunCost<'_, '_> {
+    type Param = Vec<f64>;
+    type Output = f64;
+    fn cost(&self, p: &Vec<f64>) -> Result<f64, ArgminError> {
+        Ok(self.at(p))
+    }
+}
+
+/// One Nelder–Mead refinement from `start` (active coordinates) with initial steps `step`.
+fn refine(search: &Search, space: &Space, mask: u8, start: &[f64], step: f64) -> SearchStop {
+    let d = start.len();
+    let mut simplex = vec![start.to_vec()];
+    for i in 0..d {
+        let mut v = start.to_vec();
+        v[i] = if v[i] + step <= 1.0 {
+            v[i] + step
+        } else {
+            v[i] - step
+        };
+        simplex.push(v);
+    }
+    let cost = RunCost {
+        search,
+        space,
+        mask,
+    };
+    match NelderMead::new(simplex).with_sd_tolerance(1e-11) {
+        Ok(nm) => match Executor::new(cost, nm)
+            .configure(|s| s.max_iters(MAX_ITERS))
+            .run()
+        {
+            Ok(res) => SearchStop::from_status(res.state().get_termination_status()),
+            Err(e) => SearchStop::Error(e.to_string()),
+        },
+        Err(e) => SearchStop::Error(format!("setup: {e}")),
+    }
+}
+
+/// The limit sets the refinements score against: the problem's, none (the free optimum), and
+/// the problem's with each one dropped (so that a limit the free or a one-less optimum meets
+/// gives that optimum back).
+fn limit_sets(active: u8) -> Vec<u8> {
+    let mut sets = vec![active];
+    if active != 0 {
+        sets.push(0);
+    }
+    if active.count_ones() >= 2 {
+        for bit in [
+            limit::DRIVE,
+            limit::BRAKE,
+            limit::RIPPLE,
+            limit::ROCKING,
+            limit::SEPARATION,
+        ] {
+            if active & bit != 0 {
+                sets.push(active & !bit);
+            }
+        }
+    }
+    sets
+}
+
+/// Runs the global search of one jump count: every design it evaluates lands in the search's
+/// cache, from which the caller picks the best.
+pub(super) fn run(search: &Search, starts: Option<usize>) -> GlobalRun {
+    let cheap = search.cheap();
+    let pick = |(a, b): (usize, usize)| if cheap { a } else { b };
+    let starts = starts.unwrap_or(pick(DEFAULT_STARTS));
+    let runs_per_set = pick(RUNS_PER_SET);
+    let space = Space::of(search);
+    let d = space.dims();
+    let points = space.starts(starts);
+    let alts: Vec<_> = points.par_iter().map(|u| search.point(u)).collect();
+    let active = search.active_limits();
+    let step = 0.5 / (starts.max(1) as f64).powf(1.0 / d as f64);
+    let mut runs: Vec<(u8, Vec<f64>, f64)> = Vec::new();
+    for mask in limit_sets(active) {
+        let mut ranked: Vec<(f64, usize)> = alts
+            .iter()
+            .enumerate()
+            .filter_map(|(i, a)| {
+                search
+                    .assess(a, mask)
+                    .map(|s| (-s.score + PENALTY * s.violation, i))
+            })
+            .collect();
+        ranked.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        for &(_, i) in ranked.iter().take(runs_per_set) {
+            let start: Vec<f64> = space.active.iter().map(|&k| points[i][k]).collect();
+            if !runs.iter().any(|r| r.0 == mask && r.1 == start) {
+                runs.push((mask, start, step));
+            }
+        }
+    }
+    let mut stops: Vec<SearchStop> = runs
+        .par_iter()
+        .map(|(mask, start, step)| refine(search, &space, *mask, start, *step))
+        .collect();
+    // a last refinement under the problem's limits from the best design met so far: a
+    // Nelder–Mead polish, then coordinate sweeps (a scan of each coordinate with the others
+    // fixed, and a golden-section search between the scan points around its best), which
+    // reach the cusps that a piecewise objective such as the ripple has along the lines
+    // where a span is a whole number of slider spacings
+    let mut refinements = runs.len();
+    let best_start = |search: &Search| {
+        search.best_feasible(active, 1).into_iter().next().map(|b| {
+            space
+                .active
+                .iter()
+                .map(|&k| f64::from_bits(b.key[k]))
+                .collect::<Vec<f64>>()
+        })
+    };
+    if let Some(start) = best_start(search) {
+        stops.push(refine(search, &space, active, &start, 0.25 * step));
+        refinements += 1;
+    }
+    let scan = pick(SCAN_POINTS);
+    for _ in 0..SWEEPS {
+        let Some(mut p) = best_start(search) else {
+            break;
+        };
+        let cost = RunCost {
+            search,
+            space: &space,
+            mask: active,
+        };
+        for i in 0..d {
+            sweep(&cost, &mut p, i, scan);
+        }
+        refinements += 1;
+    }
+    GlobalRun {
+        stops,
+        starts: points.len(),
+        refinements,
+    }
+}

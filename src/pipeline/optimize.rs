@@ -20,7 +20,7 @@ pub fn problem(spec: &Spec) -> Result<Problem, crate::spec::SpecError> {
 
 /// Runs the optimiser on a problem, mapping bad data to a spec error at `[limits]`.
 pub fn solve(spec: &Spec, p: &Problem) -> anyhow::Result<OptimizeResult> {
-    optimizer::optimize(p).map_err(|e| {
+    optimizer::optimize_with(p, &spec.design.search).map_err(|e| {
         spec.error_at(SpecKey::Limits.as_str(), e.to_string())
             .into()
     })
@@ -72,7 +72,7 @@ pub fn pareto(spec: &Spec, which: ParetoLimit, points: usize) -> anyhow::Result<
             )
             .into());
     }
-    pareto_csv(&p, which, points)
+    pareto_csv(&p, &spec.design.search, which, points)
 }
 
 /// Which limit a Pareto front sweeps.
@@ -113,14 +113,19 @@ fn pareto_metric(p: &Problem, j: &JumpResult, which: ParetoLimit) -> Option<f64>
 
 /// The Pareto front as CSV: the limit from the value of the optimum without it (where it does
 /// not bind) down to 30 % of that value (torque) or 10 % (ripple, rocking), in `points` steps.
-pub fn pareto_csv(p: &Problem, which: ParetoLimit, points: usize) -> anyhow::Result<String> {
+pub fn pareto_csv(
+    p: &Problem,
+    search: &optimizer::SearchSettings,
+    which: ParetoLimit,
+    points: usize,
+) -> anyhow::Result<String> {
     let mut free = p.clone();
     match which {
         ParetoLimit::Ripple => free.limits.max_ripple_cv = None,
         ParetoLimit::Torque => free.limits.max_motor_torque = None,
         ParetoLimit::Rocking => free.limits.max_rocking_moment = None,
     }
-    let r0 = optimizer::optimize(&free)?;
+    let r0 = optimizer::optimize_with(&free, search)?;
     let Some(b0) = r0.best else {
         return Err(Infeasible(
             "the problem is infeasible even without the swept limit: no Pareto front".into(),
@@ -143,7 +148,7 @@ pub fn pareto_csv(p: &Problem, which: ParetoLimit, points: usize) -> anyhow::Res
             ParetoLimit::Torque => q.limits.max_motor_torque = Some(limit),
             ParetoLimit::Rocking => q.limits.max_rocking_moment = Some(limit),
         }
-        let r = optimizer::optimize(&q)?;
+        let r = optimizer::optimize_with(&q, search)?;
         match r.best.map(|b| &r.per_jumps[b]) {
             Some(j) => {
                 csv += &format!(

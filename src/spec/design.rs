@@ -73,6 +73,8 @@ pub struct Design {
     pub starting_undercut: Option<String>,
     /// The optimisation problem, when `[optimize]` is given.
     pub problem: Option<optimizer::Problem>,
+    /// The optimiser's search budget (`[optimize] starts`).
+    pub search: optimizer::SearchSettings,
     /// Cam ring and export settings, when `[cam_body]` is given.
     pub export: Option<ExportSettings>,
     /// Cam surface touched by the tip (equal to the law for a knife edge).

@@ -6,6 +6,9 @@ use super::*;
 use crate::format::show;
 use camdesign::LawError;
 
+/// The most space-filling starts `[optimize] starts` may ask for (per jump count).
+pub const MAX_STARTS: i64 = 100_000;
+
 impl SpecFile {
     /// Checks every value and builds the SI design. `stem` names a design without `name`.
     pub fn validate(&self, stem: &str) -> Result<Design, Invalid> {
@@ -170,10 +173,12 @@ impl SpecFile {
             speed_rpm: speed,
             starting_undercut,
             problem: None,
+            search: optimizer::SearchSettings::default(),
             export: None,
         })
         .and_then(|mut d| {
             d.problem = self.problem(&d)?;
+            d.search = self.search_settings()?;
             d.export = self.export_settings(&d)?;
             Ok(d)
         })
@@ -348,6 +353,21 @@ impl SpecFile {
             ),
             feed: feed * 1e-3 / 60.0,
         }))
+    }
+
+    /// The search budget of `[optimize]`: `starts` from 1 to [`MAX_STARTS`].
+    fn search_settings(&self) -> Result<optimizer::SearchSettings, Invalid> {
+        let starts = match self.optimize.as_ref().and_then(|o| o.starts) {
+            None => None,
+            Some(n) if (1..=MAX_STARTS).contains(&n) => Some(n as usize),
+            Some(n) => {
+                return Err(invalid(
+                    "optimize.starts",
+                    format!("{n} must be a whole number from 1 to {MAX_STARTS}"),
+                ));
+            }
+        };
+        Ok(optimizer::SearchSettings { starts })
     }
 
     /// The optimisation problem of `[optimize]` and `[limits]`, if asked.

@@ -25,7 +25,12 @@
 //!   checked with a stated tolerance (on the torque limits a negative one: the proven error
 //!   bound of the exact extreme, so a ✓ holds for the true extreme); an unverified design is
 //!   never reported.
+//! - **Bound** ([`bound`]): a proven upper bound on `Δd` over every law of the family under the
+//!   geometric limits (branch and bound over the slope angles, certified by weak duality), so
+//!   a result can say how far it is from the best any design could do, and an infeasible jump
+//!   count comes with a proof.
 
+pub mod bound;
 mod error;
 pub mod lp;
 mod outcome;
@@ -36,6 +41,7 @@ pub mod simplex;
 mod smooth_jump;
 mod verify;
 
+pub use crate::bound::{AsymmetryBound, asymmetry_bound};
 pub use crate::error::OptimizeError;
 pub use crate::outcome::{JumpStatus, SearchStop};
 pub use crate::problem::{Capsule, Family, JumpLaws, Limits, Objective, Problem};

@@ -475,7 +475,7 @@ impl Posed {
     }
 }
 
-fn csc_from_dense(rows: &[Vec<f64>], ncols: usize) -> CscMatrix<f64> {
+pub(crate) fn csc_from_dense(rows: &[Vec<f64>], ncols: usize) -> CscMatrix<f64> {
     let mut colptr = vec![0usize];
     let mut rowval = Vec::new();
     let mut nzval = Vec::new();

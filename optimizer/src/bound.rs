@@ -106,7 +106,7 @@ use crate::simplex::{self, SimplexOutcome};
 /// The walk stops when the bound is within this of the best design found (`Δd`).
 pub const BOUND_GAP: f64 = 1e-7;
 /// Box budget of one walk.
-pub const MAX_BOXES: usize = 200000;
+pub const MAX_BOXES: usize = 2000;
 /// Relative allowance for the floating-point evaluation of a certificate (see the module doc).
 pub const CERT_REL: f64 = 1e-13;
 /// The root box's upper angles are `atan(m)` widened by this (relative), so a design at the
@@ -334,26 +334,6 @@ impl Vars {
     }
 }
 
-/// `κ_B / τ_B = sin((a − b)/2) / sin((a + b)/2)` (the crest apex's shift per tangent length).
-fn crest_shift(a: f64, b: f64) -> f64 {
-    let s = (0.5 * (a + b)).sin();
-    if s > 0.0 {
-        (0.5 * (a - b)).sin() / s
-    } else {
-        0.0
-    }
-}
-
-/// `c_B / τ_B = 2 sin(a/2) sin(b/2) / sin((a + b)/2)` (the crest's drop per tangent length).
-fn crest_drop(a: f64, b: f64) -> f64 {
-    let s = (0.5 * (a + b)).sin();
-    if s > 0.0 {
-        2.0 * (0.5 * a).sin() * (0.5 * b).sin() / s
-    } else {
-        0.0
-    }
-}
-
 /// A posed relaxation: `min qᵀx`, rows `0..n_eq` equalities, the rest `≤`; `kinds[i]` names
 /// row `i` (`None` for the box's own rows).
 struct Relaxation {
@@ -369,48 +349,77 @@ struct Relaxation {
     offset: f64,
 }
 
-/// The relaxation of the box `lo ≤ α ≤ hi` (angles: rise, then the fall pieces); `point`
-/// poses both box rows on every piece (a point box: the LP of a design at those angles).
+/// `κ_B = sin((a − b)/2) / cos((a + b)/2)`: the crest apex's shift past the sharp corner per
+/// unit radius (lp.rs's `κ_B`), increasing in `a`, decreasing in `b`.
+fn crest_kappa(a: f64, b: f64) -> f64 {
+    (0.5 * (a - b)).sin() / (0.5 * (a + b)).cos()
+}
+
+/// `c_B = 2 sin(a/2) sin(b/2) / cos((a + b)/2)`: the crest's drop below the sharp corner per
+/// unit radius (lp.rs's `c_B`), increasing in both.
+fn crest_c(a: f64, b: f64) -> f64 {
+    2.0 * (0.5 * a).sin() * (0.5 * b).sin() / (0.5 * (a + b)).cos()
+}
+
+/// The relaxation of the box `lo ≤ α ≤ hi` (angles: rise, then the fall pieces) for a fall
+/// chain (`m ≥ 2`, module doc "fall chains"); `point` poses both box rows on every piece (a
+/// point box: the LP of a design at those angles). The variables are those of [`Vars`] with
+/// `l(0)`, `hj(0)` the apex-to-`C_1` horizontal `u_1` and drop `v_1`, `tb()` the crest's
+/// radius `ρ_B`, and the stroke `S` last.
 fn pose(g: &Geometry, lo: &[f64], hi: &[f64], point: bool) -> Relaxation {
     let m = g.m;
     let v = Vars { m };
-    let n = v.count();
+    let (u1, v1, rho_b, s_var, drop) = (v.l(0), v.hj(0), v.tb(), v.count(), v.count() + 1);
+    let n = v.count() + 2;
     let mut eq: Vec<(Vec<(usize, f64)>, f64, Option<RowKind>)> = Vec::new();
     let mut le: Vec<(Vec<(usize, f64)>, f64, Option<RowKind>)> = Vec::new();
-    // period and chain
-    let mut row = vec![(Vars::LW, 1.0), (Vars::LR, 1.0)];
-    row.extend((0..m).map(|j| (v.l(j), 1.0)));
-    eq.push((row, g.period, Some(RowKind::Period)));
-    let mut row: Vec<(usize, f64)> = (0..m).map(|j| (v.hj(j), 1.0)).collect();
-    row.push((Vars::H, -1.0));
-    eq.push((row, 0.0, Some(RowKind::Chain)));
-    for j in 0..m.saturating_sub(1) {
-        eq.push((
-            vec![(v.hj(j), 1.0), (Vars::H, -g.share[j])],
-            0.0,
-            Some(RowKind::Chain),
-        ));
-    }
-    // stroke
     let (a_lo, a_hi, b_lo, b_hi) = (lo[0], hi[0], lo[1], hi[1]);
-    let (g_lo, g_hi) = (crest_drop(a_lo, b_lo), crest_drop(a_hi, b_hi));
+    let (k_lo, k_hi) = (crest_kappa(a_lo, b_hi), crest_kappa(a_hi, b_lo));
+    let (c_lo, c_hi) = (crest_c(a_lo, b_lo), crest_c(a_hi, b_hi));
+    // period: Lw + Lr + u_1 + κ_B ρ_B + Σ_{j≥1} L_j = P, both ways
+    for (k, sign) in [(k_lo, 1.0), (k_hi, -1.0)] {
+        let mut row = vec![
+            (Vars::LW, sign),
+            (Vars::LR, sign),
+            (u1, sign),
+            (rho_b, sign * k),
+        ];
+        row.extend((1..m).map(|j| (v.l(j), sign)));
+        le.push((row, sign * g.period, Some(RowKind::Period)));
+    }
+    // the crest's drop w = c_B ρ_B (both ways), the sharp height H = S + w, S in its range
     let (min_kind, max_kind) = if g.exact {
         (RowKind::Stroke, RowKind::Stroke)
     } else {
         (RowKind::StrokeMin, RowKind::StrokeMax)
     };
-    le.push((
-        vec![(Vars::H, -1.0), (v.tb(), g_lo)],
-        -g.stroke.0,
+    le.push((vec![(drop, 1.0), (rho_b, -c_hi)], 0.0, None));
+    le.push((vec![(drop, -1.0), (rho_b, c_lo)], 0.0, None));
+    eq.push((
+        vec![(Vars::H, 1.0), (s_var, -1.0), (drop, -1.0)],
+        0.0,
         Some(min_kind),
     ));
-    le.push((
-        vec![(Vars::H, 1.0), (v.tb(), -g_hi)],
-        g.stroke.1,
-        Some(max_kind),
+    le.push((vec![(s_var, -1.0)], -g.stroke.0, Some(min_kind)));
+    le.push((vec![(s_var, 1.0)], g.stroke.1, Some(max_kind)));
+    // chain shares of the sharp heights: H_1 = v_1 + w = s_1 H, H_j = s_j H — in the apex's
+    // terms no angle is left in them
+    eq.push((
+        vec![(v1, 1.0), (s_var, -g.share[0]), (drop, 1.0 - g.share[0])],
+        0.0,
+        Some(RowKind::Chain),
     ));
-    // slope limits
-    for j in 0..m {
+    let last_share = 1.0 - g.share[..m - 1].iter().sum::<f64>();
+    for j in 1..m {
+        let share = if j + 1 == m { last_share } else { g.share[j] };
+        eq.push((
+            vec![(v.hj(j), 1.0), (s_var, -share), (drop, -share)],
+            0.0,
+            Some(RowKind::Chain),
+        ));
+    }
+    // slope limits (the first piece's through its box, below)
+    for j in 1..m {
         le.push((
             vec![(v.hj(j), 1.0), (v.l(j), -g.m_f)],
             0.0,
@@ -422,8 +431,18 @@ fn pose(g: &Geometry, lo: &[f64], hi: &[f64], point: bool) -> Relaxation {
         0.0,
         Some(RowKind::RiseAngle),
     ));
-    // the box
-    for i in 0..=m {
+    // the box: the first piece from the apex, v_1 = u_1 tan b − ρ_B (sec b − 1), both ways
+    le.push((
+        vec![(v1, 1.0), (u1, -b_hi.tan()), (rho_b, 1.0 / b_lo.cos() - 1.0)],
+        0.0,
+        Some(RowKind::FallAngle),
+    ));
+    le.push((
+        vec![(v1, -1.0), (u1, b_lo.tan()), (rho_b, 1.0 - 1.0 / b_hi.cos())],
+        0.0,
+        None,
+    ));
+    for i in (0..=m).filter(|&i| i != 1) {
         let (len, ht) = v.piece(i);
         if point || lo[i] > g.root_lo[i] {
             le.push((vec![(len, lo[i].tan()), (ht, -1.0)], 0.0, None));
@@ -432,9 +451,8 @@ fn pose(g: &Geometry, lo: &[f64], hi: &[f64], point: bool) -> Relaxation {
             le.push((vec![(ht, 1.0), (len, -hi[i].tan())], 0.0, None));
         }
     }
-    // radii as tangent lengths
+    // radii: the crest's itself, the others as tangent lengths t ≥ τ_lo ρ_min
     let tan_half = |turn: f64| (0.5 * turn).tan();
-    let blend_kind = RowKind::MinBlend;
     let crest_kind = if g.crest > g.blend {
         RowKind::TipRadius
     } else {
@@ -443,14 +461,10 @@ fn pose(g: &Geometry, lo: &[f64], hi: &[f64], point: bool) -> Relaxation {
     le.push((
         vec![(v.ta(), -1.0)],
         -tan_half(a_lo) * g.blend,
-        Some(blend_kind),
+        Some(RowKind::MinBlend),
     ));
-    le.push((
-        vec![(v.tb(), -1.0)],
-        -tan_half(a_lo + b_lo) * g.crest,
-        Some(crest_kind),
-    ));
-    for j in 0..m.saturating_sub(1) {
+    le.push((vec![(rho_b, -1.0)], -g.crest, Some(crest_kind)));
+    for j in 0..m - 1 {
         let d_min = lo[2 + j] - hi[1 + j];
         let d_max = hi[2 + j] - lo[1 + j];
         let turn_lo = if d_min > 0.0 {
@@ -463,7 +477,7 @@ fn pose(g: &Geometry, lo: &[f64], hi: &[f64], point: bool) -> Relaxation {
         let (need, kind) = if d_min > 0.0 && g.crest > g.blend {
             (g.crest, RowKind::TipRadius)
         } else {
-            (g.blend, blend_kind)
+            (g.blend, RowKind::MinBlend)
         };
         le.push((
             vec![(v.tc(j), -1.0)],
@@ -474,7 +488,7 @@ fn pose(g: &Geometry, lo: &[f64], hi: &[f64], point: bool) -> Relaxation {
     le.push((
         vec![(v.td(), -1.0)],
         -tan_half(lo[m]) * g.blend,
-        Some(blend_kind),
+        Some(RowKind::MinBlend),
     ));
     // fits: tangent lengths on each line at most its length, relaxed by the box's secant
     let secant = |i: usize, row: &mut Vec<(usize, f64)>| {
@@ -484,13 +498,18 @@ fn pose(g: &Geometry, lo: &[f64], hi: &[f64], point: bool) -> Relaxation {
         row.push((len, -mu.cos() / c));
         row.push((ht, -mu.sin() / c));
     };
-    let mut row = vec![(v.ta(), 1.0), (v.tb(), 1.0)];
+    let mut row = vec![(v.ta(), 1.0), (rho_b, tan_half(a_lo + b_lo))];
     secant(0, &mut row);
     le.push((row, 0.0, Some(RowKind::Fit)));
-    for j in 0..m {
-        let start = if j == 0 { v.tb() } else { v.tc(j - 1) };
+    // the first piece's straight part from the crest's arc to C_1's: u_1 − ρ_B sin b − t_C1 cos b
+    le.push((
+        vec![(rho_b, b_lo.sin()), (v.tc(0), b_hi.cos()), (u1, -1.0)],
+        0.0,
+        Some(RowKind::Fit),
+    ));
+    for j in 1..m {
         let end = if j + 1 == m { v.td() } else { v.tc(j) };
-        let mut row = vec![(start, 1.0), (end, 1.0)];
+        let mut row = vec![(v.tc(j - 1), 1.0), (end, 1.0)];
         secant(1 + j, &mut row);
         le.push((row, 0.0, Some(RowKind::Fit)));
     }
@@ -507,15 +526,16 @@ fn pose(g: &Geometry, lo: &[f64], hi: &[f64], point: bool) -> Relaxation {
     for i in 0..n {
         le.push((vec![(i, -1.0)], 0.0, Some(RowKind::Positive)));
     }
-    // objective: minimise −P Δd
+    // objective: P Δd = P − ℓ_w − 2 advance, ℓ_w = Lw − t_A − t_D, advance = u_1 + Σ_{j≥1} L_j
+    // + t_D — no angle in it
     let mut q = vec![0.0; n];
-    q[Vars::LR] = -1.0;
-    for j in 0..m {
-        q[v.l(j)] = 1.0;
-    }
+    q[Vars::LW] = 1.0;
     q[v.ta()] = -1.0;
-    q[v.tb()] = -2.0 * crest_shift(a_hi, b_lo);
     q[v.td()] = 1.0;
+    q[u1] = 2.0;
+    for j in 1..m {
+        q[v.l(j)] = 2.0;
+    }
     let n_eq = eq.len();
     let mut rows = Vec::with_capacity(eq.len() + le.len());
     let mut b = Vec::with_capacity(rows.capacity());
@@ -529,6 +549,9 @@ fn pose(g: &Geometry, lo: &[f64], hi: &[f64], point: bool) -> Relaxation {
         b.push(rhs);
         kinds.push(kind);
     }
+    let mut upper = vec![g.upper; n];
+    upper[rho_b] = g.upper_radius;
+    upper[s_var] = g.stroke.1 * (1.0 + 1e-12);
     Relaxation {
         n,
         q,
@@ -536,8 +559,8 @@ fn pose(g: &Geometry, lo: &[f64], hi: &[f64], point: bool) -> Relaxation {
         b,
         n_eq,
         kinds,
-        upper: vec![g.upper; n],
-        offset: 0.0,
+        upper,
+        offset: g.period,
     }
 }
 
@@ -852,9 +875,12 @@ fn design_point(g: &Geometry, angles: &[f64]) -> Option<(f64, Vec<f64>, Vec<f64>
         .enumerate()
         .map(|(i, &a)| {
             let top = if i == 0 { g.m_r.atan() } else { g.m_f.atan() };
-            a.clamp(g.root_lo[i], top)
+            a.max(g.root_lo[i]).min(top)
         })
         .collect();
+    if (0..clamped.len()).any(|i| clamped[i] < g.root_lo[i]) {
+        return None;
+    }
     let rel = relaxation(g, &clamped, &clamped, true);
     match simplex::solve(&rel.q, &rel.dense(), &rel.b, rel.n_eq) {
         SimplexOutcome::Optimal { value, x, .. } => {
@@ -875,7 +901,9 @@ fn angles_of(g: &Geometry, x: &[f64], lo: &[f64], hi: &[f64]) -> Vec<f64> {
     (0..=g.m)
         .map(|i| {
             let (len, ht) = v.piece(i);
-            if x[len] > 0.0 {
+            if i == 1 {
+                hi[1]
+            } else if x[len] > 0.0 {
                 (x[ht] / x[len]).atan()
             } else {
                 0.5 * g.root_hi[i]
@@ -994,6 +1022,28 @@ fn lines_bound(lp: &JumpLp) -> AsymmetryBound {
     }
     let g = Geometry::of(lp);
     let m = g.m;
+    if let Some(i) = (0..=m).find(|&i| g.root_lo[i] >= g.root_hi[i]) {
+        // a piece of sharp height ≥ s_i S_min over a length ≤ P is steeper than its limit
+        let stroke = if g.exact {
+            RowKind::Stroke
+        } else {
+            RowKind::StrokeMin
+        };
+        let slope = if i == 0 {
+            RowKind::RiseAngle
+        } else {
+            RowKind::FallAngle
+        };
+        return AsymmetryBound {
+            value: None,
+            design: None,
+            infeasible: Some(vec![RowKind::Period, stroke, slope]),
+            relaxed: Vec::new(),
+            boxes: 0,
+            converged: true,
+            note: "no design of the family: a piece's share of the stroke over the whole period is already steeper than its slope limit".into(),
+        };
+    }
     let dims: Vec<usize> = if m == 1 { vec![0, 1] } else { vec![0, 1, m] };
     let mut walk = Walk {
         g: &g,

@@ -60,8 +60,8 @@ fn jump(
 }
 
 /// The law of `k` jumps of a point-box design `x` at `angles` (rise, falls), built by
-/// camdesign from its corners and fillet radii `ρ = t / tan(turn/2)` (shrunk by 1e-9 so that
-/// fits exact to round-off pass the builder's check), and the radii.
+/// camdesign from its corners and fillet radii `ρ = t / tan(turn/2)` (shrunk by 1e-6 so that
+/// a line the fillets use up keeps a straight part for the builder), and the radii.
 fn law_of(g: &Geometry, x: &[f64], angles: &[f64], k: u32) -> (camdesign::CamLaw, Vec<f64>) {
     let x = &t_form(g, x, angles);
     let m = g.m;
@@ -79,7 +79,7 @@ fn law_of(g: &Geometry, x: &[f64], angles: &[f64], k: u32) -> (camdesign::CamLaw
     let r_p = g.period * k as f64 / TAU; // mm
     let mut corners = Vec::new();
     let mut fillets = Vec::new();
-    let shrink = 1.0 - 1e-9;
+    let shrink = 1.0 - 1e-6;
     for jump in 0..k {
         let mut s = jump as f64 * g.period;
         corners.push((s / r_p, 0.0));
@@ -109,7 +109,14 @@ fn law_of(g: &Geometry, x: &[f64], angles: &[f64], k: u32) -> (camdesign::CamLaw
 /// A design's variables in the tangent-length form (`Vars`): the one-piece form converted.
 fn t_form(g: &Geometry, x: &[f64], angles: &[f64]) -> Vec<f64> {
     if g.m > 1 {
-        return x.to_vec();
+        // the first piece from its sharp corner B, the crest's tangent length; S dropped
+        let v = Vars { m: g.m };
+        let (a, b) = (angles[0], angles[1]);
+        let mut t = x[..v.count()].to_vec();
+        t[v.l(0)] = x[v.l(0)] + crest_kappa(a, b) * x[v.tb()];
+        t[v.hj(0)] = x[v.hj(0)] + crest_c(a, b) * x[v.tb()];
+        t[v.tb()] = x[v.tb()] * (0.5 * (a + b)).tan();
+        return t;
     }
     use OneVars as V;
     let (a, b) = (angles[0], angles[1]);
@@ -186,23 +193,17 @@ fn bound_crest_functions_match_the_lp_coefficients_and_are_monotone() {
         for j in 0..=n {
             let (a, b) = (grid(i), grid(j));
             let c = coeffs_at(a, b);
-            let tau = (0.5 * (a + b)).tan();
-            assert_relative_eq!(crest_drop(a, b), c.0 / tau, max_relative = 1e-9);
-            assert_relative_eq!(
-                crest_shift(a, b),
-                c.1 / tau,
-                max_relative = 1e-9,
-                epsilon = 1e-12
-            );
+            assert_relative_eq!(crest_c(a, b), c.0, max_relative = 1e-9, epsilon = 1e-13);
+            assert_relative_eq!(crest_kappa(a, b), c.1, max_relative = 1e-9, epsilon = 1e-13);
             if i > 0 {
                 let a0 = grid(i - 1);
-                assert!(crest_drop(a, b) >= crest_drop(a0, b));
-                assert!(crest_shift(a, b) >= crest_shift(a0, b));
+                assert!(crest_c(a, b) >= crest_c(a0, b));
+                assert!(crest_kappa(a, b) >= crest_kappa(a0, b));
             }
             if j > 0 {
                 let b0 = grid(j - 1);
-                assert!(crest_drop(a, b) >= crest_drop(a, b0));
-                assert!(crest_shift(a, b) <= crest_shift(a, b0));
+                assert!(crest_c(a, b) >= crest_c(a, b0));
+                assert!(crest_kappa(a, b) <= crest_kappa(a, b0));
             }
         }
     }
@@ -249,9 +250,12 @@ fn bound_of_sharp_oscar_is_the_closed_form() {
 #[test]
 fn bound_proves_infeasible_limits_naming_stroke_and_angles() {
     let mut lp = paper_lp(0.0);
+    // each slope alone fits the period, both together do not
     lp.fall_slope_max = 30f64.to_radians().tan() * 0.9;
-    lp.rise_slope_max = 10f64.to_radians().tan() * 0.9;
-    lp.period /= 3.0;
+    lp.rise_slope_max = 25f64.to_radians().tan() * 0.9;
+    lp.period /= 2.0;
+    assert!(10.0 / lp.fall_slope_max < lp.period && 10.0 / lp.rise_slope_max < lp.period);
+    assert!(slp_value(&lp).is_none());
     let b = jump_bound(&lp, &JumpLaws::default());
     assert_eq!(b.value, None);
     let rows = b.infeasible.expect("a proof");
@@ -407,8 +411,9 @@ proptest::proptest! {
             let (law, radii) = law_of(&g, &x, &a, k);
             let x = t_form(&g, &x, &a);
             let exact = law.duty().asymmetry();
-            proptest::prop_assert!((exact - dd).abs() <= 1e-8, "law Δd {exact}, LP {dd}");
-            proptest::prop_assert!((law.stroke() * 1e3 - stroke).abs() <= 1e-9 * stroke);
+            // the shrunk fillets move Δd by at most their tangent lengths × 1e-6 / P
+            proptest::prop_assert!((exact - dd).abs() <= 1e-6, "law Δd {exact}, LP {dd}");
+            proptest::prop_assert!((law.stroke() * 1e3 - stroke).abs() <= 1e-6 * stroke);
             proptest::prop_assert!(x[Vars::H] <= g.m_r * x[Vars::LR] * (1.0 + 1e-12));
             let v_ = Vars { m: pieces };
             for j in 0..pieces {
@@ -424,35 +429,3 @@ proptest::proptest! {
     }
 }
 
-#[test]
-fn zz_debug() {
-    let lp = paper_lp(0.3);
-    let g = Geometry::of(&lp);
-    let a = slp_angles(&lp).unwrap();
-    eprintln!("slp angles {a:?} design {:?}", design_point(&g, &a).map(|d| (d.0, d.1)));
-    let b = jump_bound(&lp, &JumpLaws::default());
-    eprintln!("{b:?}");
-    // scan a grid of point designs
-    let mut best = (f64::NEG_INFINITY, 0.0, 0.0);
-    for i in 0..=200 {
-        for j in 0..=200 {
-            let ar = a[0] * (0.9 + 0.2 * i as f64 / 200.0);
-            let af = a[1] * (0.95 + 0.05 * j as f64 / 200.0);
-            if let Some(v) = design_at(&g, &[ar, af]) {
-                if v > best.0 { best = (v, ar, af); }
-            }
-        }
-    }
-    eprintln!("grid best {best:?}");
-}
-
-#[test]
-fn zz_debug2() {
-    let lp = paper_lp(0.3);
-    let g = Geometry::of(&lp);
-    let a = slp_angles(&lp).unwrap();
-    for ar in [0.15, 0.16, 0.1643, 0.17, 0.2, 0.25, 0.3, 0.35] {
-        let d = design_point(&g, &[ar, a[1]]);
-        eprintln!("{ar} {:?}", d.map(|d| (d.0, d.1)));
-    }
-}

@@ -14,9 +14,16 @@ pub struct BadArgument(pub String);
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct OutputError(pub String);
 
-/// A design the limits do not allow: no jump count has a verified optimum.
+/// A design the limits do not allow, proven: no law of the family meets them for any jump
+/// count asked.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Infeasible(pub String);
+
+/// The optimiser's search found no design that meets the limits, and not every jump count is
+/// proven infeasible: a design may exist that the search did not find (the message names the
+/// nearest miss).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct NoDesignFound(pub String);
 
 macro_rules! message_error {
     ($t:ty) => {
@@ -31,6 +38,7 @@ macro_rules! message_error {
 message_error!(BadArgument);
 message_error!(OutputError);
 message_error!(Infeasible);
+message_error!(NoDesignFound);
 
 /// What kind of failure an error of the pipeline is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -39,8 +47,10 @@ pub enum ErrorClass {
     /// Bad input: the spec, an option, or an output path ([`SpecError`](crate::spec::SpecError),
     /// [`BadArgument`], [`OutputError`]).
     BadInput,
-    /// The design is infeasible under its limits ([`Infeasible`]).
+    /// The design is infeasible under its limits, proven ([`Infeasible`]).
     Infeasible,
+    /// The search found no design, and none is proven impossible ([`NoDesignFound`]).
+    NoDesignFound,
     /// Anything else: a failure of camforge itself.
     Internal,
 }
@@ -55,6 +65,8 @@ impl ErrorClass {
             ErrorClass::BadInput
         } else if err.downcast_ref::<Infeasible>().is_some() {
             ErrorClass::Infeasible
+        } else if err.downcast_ref::<NoDesignFound>().is_some() {
+            ErrorClass::NoDesignFound
         } else {
             ErrorClass::Internal
         }

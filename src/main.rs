@@ -51,11 +51,13 @@ pub enum Command {
     Sweep(SweepKind),
 }
 
-/// Exit codes: 0 success, 1 internal failure, 2 bad input, 3 infeasible design.
+/// Exit codes: 0 success, 1 internal failure, 2 bad input, 3 infeasible design (proven),
+/// 4 no design found (none proven impossible).
 fn exit_code(err: &anyhow::Error) -> u8 {
     match ErrorClass::of(err) {
         ErrorClass::BadInput => 2,
         ErrorClass::Infeasible => 3,
+        ErrorClass::NoDesignFound => 4,
         _ => 1,
     }
 }

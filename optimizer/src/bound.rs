@@ -433,12 +433,20 @@ fn pose(g: &Geometry, lo: &[f64], hi: &[f64], point: bool) -> Relaxation {
     ));
     // the box: the first piece from the apex, v_1 = u_1 tan b − ρ_B (sec b − 1), both ways
     le.push((
-        vec![(v1, 1.0), (u1, -b_hi.tan()), (rho_b, 1.0 / b_lo.cos() - 1.0)],
+        vec![
+            (v1, 1.0),
+            (u1, -b_hi.tan()),
+            (rho_b, 1.0 / b_lo.cos() - 1.0),
+        ],
         0.0,
         Some(RowKind::FallAngle),
     ));
     le.push((
-        vec![(v1, -1.0), (u1, b_lo.tan()), (rho_b, 1.0 - 1.0 / b_hi.cos())],
+        vec![
+            (v1, -1.0),
+            (u1, b_lo.tan()),
+            (rho_b, 1.0 - 1.0 / b_hi.cos()),
+        ],
         0.0,
         None,
     ));
@@ -479,11 +487,7 @@ fn pose(g: &Geometry, lo: &[f64], hi: &[f64], point: bool) -> Relaxation {
         } else {
             (g.blend, RowKind::MinBlend)
         };
-        le.push((
-            vec![(v.tc(j), -1.0)],
-            -tan_half(turn_lo) * need,
-            Some(kind),
-        ));
+        le.push((vec![(v.tc(j), -1.0)], -tan_half(turn_lo) * need, Some(kind)));
     }
     le.push((
         vec![(v.td(), -1.0)],
@@ -586,7 +590,10 @@ fn pose_one(g: &Geometry, lo: &[f64], hi: &[f64]) -> Relaxation {
     let n = V::COUNT;
     let (a_lo, a_hi, b_lo, b_hi) = (lo[0], hi[0], lo[1], hi[1]);
     let (sa, sb) = ((a_lo.sin(), a_hi.sin()), (b_lo.sin(), b_hi.sin()));
-    let (ca, cb) = ((1.0 - a_lo.cos(), 1.0 - a_hi.cos()), (1.0 - b_lo.cos(), 1.0 - b_hi.cos()));
+    let (ca, cb) = (
+        (1.0 - a_lo.cos(), 1.0 - a_hi.cos()),
+        (1.0 - b_lo.cos(), 1.0 - b_hi.cos()),
+    );
     let (ta, tb) = ((a_lo.tan(), a_hi.tan()), (b_lo.tan(), b_hi.tan()));
     let mut rows: Vec<(Vec<(usize, f64)>, f64, Option<RowKind>)> = Vec::new();
     // period, both ways: ℓ_w + ℓ_r + ℓ_f + ρ_A sin a + ρ_B (sin a + sin b) + ρ_D sin b = P
@@ -847,12 +854,13 @@ impl Relaxation {
         }
         let (status, x, z) = self.clarabel();
         match status {
-            SolverStatus::Solved | SolverStatus::AlmostSolved => self
-                .certified_max(&z)
-                .map_or(BoxOutcome::Unknown, |v| BoxOutcome::Bounded {
-                    bound: to_dd(v),
-                    x,
-                }),
+            SolverStatus::Solved | SolverStatus::AlmostSolved => {
+                self.certified_max(&z)
+                    .map_or(BoxOutcome::Unknown, |v| BoxOutcome::Bounded {
+                        bound: to_dd(v),
+                        x,
+                    })
+            }
             SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => self
                 .certified_infeasible(&z)
                 .map_or(BoxOutcome::Unknown, BoxOutcome::Infeasible),
@@ -1084,9 +1092,9 @@ fn lines_bound(lp: &JumpLp) -> AsymmetryBound {
             let right = walk.solve(&right_lo, &node.hi);
             let score = left.bound().max(right.bound());
             let width = node.hi[d] - node.lo[d];
-            let better = best.as_ref().is_none_or(|(s, w, _)| {
-                score < *s - 1e-15 || (score <= *s + 1e-15 && width > *w)
-            });
+            let better = best
+                .as_ref()
+                .is_none_or(|(s, w, _)| score < *s - 1e-15 || (score <= *s + 1e-15 && width > *w));
             if better {
                 best = Some((
                     score,
@@ -1271,7 +1279,12 @@ fn smooth_bound(lp: &JumpLp, laws: &JumpLaws) -> AsymmetryBound {
     };
     if !need.possible(laws.rise, room - lf, h) {
         return infeasible(
-            vec![need.kind(), stroke_kind, RowKind::FallAngle, RowKind::MinDwell],
+            vec![
+                need.kind(),
+                stroke_kind,
+                RowKind::FallAngle,
+                RowKind::MinDwell,
+            ],
             "no design: no rise the fall leaves room for is as round as the radius need (taking the smallest radius to grow with the length)",
         );
     }

@@ -47,7 +47,7 @@ pub use crate::outcome::{JumpStatus, SearchStop};
 pub use crate::problem::{Capsule, Family, JumpLaws, Limits, Objective, Problem};
 pub use crate::rocking::{ROCKING_SAMPLES, rocking_amplitude, rocking_samples};
 pub use crate::search::{
-    Binding, Check, DEFAULT_STARTS, JumpResult, OptimizeResult, SearchSettings, optimize,
-    optimize_with,
+    Binding, Check, DEFAULT_STARTS, JumpResult, ObjectiveBound, OptimizeResult, SearchSettings,
+    optimize, optimize_with,
 };
 pub use crate::verify::verify;

@@ -13,18 +13,22 @@ use serde::Serialize;
 pub enum JumpStatus {
     /// A design met every limit and passed its verification.
     Optimal,
-    /// The limits conflict (the most permissive LP has no solution).
+    /// Proven: no law of the family meets the geometric limits (the bound's infeasibility
+    /// certificates cover every slope angle).
     Infeasible,
-    /// No point of the search met every limit, or the best one failed its verification.
+    /// The search found no design that meets every limit, and none is proven impossible.
+    NoDesignFound,
+    /// Designs met every limit but none of them passed its verification from scratch.
     NoVerifiedDesign,
 }
 
 impl JumpStatus {
-    /// The report name: `optimal`, `infeasible` or `no-verified-design`.
+    /// The report name: `optimal`, `infeasible`, `no-design-found` or `no-verified-design`.
     pub fn as_str(self) -> &'static str {
         match self {
             JumpStatus::Optimal => "optimal",
             JumpStatus::Infeasible => "infeasible",
+            JumpStatus::NoDesignFound => "no-design-found",
             JumpStatus::NoVerifiedDesign => "no-verified-design",
         }
     }
@@ -57,7 +61,7 @@ pub enum SearchStop {
     NotTerminated,
     /// The search failed with an error (or could not be set up).
     Error(String),
-    /// No search ran: the most permissive LP is infeasible.
+    /// No search ran: the limits are proven infeasible.
     LpInfeasible,
 }
 
@@ -144,6 +148,7 @@ mod tests {
         for s in [
             JumpStatus::Optimal,
             JumpStatus::Infeasible,
+            JumpStatus::NoDesignFound,
             JumpStatus::NoVerifiedDesign,
         ] {
             assert_eq!(

@@ -15,7 +15,7 @@
 use std::path::{Path, PathBuf};
 
 use camdesign::stickslip::{TargetSign, WallModel};
-use camforge::error::{BadArgument, Infeasible, OutputError};
+use camforge::error::{BadArgument, Infeasible, NoDesignFound, OutputError};
 use camforge::pipeline::{self, ParetoLimit, SimulateOptions, TorqueOptions};
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -39,6 +39,16 @@ pyo3::create_exception!(
      report with status 'infeasible' instead. The message says why each jump count failed."
 );
 
+pyo3::create_exception!(
+    camforge,
+    NoDesignFoundError,
+    pyo3::exceptions::PyException,
+    "The optimiser's search found no design that meets the spec's limits, and not every jump \
+     count is proven infeasible (the command line's exit code 4): raised where \
+     InfeasibleError would be; `Spec.optimize()` returns the report with status \
+     'no-design-found' instead. The message names each jump count's nearest miss."
+);
+
 /// The range of `samples` and `steps_per_rev`, as the command line takes them.
 const MIN_SAMPLES: i64 = 12;
 const MAX_SAMPLES: i64 = 1_000_000;
@@ -57,6 +67,8 @@ fn to_py_err(py: Python<'_>, e: &anyhow::Error) -> PyErr {
         PyOSError::new_err(message)
     } else if e.downcast_ref::<Infeasible>().is_some() {
         InfeasibleError::new_err(message)
+    } else if e.downcast_ref::<NoDesignFound>().is_some() {
+        NoDesignFoundError::new_err(message)
     } else {
         PyRuntimeError::new_err(message)
     }
@@ -266,7 +278,7 @@ impl Spec {
             let (report, result) = pipeline::optimize_run(&self.spec)?;
             if let Some(path) = &emit_spec {
                 let Some(i) = result.best else {
-                    return Err(pipeline::optimize::infeasible(&self.spec, &result).into());
+                    return Err(pipeline::optimize::infeasible(&self.spec, &result));
                 };
                 let text = pipeline::emitted_spec(&self.spec.source, &result.per_jumps[i])?;
                 camforge::output::write_atomic(path, text.as_bytes())?;
@@ -396,5 +408,6 @@ fn _camforge(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(loads, m)?)?;
     m.add("SpecError", py.get_type::<SpecError>())?;
     m.add("InfeasibleError", py.get_type::<InfeasibleError>())?;
+    m.add("NoDesignFoundError", py.get_type::<NoDesignFoundError>())?;
     Ok(())
 }

@@ -5,7 +5,6 @@ use std::io::IsTerminal;
 use std::path::Path;
 
 use camforge::Spec;
-use camforge::error::Infeasible;
 use camforge::json::to_pretty;
 use camforge::output::{self, Sink};
 use camforge::pipeline::optimize as opt;
@@ -107,8 +106,7 @@ pub fn optimize(a: &OptimizeArgs) -> anyhow::Result<()> {
         output::print(&text::optimize(&rep, &spec.design))?;
     }
     let Some(i) = result.best else {
-        let e: Infeasible = opt::infeasible(&spec, &result);
-        return Err(e.into());
+        return Err(opt::infeasible(&spec, &result));
     };
     if let Some(out) = &a.emit_spec {
         let text = opt::emitted_spec(&spec.source, &result.per_jumps[i])?;

@@ -47,7 +47,7 @@ pub struct CheckOut {
 pub struct PerJumps {
     /// k.
     pub jumps: u32,
-    /// `optimal`, `infeasible` or `no-verified-design`.
+    /// `optimal`, `infeasible` (proven), `no-design-found` or `no-verified-design`.
     pub status: &'static str,
     /// Objective value.
     pub value: Option<f64>,
@@ -62,12 +62,25 @@ pub struct PerJumps {
     /// True when the outer search converged; false when it stopped at its iteration budget
     /// (the design is still verified, but a better one may exist).
     pub search_converged: bool,
+    /// Space-filling starts of the global search (with the outer box's corners and centre).
+    pub starts: usize,
+    /// Refinement runs of the global search.
+    pub refinements: usize,
+    /// Proven upper bound on the objective over every law of the family with this jump count
+    /// (maximised objectives; null for the minimised ones, or where none is computed).
+    pub upper_bound: Option<f64>,
+    /// Proven lower bound (minimised objectives; null otherwise).
+    pub lower_bound: Option<f64>,
+    /// `|bound − value|`: how far the design is from the best possible (null without both).
+    pub gap: Option<f64>,
+    /// What the bound relaxes, or why there is none.
+    pub bound_note: String,
 }
 
 /// The `optimize --json` report.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct OptimizeReport {
-    /// `optimal` or `infeasible`.
+    /// `optimal`, `infeasible` (proven for every jump count) or `no-design-found`.
     pub status: OptimizeStatus,
     /// Objective name.
     pub objective: &'static str,
@@ -87,6 +100,15 @@ pub struct OptimizeReport {
     pub verified: bool,
     /// The checks.
     pub checks: Vec<CheckOut>,
+    /// Proven upper bound on the objective over every law of the family and every jump count
+    /// asked (maximised objectives; null for the minimised ones, or where none is computed).
+    pub upper_bound: Option<f64>,
+    /// Proven lower bound (minimised objectives; null otherwise).
+    pub lower_bound: Option<f64>,
+    /// `|bound − value|` of the best design (null without both).
+    pub gap: Option<f64>,
+    /// What the bound relaxes, or why there is none.
+    pub bound_note: String,
     /// Every jump count.
     pub per_jumps: Vec<PerJumps>,
 }
@@ -97,16 +119,19 @@ pub struct OptimizeReport {
 pub enum OptimizeStatus {
     /// A verified optimum for at least one jump count.
     Optimal,
-    /// No jump count has one.
+    /// Proven: no jump count has a design that meets the limits.
     Infeasible,
+    /// No jump count has a verified design, and not every one is proven infeasible.
+    NoDesignFound,
 }
 
 impl OptimizeStatus {
-    /// `optimal` or `infeasible`.
+    /// `optimal`, `infeasible` or `no-design-found`.
     pub fn as_str(self) -> &'static str {
         match self {
             OptimizeStatus::Optimal => "optimal",
             OptimizeStatus::Infeasible => "infeasible",
+            OptimizeStatus::NoDesignFound => "no-design-found",
         }
     }
 }

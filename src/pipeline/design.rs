@@ -274,7 +274,7 @@ pub fn build(spec: &Spec, optimise: bool, progress: &dyn Fn(&str)) -> anyhow::Re
         let result = optimize::solve(spec, &problem)?;
         let rep = optimize::report(&problem, &result);
         let Some(i) = result.best else {
-            return Err(optimize::infeasible(spec, &result).into());
+            return Err(optimize::infeasible(spec, &result));
         };
         let best = &result.per_jumps[i];
         d.law = best.law.clone().expect("a verified optimum has its law");

@@ -3,7 +3,7 @@
 
 use optimizer::{JumpResult, OptimizeResult, Problem};
 
-use crate::error::Infeasible;
+use crate::error::{Infeasible, NoDesignFound};
 use crate::json::optimize::*;
 use crate::keys::SpecKey;
 use crate::spec::Spec;
@@ -39,18 +39,29 @@ pub fn optimize_run(spec: &Spec) -> anyhow::Result<(OptimizeReport, OptimizeResu
     Ok((report(&p, &result), result))
 }
 
-/// The error of a result without a verified optimum: why each jump count failed.
-pub fn infeasible(spec: &Spec, result: &OptimizeResult) -> Infeasible {
+/// The error of a result without a verified optimum: why each jump count failed —
+/// [`Infeasible`] when every jump count is proven infeasible, else [`NoDesignFound`].
+pub fn infeasible(spec: &Spec, result: &OptimizeResult) -> anyhow::Error {
     let why: Vec<String> = result
         .per_jumps
         .iter()
         .map(|j| format!("k = {}: {}", j.jumps, j.message.clone().unwrap_or_default()))
         .collect();
-    Infeasible(format!(
-        "no design meets the limits of {}: {}",
-        spec.path.display(),
-        why.join("; ")
-    ))
+    if status(result) == OptimizeStatus::Infeasible {
+        Infeasible(format!(
+            "no design meets the limits of {}: {}",
+            spec.path.display(),
+            why.join("; ")
+        ))
+        .into()
+    } else {
+        NoDesignFound(format!(
+            "the search found no design that meets the limits of {} (none is proven impossible): {}",
+            spec.path.display(),
+            why.join("; ")
+        ))
+        .into()
+    }
 }
 
 /// The Pareto front of a spec as CSV (see [`pareto_csv`]); a torque front needs `[spring]`.
@@ -190,12 +201,19 @@ fn piece_laws(j: &JumpResult) -> Vec<camdesign::MotionLaw> {
 /// Builds the report of a result.
 pub fn report(problem: &Problem, r: &OptimizeResult) -> OptimizeReport {
     let best = r.best.map(|i| &r.per_jumps[i]);
-    OptimizeReport {
-        status: if best.is_some() {
-            OptimizeStatus::Optimal
+    let minimises = problem.objective.minimises();
+    let bounds = |b: &optimizer::ObjectiveBound, value: Option<f64>| {
+        let (upper, lower) = if minimises {
+            (None, b.value)
         } else {
-            OptimizeStatus::Infeasible
-        },
+            (b.value, None)
+        };
+        let gap = value.and_then(|v| b.gap(v, minimises)).map(|g| g.max(0.0));
+        (upper, lower, gap, b.note.clone())
+    };
+    let (upper_bound, lower_bound, gap, bound_note) = bounds(&r.bound, best.and_then(|b| b.value));
+    OptimizeReport {
+        status: status(r),
         objective: problem.objective.as_str(),
         value: best.and_then(|b| b.value),
         jumps: best.map(|b| b.jumps),
@@ -229,25 +247,54 @@ pub fn report(problem: &Problem, r: &OptimizeResult) -> OptimizeReport {
                     .collect()
             })
             .unwrap_or_default(),
+        upper_bound,
+        lower_bound,
+        gap,
+        bound_note,
         per_jumps: r
             .per_jumps
             .iter()
-            .map(|j| PerJumps {
-                jumps: j.jumps,
-                status: j.outcome.as_str(),
-                value: j.value,
-                asymmetry: j.asymmetry,
-                message: j.message.clone(),
-                evaluations: j.evaluations,
-                termination: j
-                    .stops
-                    .iter()
-                    .map(|s| s.text())
-                    .collect::<Vec<_>>()
-                    .join("; "),
-                search_converged: j.search_converged,
+            .map(|j| {
+                let (upper_bound, lower_bound, gap, bound_note) = bounds(&j.bound, j.value);
+                PerJumps {
+                    jumps: j.jumps,
+                    status: j.outcome.as_str(),
+                    value: j.value,
+                    asymmetry: j.asymmetry,
+                    message: j.message.clone(),
+                    evaluations: j.evaluations,
+                    termination: j
+                        .stops
+                        .iter()
+                        .map(|s| s.text())
+                        .collect::<Vec<_>>()
+                        .join("; "),
+                    search_converged: j.search_converged,
+                    starts: j.starts,
+                    refinements: j.refinements,
+                    upper_bound,
+                    lower_bound,
+                    gap,
+                    bound_note,
+                }
             })
             .collect(),
+    }
+}
+
+/// The status of a result: optimal with a verified design, infeasible only when every jump
+/// count is proven so, else no design found.
+pub fn status(r: &OptimizeResult) -> OptimizeStatus {
+    if r.best.is_some() {
+        OptimizeStatus::Optimal
+    } else if r
+        .per_jumps
+        .iter()
+        .all(|j| j.outcome == optimizer::JumpStatus::Infeasible)
+    {
+        OptimizeStatus::Infeasible
+    } else {
+        OptimizeStatus::NoDesignFound
     }
 }
 

@@ -242,7 +242,10 @@ fn bound_of_sharp_oscar_is_the_closed_form() {
             let b = jump_bound(&lp, &JumpLaws::default());
             let v = b.value.expect("a bound");
             assert!(v >= closed, "k {k}: bound {v} below {closed}");
-            assert!(v - closed <= 1e-9, "k {k} w {w}: bound {v}, closed form {closed}");
+            assert!(
+                v - closed <= 1e-9,
+                "k {k} w {w}: bound {v}, closed form {closed}"
+            );
         }
     }
 }
@@ -295,7 +298,10 @@ fn bound_of_random_cases_meets_the_sequential_lp() {
         let b = jump_bound(&lp, &JumpLaws::default());
         let v = b.value.expect("a bound");
         assert!(b.converged, "{b:?}");
-        assert!(v >= slp && v - slp <= 1e-6, "case {k} {pieces}: bound {v}, SLP {slp}");
+        assert!(
+            v >= slp && v - slp <= 1e-6,
+            "case {k} {pieces}: bound {v}, SLP {slp}"
+        );
     }
 }
 
@@ -369,9 +375,15 @@ fn bound_of_the_examples_converges_for_one_to_three_jumps() {
         for k in 1..=3 {
             let b = asymmetry_bound(&p, k);
             let (v, d) = (b.value.unwrap(), b.design.unwrap());
-            assert!(b.converged && v >= d && v - d <= BOUND_GAP, "{family:?} k {k}: {b:?}");
+            assert!(
+                b.converged && v >= d && v - d <= BOUND_GAP,
+                "{family:?} k {k}: {b:?}"
+            );
             let slp = slp_value(&geometric_lp(&p, k)).unwrap();
-            assert!(v >= slp && v - slp <= 1e-6, "{family:?} k {k}: {v} vs {slp}");
+            assert!(
+                v >= slp && v - slp <= 1e-6,
+                "{family:?} k {k}: {v} vs {slp}"
+            );
         }
     }
 }
@@ -428,4 +440,3 @@ proptest::proptest! {
         }
     }
 }
-

@@ -19,8 +19,9 @@ use std::sync::Arc;
 use camdesign::{CamLaw, MotionLaw};
 use serde::Serialize;
 
+use crate::bound::{AsymmetryBound, asymmetry_bound};
 use crate::error::OptimizeError;
-use crate::lp::{JumpSolution, LpOutcome, RowKind};
+use crate::lp::{JumpSolution, RowKind};
 use crate::outcome::{JumpStatus, SearchStop, all_converged};
 use crate::problem::{Objective, Problem};
 pub use crate::verify::{Check, verify};
@@ -55,6 +56,71 @@ pub struct Binding {
     pub gain_per_unit: f64,
     /// How it was found: `dual` (of the LP) or `finite-difference` (re-optimisation).
     pub source: &'static str,
+}
+
+/// A proven bound on the objective over every design of the family for one jump count (or
+/// over every jump count asked): the best value any design could reach.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObjectiveBound {
+    /// An upper bound for the maximised objectives, a lower bound for the minimised ones, in
+    /// the objective's unit; `None` where none is computed ([`Self::note`] says why).
+    pub value: Option<f64>,
+    /// What the bound relaxes, or why there is none.
+    pub note: String,
+}
+
+impl ObjectiveBound {
+    /// The distance from `value` (a design's objective) to the bound, `≥ 0` up to round-off
+    /// (`None` without a bound).
+    pub fn gap(&self, value: f64, minimises: bool) -> Option<f64> {
+        let b = self.value?;
+        Some(if minimises { value - b } else { b - value })
+    }
+
+    /// The bound of one jump count from the bound on its `Δd`.
+    pub fn of_jumps(problem: &Problem, b: &AsymmetryBound) -> ObjectiveBound {
+        let relaxed = if b.relaxed.is_empty() {
+            String::new()
+        } else {
+            format!("; it relaxes {}", b.relaxed.join(", "))
+        };
+        let c = &problem.capsule;
+        let asym = |scale: f64, offset: f64, what: &str| ObjectiveBound {
+            value: b.value.map(|v| scale * v - offset),
+            note: match b.value {
+                Some(_) => format!("{what}: {}{relaxed}", b.note),
+                None => b.note.clone(),
+            },
+        };
+        match problem.objective {
+            Objective::Asymmetry => asym(1.0, 0.0, "Δd"),
+            Objective::IdealThrust => {
+                let n = c.sliders as f64;
+                asym(
+                    n * c.loads.wall_friction,
+                    n * c.wall_loss,
+                    "n μk N Δd − n F_loss",
+                )
+            }
+            Objective::MinRipple => ObjectiveBound {
+                value: Some(0.0),
+                note: "the ripple cv cannot be negative; no tighter bound is computed".into(),
+            },
+            Objective::MinRocking => ObjectiveBound {
+                value: Some(0.0),
+                note: "the rocking amplitude cannot be negative; no tighter bound is computed"
+                    .into(),
+            },
+            Objective::MinPeakTorque => ObjectiveBound {
+                value: None,
+                note: "no bound on the peak torque is computed".into(),
+            },
+            Objective::ViscoelasticThrust => ObjectiveBound {
+                value: None,
+                note: "no bound on the viscoelastic thrust is computed (a simulated figure)".into(),
+            },
+        }
+    }
 }
 
 /// The result for one jump count.
@@ -101,6 +167,8 @@ pub struct JumpResult {
     /// True when at least one search ran and every run converged; false on an error, at the
     /// iteration budget, or when no search ran (an infeasible jump count).
     pub search_converged: bool,
+    /// The proven bound on the objective over the family for this jump count.
+    pub bound: ObjectiveBound,
     /// The stops in words, joined by `; `.
     #[deprecated(note = "use `stops` (typed) and `search_converged`")]
     pub termination: String,
@@ -113,6 +181,9 @@ pub struct OptimizeResult {
     pub per_jumps: Vec<JumpResult>,
     /// Index of the best verified result.
     pub best: Option<usize>,
+    /// The proven bound over every jump count asked (the best of theirs; `None` when one
+    /// that is not proven infeasible has none).
+    pub bound: ObjectiveBound,
 }
 
 /// A number for messages: at most 6 decimals, trailing zeros dropped.
@@ -223,6 +294,7 @@ fn optimize_jumps(
     jumps: u32,
     designs: &Designs,
     settings: &SearchSettings,
+    asym_bound: &AsymmetryBound,
 ) -> JumpResult {
     let search = Search::with_designs(problem, jumps, Arc::clone(designs));
     let result = |outcome: JumpStatus, stops: Vec<SearchStop>| -> JumpResult {
@@ -245,6 +317,10 @@ fn optimize_jumps(
             evaluations: 0,
             starts: 0,
             refinements: 0,
+            bound: ObjectiveBound {
+                value: None,
+                note: String::new(),
+            },
             search_converged: all_converged(&stops),
             termination: stops
                 .iter()
@@ -260,16 +336,22 @@ fn optimize_jumps(
             evaluations,
             ..result(outcome, stops)
         };
-    // the most permissive point first: if its LP is infeasible, the limits conflict
-    if let Err(out) = search.design(1.0, problem.limits.preload_max, 0.0, 0.0, false)
-        && let LpOutcome::Infeasible(rows) = *out
-    {
-        return empty(
-            JumpStatus::Infeasible,
-            Some(explain_infeasible(problem, jumps, &rows)),
-            vec![SearchStop::LpInfeasible],
-            1,
-        );
+    // the proven bound first: where it proves that no design meets the geometric limits, the
+    // jump count is infeasible (and only then)
+    let bound = ObjectiveBound::of_jumps(problem, asym_bound);
+    if let Some(rows) = &asym_bound.infeasible {
+        return JumpResult {
+            bound,
+            ..empty(
+                JumpStatus::Infeasible,
+                Some(format!(
+                    "{} (proven: no law of the family meets these limits)",
+                    explain_infeasible(problem, jumps, rows)
+                )),
+                vec![SearchStop::LpInfeasible],
+                0,
+            )
+        };
     }
     let run = global::run(&search, settings.starts);
     let stops = run.stops.clone();
@@ -281,6 +363,7 @@ fn optimize_jumps(
     let with_run = |r: JumpResult| JumpResult {
         starts: run.starts,
         refinements: run.refinements,
+        bound: bound.clone(),
         ..r
     };
     if candidates.is_empty() {
@@ -301,9 +384,9 @@ fn optimize_jumps(
             _ => "no point even built a law (the stroke, angle, fillet and dwell limits leave no room)".into(),
         };
         return with_run(empty(
-            JumpStatus::NoVerifiedDesign,
+            JumpStatus::NoDesignFound,
             Some(format!(
-                "no design of the search met every limit for k = {jumps}; the nearest miss: {names}"
+                "no design of the search met every limit for k = {jumps} (none is proven impossible); the nearest miss: {names}"
             )),
             stops,
             evaluations,
@@ -428,6 +511,45 @@ fn optimize_jumps(
     })
 }
 
+/// The bound over every jump count: the best of the jump counts' bounds, over those not
+/// proven infeasible (`None` when one of them has none).
+fn overall_bound(problem: &Problem, per_jumps: &[JumpResult]) -> ObjectiveBound {
+    let open: Vec<&JumpResult> = per_jumps
+        .iter()
+        .filter(|j| j.outcome != JumpStatus::Infeasible)
+        .collect();
+    if open.is_empty() {
+        return ObjectiveBound {
+            value: None,
+            note: "every jump count is proven infeasible".into(),
+        };
+    }
+    let mut value: Option<f64> = None;
+    for j in &open {
+        let Some(b) = j.bound.value else {
+            return ObjectiveBound {
+                value: None,
+                note: format!("k = {}: {}", j.jumps, j.bound.note),
+            };
+        };
+        value = Some(match value {
+            None => b,
+            Some(v) if problem.objective.minimises() => v.min(b),
+            Some(v) => v.max(b),
+        });
+    }
+    let notes: Vec<&str> = open.iter().map(|j| j.bound.note.as_str()).collect();
+    let note = if notes.windows(2).all(|w| w[0] == w[1]) {
+        notes[0].to_string()
+    } else {
+        open.iter()
+            .map(|j| format!("k = {}: {}", j.jumps, j.bound.note))
+            .collect::<Vec<_>>()
+            .join("; ")
+    };
+    ObjectiveBound { value, note }
+}
+
 /// Optimises every jump count of the problem. Finite-difference gains of binding nonlinear
 /// limits are filled by re-optimising with the limit relaxed by 2 %.
 pub fn optimize(problem: &Problem) -> Result<OptimizeResult, OptimizeError> {
@@ -444,13 +566,21 @@ pub fn optimize_with(
     // only in a torque or ripple bound, which no design or metric depends on, so it reuses
     // every point the first search evaluated (the same values, looked up instead of recomputed)
     let designs: Vec<Designs> = problem.jumps.iter().map(|_| Designs::default()).collect();
+    // the bounds depend on the geometric limits only: one per jump count, for the relaxed
+    // re-optimisations too
+    let bounds: Vec<AsymmetryBound> = problem
+        .jumps
+        .iter()
+        .map(|&k| asymmetry_bound(problem, k))
+        .collect();
     let mut per_jumps: Vec<JumpResult> = problem
         .jumps
         .iter()
         .zip(&designs)
-        .map(|(&k, d)| optimize_jumps(problem, k, d, settings))
+        .zip(&bounds)
+        .map(|((&k, d), b)| optimize_jumps(problem, k, d, settings, b))
         .collect();
-    for (r, designs) in per_jumps.iter_mut().zip(&designs) {
+    for ((r, designs), asym_bound) in per_jumps.iter_mut().zip(&designs).zip(&bounds) {
         let Some(v0) = r.value else { continue };
         for b in r
             .binding
@@ -472,7 +602,8 @@ pub fn optimize_with(
                 step * unit
             });
             let Some(step) = step else { continue };
-            if let Some(v1) = optimize_jumps(&relaxed, r.jumps, designs, settings).value {
+            if let Some(v1) = optimize_jumps(&relaxed, r.jumps, designs, settings, asym_bound).value
+            {
                 b.gain_per_unit = (v1 - v0) / step;
             }
         }
@@ -492,9 +623,11 @@ pub fn optimize_with(
             best = Some((i, v));
         }
     }
+    let bound = overall_bound(problem, &per_jumps);
     Ok(OptimizeResult {
         per_jumps,
         best: best.map(|(i, _)| i),
+        bound,
     })
 }
 

@@ -17,70 +17,99 @@
 //! ([`AsymmetryBound::relaxed`] lists those the problem sets).
 //!
 //! # The relaxation of one box of angles (lines)
-//! Variables (mm, all `≥ 0` in every design): `Lw, Lr, H, L_j, H_j` and the fillets' tangent
-//! lengths `t = ρ tan(turn/2)` — `t_A` (dwell → rise), `t_B` (crest), `t_Cj` (between fall
-//! pieces `j`, `j+1`), `t_D` (fall → dwell) — instead of the radii: a fillet's two tangent
-//! lengths are equal, so the fits carry no angle but the line length. With `a = α_r`,
-//! `b = α_1`, `T = (a + b)/2` the crest's rows are
-//! - stroke `H − g_B t_B` with `g_B = c_B / τ_B = 2 sin(a/2) sin(b/2) / sin T` (lp.rs's `c_B`
-//!   over `τ_B = tan T`), increasing in `a` and in `b` (`∂g/∂a = (1 − cos b)/(2 sin²T)`);
-//! - objective `P Δd = Lr + t_A + 2 k_B t_B − Σ L_j − t_D` with
-//!   `k_B = κ_B / τ_B = sin((a − b)/2) / sin T`, increasing in `a`, decreasing in `b`
-//!   (`∂k/∂a = sin b/(2 sin²T)`, `∂k/∂b = −sin a/(2 sin²T)`), so `|k_B| ≤ 1`.
+//! For a box `α_i ∈ [lo_i, hi_i]` (rise, fall pieces) the angles become parameters of an LP in
+//! nonnegative lengths, heights and radii whose every row holds for every design with its
+//! angles in the box: a coefficient of a nonnegative variable in a `≤` row is replaced by its
+//! least value over the box, an equality with an angle in it is split into the two relaxing
+//! inequalities, and the objective takes each coefficient at its most favourable end. Every
+//! coefficient is a monotone function of the box's ends, so its ends are exact values (up to
+//! round-off, below). The root box is `atan(s_i S_min / P) ≤ α_i ≤ atan(m_i)` (a piece's sharp
+//! height is at least its share of the stroke, over at most the period), the upper ends
+//! widened by [`ROOT_WIDEN`]. So the LP's optimum is at least `P Δd` of every design in the
+//! box, and the largest over a cover of the root box bounds the family.
 //!
-//! For a box `α_i ∈ [lo_i, hi_i]` every design with its angles in the box meets:
-//! - `period` `Lw + Lr + Σ L_j = P`, `chain` `Σ H_j = H`, `H_j = s_j H` (angle free: kept);
-//! - `stroke_max` `H − g_B,hi t_B ≤ S_max` and `stroke_min` `−H + g_B,lo t_B ≤ −S_min` (the
-//!   exact stroke is both): as `t_B ≥ 0`, `−g_B t_B ≤ −g_B,lo t_B` and `≥ −g_B,hi t_B`;
-//! - `max_fall_angle_deg` `H_j ≤ m_f L_j`, `max_rise_angle_deg` `H ≤ m_r Lr`;
-//! - the box itself: `tan(lo_i) L ≤ H ≤ tan(hi_i) L` on the piece of angle `i` (the rows the
-//!   root box's ends would give are implied by `H ≥ 0` and the slope limit, so left out);
-//! - radii `ρ ≥ ρ_min` become `t ≥ τ_lo ρ_min` with `τ_lo = tan(turn_lo/2)` the least
-//!   `tan(turn/2)` over the box (`turn` is `a`, `a + b`, `|α_{j+1} − α_j|`, `α_m`); the crest
-//!   takes the larger of `min_blend` and the tip radius, a chain corner the tip radius only
-//!   where the box makes it convex for sure;
+//! The forms below measure the fall from the crest's apex, which makes the objective free of
+//! angles: `P Δd = P − ℓ_w − 2 advance` (the period spends on the rise what the dwell `ℓ_w`
+//! and the fall leave), and the advance from the apex down depends on the fall's angles only.
+//! The family is flat along the rise angle (a steeper rise with a larger dwell fillet `A` has
+//! the same `Δd`), and this form's relaxation loses nothing along it; the sharp-corner form
+//! of [`crate::lp`] with interval coefficients does (its crest terms `κ_B ρ_B` and `c_B ρ_B`
+//! cancel exactly in the family but not in a relaxation), and did not converge in 200 000
+//! boxes.
+//!
+//! ## One fall piece (oscar)
+//! Variables: the straight parts `ℓ_w` (dwell left by the fillets), `ℓ_r`, `ℓ_f` (horizontal),
+//! the radii `ρ_A`, `ρ_B`, `ρ_D` and the stroke `S`; with `a` the rise, `b` the fall angle:
+//! - `period`: `ℓ_w + ℓ_r + ℓ_f + ρ_A sin a + ρ_B (sin a + sin b) + ρ_D sin b = P` (both ways);
+//! - the rise climbs the stroke, `(ρ_A + ρ_B)(1 − cos a) + ℓ_r tan a = S`, and so does the fall
+//!   with `ρ_B`, `ρ_D`, `ℓ_f`, `b` (both ways; the upper ends carry the slope limits);
+//! - `stroke` `S_min ≤ S ≤ S_max`, `min_dwell_fraction` `ℓ_w ≥ W`, `min_blend` and the tip
+//!   radius on the radii, the fits `ℓ ≥ 0` (a fillet fits iff a straight part is left);
+//! - objective `P − ℓ_w − 2 (ℓ_f + (ρ_B + ρ_D) sin b)`, with `sin b_lo`.
+//!
+//! ## Fall chains (`m ≥ 2` pieces)
+//! Variables as in [`crate::lp`] (`Lw, Lr, H, L_j, H_j`) with the first piece measured from the
+//! apex — its horizontal `u_1` and drop `v_1` to the sharp corner `C_1` — the crest's radius
+//! `ρ_B`, its drop `w = c_B ρ_B` below the sharp corner, the stroke `S`, and the tangent lengths
+//! `t = ρ tan(turn/2)` of the other fillets (`t_A`, `t_Cj`, `t_D`; a fillet's two tangent
+//! lengths are equal, so a fit carries no angle but its line's length). With `a = α_r`,
+//! `b = α_1`, `T = (a + b)/2`: `c_B = 2 sin(a/2) sin(b/2) / cos T` (increasing in `a`, `b`)
+//! and `κ_B = sin((a − b)/2) / cos T` (increasing in `a`, decreasing in `b`) are lp.rs's.
+//! - `period`: `Lw + Lr + u_1 + κ_B ρ_B + Σ_{j≥2} L_j = P` (both ways);
+//! - `c_B,lo ρ_B ≤ w ≤ c_B,hi ρ_B`, `H = S + w`, `S` in the stroke's range;
+//! - `chain`: `v_1 + w = s_1 H`, `H_j = s_j H` (no angle left in them);
+//! - the first piece: `v_1 = u_1 tan b − ρ_B (sec b − 1)` (both ways) and its straight part
+//!   `u_1 − ρ_B sin b − t_C1 cos b ≥ 0`;
+//! - slope limits `H_j ≤ m_f L_j`, `H ≤ m_r Lr`; box rows `tan(lo) L ≤ H ≤ tan(hi) L` on the
+//!   rise and the pieces `j ≥ 2`;
+//! - radii `ρ_B ≥ max(min_blend, tip)`, `t ≥ τ_lo ρ_min` with `τ_lo = tan(turn_lo/2)` the
+//!   least over the box (`turn` is `a`, `|α_{j+1} − α_j|`, `α_m`; a chain corner takes the tip
+//!   radius only where the box makes it convex for sure); the crest's `t_B = tan T ρ_B` on
+//!   the rise's fit with `tan T_lo`;
 //! - fits `t_start + t_end ≤ sqrt(L² + H²)` relaxed by `sqrt(L² + H²) ≤ (L cos μ + H sin μ) /
 //!   cos ω` with `μ`, `ω` the box's mid angle and half width: `(L, H) = ‖·‖ (cos α, sin α)`
 //!   and `cos(α − μ) ≥ cos ω` for `|α − μ| ≤ ω` (exact at a point box, error `O(ω²)`);
-//!   dwell `t_A + t_D ≤ Lw` and `min_dwell_fraction` `t_A + t_D ≤ Lw − W` are angle free;
-//! - objective: `2 k_B t_B ≤ 2 k_B,hi t_B`.
+//!   dwell `t_A + t_D ≤ Lw` and `min_dwell_fraction` `t_A + t_D ≤ Lw − W`;
+//! - objective `P − (Lw − t_A − t_D) − 2 (u_1 + Σ_{j≥2} L_j + t_D)`: no angle.
 //!
-//! So the LP's optimum is at least `P Δd` of every design in the box, and the largest over a
-//! cover of the angle space bounds the family. The chain corners of a fall of `m ≥ 3` pieces
-//! meet only their own radius rows and the fits of their two pieces, and the interior
-//! pieces' angles nothing else: they are not branched on (their boxes stay the root's
-//! `[0, atan m_f]`, where `τ_lo = 0` and the fits are weak but valid), so the walk branches on
-//! the rise, the first and the last fall piece only — a relaxation of a relaxation is a
-//! bound. The lines' LP of [`crate::lp`] also keeps `10⁻⁶ mm` of every line free and every
+//! The walk branches on the rise, the first and the last fall piece only. An interior
+//! piece's angle enters only the fits of its own line, the radius rows of its two corners
+//! and its box rows; left at the root box, its box rows are those of the limits, its
+//! corners' `τ_lo` is 0 wherever the neighbouring intervals overlap (radius rows `t ≥ 0`) and
+//! its fit takes the root's wide secant — each a weaker row, so still a bound, and at a straight
+//! fall (equal angles, the family's optimum when nothing else binds) the dropped rows cost
+//! nothing. The lines' LP of [`crate::lp`] also keeps `10⁻⁶ mm` of every line free and every
 //! length above `10⁻⁶ mm`; the bound does not (a superset again).
 //!
 //! # From an LP solve to a proof
 //! The dense simplex returns duals `z` with `q + Aᵀz = 0`, `z ≥ 0` on the `≤` rows. Clip
 //! those to `z ≥ 0`, recompute `r = q + Aᵀz`; for every feasible `x` with `0 ≤ x ≤ U`
 //! (weak duality) `−qᵀx ≤ zᵀb + Σ_j max(0, −r_j) U_j`, whatever the round-off in `z`. Every
-//! design has `x ≤ U = P (1 + m_r + m_f)` in every variable (lengths `≤ P`, `H ≤ m_r P`, a
-//! tangent length at most its line, `≤ L + H`). The coefficients are evaluated in floating
-//! point to a few ulps (relative `≤ 10⁻¹⁵`: the angle functions are monotone products and
-//! quotients of `sin`, `cos`, `tan` of box ends, with no cancellation), and each sum rounds
-//! to `n u ≈ 10⁻¹⁴` relative; the bound adds [`CERT_REL`]` = 10⁻¹³` of the sums of absolute
-//! values of every term, which covers both. An infeasible box is proven by a Farkas
+//! design has `x ≤ U`: lengths `≤ P`, heights `≤ m_r P`, a tangent length at most its line,
+//! `≤ L + H ≤ P (1 + m_r + m_f)`, a radius `ρ ≤ S_max / (1 − cos α_min)` (its fillet's climb
+//! is at most the stroke), `S ≤ S_max`. The coefficients are evaluated in floating point to
+//! a few ulps (relative `≤ 10⁻¹⁵`: monotone products and quotients of `sin`, `cos`, `tan` of
+//! box ends, written without cancellation, e.g. `c_B` from `sin(a/2) sin(b/2)`), and each sum
+//! rounds to `n u ≈ 10⁻¹⁴` relative; the bound adds [`CERT_REL`]` = 10⁻¹³` of the sums of
+//! absolute values of every term, which covers both. An infeasible box is proven by a Farkas
 //! certificate checked the same way: `y` (`≥ 0` on `≤` rows) with
 //! `min over 0 ≤ x ≤ U of (Aᵀy)ᵀx > bᵀy` (plus the same allowance) — taken from a phase-1 LP
-//! (`min σ`, every `≤` row relaxed by `σ`) whose duals are one, or from Clarabel's
-//! certificate. A box whose answer cannot be certified keeps the trivial `Δd ≤ 1` and is
-//! split first.
+//! (`min σ`, every `≤` row relaxed by `σ`), or from Clarabel's certificate. A box whose answer
+//! cannot be certified keeps the trivial `Δd ≤ 1` and is split first.
 //!
 //! # The walk
-//! Best first: the box of the largest bound is split at the middle of its widest angle. The
-//! lower end is the best design found: the sequential LP of [`crate::lp`] from the search's
-//! start, and in every box the LP at the point angles of its relaxed solution (a point box
-//! fixes `H = tan α L` on every piece, so its optimum is a design of the family, exact up to
-//! round-off). Boxes whose bound is at most the best design are closed. The walk stops when
-//! the bound is within [`BOUND_GAP`] of the best design, or after [`MAX_BOXES`] boxes
-//! (deterministic: no clock), returning the largest bound left.
+//! Best first: the box of the largest bound is split at the middle of one angle, chosen by
+//! strong branching (every angle is tried and the split whose worse half bounds least is
+//! kept, the widest on a tie: along the flat rise angle a split buys nothing). The lower end
+//! is the best design found: the sequential LP of [`crate::lp`] from the search's start, and
+//! in every promising box the LP at point angles from its relaxed solution (a point box fixes
+//! every angle, so its optimum is a design of the family, exact up to round-off). Boxes whose
+//! bound is at most the best design are closed. The walk stops when the bound is within
+//! [`BOUND_GAP`] of the best design, or after [`MAX_BOXES`] box LPs (deterministic: no
+//! clock), returning the largest bound left.
 //!
 //! # Smooth laws
-//! With smooth rise and fall ([`crate::smooth_jump`]) there are no angles: `Δd ≤ (P − W −
+//! With smooth rise and fall (the closed form of `smooth_jump.rs`) there are no angles: `Δd ≤ (P − W −
 //! 2 L_f)/P` at `H = S_min` with `L_f` the least fall length the fall slope (`c_f H ≤ m_f
 //! L_f`, most permissive shape) and the radius need allow. The radius need is bisected on the
 //! side that is not above the true least length: a length is ruled out only where even the
@@ -91,17 +120,15 @@
 
 use std::f64::consts::TAU;
 
-use camdesign::smooth::RADIUS_REL_TOLERANCE;
-use camdesign::{MotionLaw, Smooth};
-use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
-    SupportedConeT, ZeroConeT,
-};
-
-use crate::lp::{Angles, JumpLp, LpOutcome, RowKind, csc_from_dense, solve_sequential};
+use crate::lp::{Angles, JumpLp, LpOutcome, RowKind, solve_sequential};
 use crate::problem::{Family, JumpLaws, Problem};
 use crate::simplex::{self, SimplexOutcome};
+
+mod relax;
+mod smooth;
+
+use self::relax::*;
+use self::smooth::smooth_bound;
 
 /// The walk stops when the bound is within this of the best design found (`Δd`).
 pub const BOUND_GAP: f64 = 1e-7;
@@ -111,7 +138,7 @@ pub const MAX_BOXES: usize = 2000;
 pub const CERT_REL: f64 = 1e-13;
 /// The root box's upper angles are `atan(m)` widened by this (relative), so a design at the
 /// slope limit is inside whatever the last bit of `atan`.
-const ROOT_WIDEN: f64 = 1e-12;
+pub const ROOT_WIDEN: f64 = 1e-12;
 
 /// A proven upper bound on `Δd` over every design of the family for one jump count.
 #[derive(Debug, Clone, PartialEq)]
@@ -235,631 +262,8 @@ fn relaxed_keys(problem: &Problem) -> Vec<&'static str> {
     keys
 }
 
-/// The geometric data of a lines walk (mm).
-struct Geometry {
-    m: usize,
-    period: f64,
-    stroke: (f64, f64),
-    exact: bool,
-    m_f: f64,
-    m_r: f64,
-    share: Vec<f64>,
-    blend: f64,
-    crest: f64,
-    dwell: f64,
-    /// Lower end of each angle (rise, then the fall pieces) in the root box.
-    root_lo: Vec<f64>,
-    /// Upper end of each angle in the root box.
-    root_hi: Vec<f64>,
-    /// Upper bound of every length, height and tangent length in every design.
-    upper: f64,
-    /// Upper bound of every fillet radius in every design (the one-piece form's variables).
-    upper_radius: f64,
-}
-
-impl Geometry {
-    fn of(lp: &JumpLp) -> Geometry {
-        let m = lp.pieces();
-        let (m_f, m_r) = (lp.fall_slope_max, lp.rise_slope_max);
-        let widen = |s: f64| (s.atan() * (1.0 + ROOT_WIDEN)).min(std::f64::consts::FRAC_PI_2);
-        let mut root_hi = vec![widen(m_r)];
-        root_hi.extend(std::iter::repeat_n(widen(m_f), m));
-        // every piece's sharp height is at least its share of the stroke (the crest's drop
-        // only adds) over a length at most the period
-        let least = |share: f64| (share * lp.stroke.0 / lp.period).atan() * (1.0 - ROOT_WIDEN);
-        let mut root_lo = vec![least(1.0)];
-        root_lo.extend(lp.fall_share.iter().map(|&s| least(s)));
-        let upper = lp.period * (1.0 + m_r + m_f) * (1.0 + 1e-12);
-        let lowest = root_lo.iter().copied().fold(f64::INFINITY, f64::min);
-        // a fillet's rise `ρ (1 − cos α)` is at most the stroke
-        let upper_radius = (lp.stroke.1 / (1.0 - lowest.cos()) * (1.0 + 1e-9)).max(upper);
-        Geometry {
-            m,
-            period: lp.period,
-            stroke: lp.stroke,
-            exact: (lp.stroke.1 - lp.stroke.0).abs() <= 1e-12 * lp.stroke.0.max(1.0),
-            m_f,
-            m_r,
-            share: lp.fall_share.clone(),
-            blend: lp.min_blend,
-            crest: lp.min_crest.max(lp.min_blend),
-            dwell: lp.min_dwell,
-            root_lo,
-            root_hi,
-            upper,
-            upper_radius,
-        }
-    }
-}
-
-/// Variable indices of the relaxation.
-#[derive(Clone, Copy)]
-struct Vars {
-    m: usize,
-}
-
-impl Vars {
-    const LW: usize = 0;
-    const LR: usize = 1;
-    const H: usize = 2;
-    fn l(self, j: usize) -> usize {
-        3 + j
-    }
-    fn hj(self, j: usize) -> usize {
-        3 + self.m + j
-    }
-    fn ta(self) -> usize {
-        3 + 2 * self.m
-    }
-    fn tb(self) -> usize {
-        4 + 2 * self.m
-    }
-    /// Tangent length at the chain corner between fall pieces `j` and `j + 1`.
-    fn tc(self, j: usize) -> usize {
-        5 + 2 * self.m + j
-    }
-    fn td(self) -> usize {
-        4 + 3 * self.m
-    }
-    fn count(self) -> usize {
-        5 + 3 * self.m
-    }
-    /// (length, height) variables of the piece of angle `i` (0 the rise, `1 + j` fall `j`).
-    fn piece(self, i: usize) -> (usize, usize) {
-        if i == 0 {
-            (Vars::LR, Vars::H)
-        } else {
-            (self.l(i - 1), self.hj(i - 1))
-        }
-    }
-}
-
-/// A posed relaxation: `min qᵀx`, rows `0..n_eq` equalities, the rest `≤`; `kinds[i]` names
-/// row `i` (`None` for the box's own rows).
-struct Relaxation {
-    n: usize,
-    q: Vec<f64>,
-    rows: Vec<Vec<f64>>,
-    b: Vec<f64>,
-    n_eq: usize,
-    kinds: Vec<Option<RowKind>>,
-    /// Upper bound of each variable in every design.
-    upper: Vec<f64>,
-    /// The constant of the objective: `P Δd = offset − qᵀx`.
-    offset: f64,
-}
-
-/// `κ_B = sin((a − b)/2) / cos((a + b)/2)`: the crest apex's shift past the sharp corner per
-/// unit radius (lp.rs's `κ_B`), increasing in `a`, decreasing in `b`.
-fn crest_kappa(a: f64, b: f64) -> f64 {
-    (0.5 * (a - b)).sin() / (0.5 * (a + b)).cos()
-}
-
-/// `c_B = 2 sin(a/2) sin(b/2) / cos((a + b)/2)`: the crest's drop below the sharp corner per
-/// unit radius (lp.rs's `c_B`), increasing in both.
-fn crest_c(a: f64, b: f64) -> f64 {
-    2.0 * (0.5 * a).sin() * (0.5 * b).sin() / (0.5 * (a + b)).cos()
-}
-
-/// The relaxation of the box `lo ≤ α ≤ hi` (angles: rise, then the fall pieces) for a fall
-/// chain (`m ≥ 2`, module doc "fall chains"); `point` poses both box rows on every piece (a
-/// point box: the LP of a design at those angles). The variables are those of [`Vars`] with
-/// `l(0)`, `hj(0)` the apex-to-`C_1` horizontal `u_1` and drop `v_1`, `tb()` the crest's
-/// radius `ρ_B`, and the stroke `S` last.
-fn pose(g: &Geometry, lo: &[f64], hi: &[f64], point: bool) -> Relaxation {
-    let m = g.m;
-    let v = Vars { m };
-    let (u1, v1, rho_b, s_var, drop) = (v.l(0), v.hj(0), v.tb(), v.count(), v.count() + 1);
-    let n = v.count() + 2;
-    let mut eq: Vec<(Vec<(usize, f64)>, f64, Option<RowKind>)> = Vec::new();
-    let mut le: Vec<(Vec<(usize, f64)>, f64, Option<RowKind>)> = Vec::new();
-    let (a_lo, a_hi, b_lo, b_hi) = (lo[0], hi[0], lo[1], hi[1]);
-    let (k_lo, k_hi) = (crest_kappa(a_lo, b_hi), crest_kappa(a_hi, b_lo));
-    let (c_lo, c_hi) = (crest_c(a_lo, b_lo), crest_c(a_hi, b_hi));
-    // period: Lw + Lr + u_1 + κ_B ρ_B + Σ_{j≥1} L_j = P, both ways
-    for (k, sign) in [(k_lo, 1.0), (k_hi, -1.0)] {
-        let mut row = vec![
-            (Vars::LW, sign),
-            (Vars::LR, sign),
-            (u1, sign),
-            (rho_b, sign * k),
-        ];
-        row.extend((1..m).map(|j| (v.l(j), sign)));
-        le.push((row, sign * g.period, Some(RowKind::Period)));
-    }
-    // the crest's drop w = c_B ρ_B (both ways), the sharp height H = S + w, S in its range
-    let (min_kind, max_kind) = if g.exact {
-        (RowKind::Stroke, RowKind::Stroke)
-    } else {
-        (RowKind::StrokeMin, RowKind::StrokeMax)
-    };
-    le.push((vec![(drop, 1.0), (rho_b, -c_hi)], 0.0, None));
-    le.push((vec![(drop, -1.0), (rho_b, c_lo)], 0.0, None));
-    eq.push((
-        vec![(Vars::H, 1.0), (s_var, -1.0), (drop, -1.0)],
-        0.0,
-        Some(min_kind),
-    ));
-    le.push((vec![(s_var, -1.0)], -g.stroke.0, Some(min_kind)));
-    le.push((vec![(s_var, 1.0)], g.stroke.1, Some(max_kind)));
-    // chain shares of the sharp heights: H_1 = v_1 + w = s_1 H, H_j = s_j H — in the apex's
-    // terms no angle is left in them
-    eq.push((
-        vec![(v1, 1.0), (s_var, -g.share[0]), (drop, 1.0 - g.share[0])],
-        0.0,
-        Some(RowKind::Chain),
-    ));
-    let last_share = 1.0 - g.share[..m - 1].iter().sum::<f64>();
-    for j in 1..m {
-        let share = if j + 1 == m { last_share } else { g.share[j] };
-        eq.push((
-            vec![(v.hj(j), 1.0), (s_var, -share), (drop, -share)],
-            0.0,
-            Some(RowKind::Chain),
-        ));
-    }
-    // slope limits (the first piece's through its box, below)
-    for j in 1..m {
-        le.push((
-            vec![(v.hj(j), 1.0), (v.l(j), -g.m_f)],
-            0.0,
-            Some(RowKind::FallAngle),
-        ));
-    }
-    le.push((
-        vec![(Vars::H, 1.0), (Vars::LR, -g.m_r)],
-        0.0,
-        Some(RowKind::RiseAngle),
-    ));
-    // the box: the first piece from the apex, v_1 = u_1 tan b − ρ_B (sec b − 1), both ways
-    le.push((
-        vec![(v1, 1.0), (u1, -b_hi.tan()), (rho_b, 1.0 / b_lo.cos() - 1.0)],
-        0.0,
-        Some(RowKind::FallAngle),
-    ));
-    le.push((
-        vec![(v1, -1.0), (u1, b_lo.tan()), (rho_b, 1.0 - 1.0 / b_hi.cos())],
-        0.0,
-        None,
-    ));
-    for i in (0..=m).filter(|&i| i != 1) {
-        let (len, ht) = v.piece(i);
-        if point || lo[i] > g.root_lo[i] {
-            le.push((vec![(len, lo[i].tan()), (ht, -1.0)], 0.0, None));
-        }
-        if point || hi[i] < g.root_hi[i] {
-            le.push((vec![(ht, 1.0), (len, -hi[i].tan())], 0.0, None));
-        }
-    }
-    // radii: the crest's itself, the others as tangent lengths t ≥ τ_lo ρ_min
-    let tan_half = |turn: f64| (0.5 * turn).tan();
-    let crest_kind = if g.crest > g.blend {
-        RowKind::TipRadius
-    } else {
-        RowKind::MinBlend
-    };
-    le.push((
-        vec![(v.ta(), -1.0)],
-        -tan_half(a_lo) * g.blend,
-        Some(RowKind::MinBlend),
-    ));
-    le.push((vec![(rho_b, -1.0)], -g.crest, Some(crest_kind)));
-    for j in 0..m - 1 {
-        let d_min = lo[2 + j] - hi[1 + j];
-        let d_max = hi[2 + j] - lo[1 + j];
-        let turn_lo = if d_min > 0.0 {
-            d_min
-        } else if d_max < 0.0 {
-            -d_max
-        } else {
-            0.0
-        };
-        let (need, kind) = if d_min > 0.0 && g.crest > g.blend {
-            (g.crest, RowKind::TipRadius)
-        } else {
-            (g.blend, RowKind::MinBlend)
-        };
-        le.push((
-            vec![(v.tc(j), -1.0)],
-            -tan_half(turn_lo) * need,
-            Some(kind),
-        ));
-    }
-    le.push((
-        vec![(v.td(), -1.0)],
-        -tan_half(lo[m]) * g.blend,
-        Some(RowKind::MinBlend),
-    ));
-    // fits: tangent lengths on each line at most its length, relaxed by the box's secant
-    let secant = |i: usize, row: &mut Vec<(usize, f64)>| {
-        let (len, ht) = v.piece(i);
-        let (mu, om) = (0.5 * (lo[i] + hi[i]), 0.5 * (hi[i] - lo[i]));
-        let c = om.cos();
-        row.push((len, -mu.cos() / c));
-        row.push((ht, -mu.sin() / c));
-    };
-    let mut row = vec![(v.ta(), 1.0), (rho_b, tan_half(a_lo + b_lo))];
-    secant(0, &mut row);
-    le.push((row, 0.0, Some(RowKind::Fit)));
-    // the first piece's straight part from the crest's arc to C_1's: u_1 − ρ_B sin b − t_C1 cos b
-    le.push((
-        vec![(rho_b, b_lo.sin()), (v.tc(0), b_hi.cos()), (u1, -1.0)],
-        0.0,
-        Some(RowKind::Fit),
-    ));
-    for j in 1..m {
-        let end = if j + 1 == m { v.td() } else { v.tc(j) };
-        let mut row = vec![(v.tc(j - 1), 1.0), (end, 1.0)];
-        secant(1 + j, &mut row);
-        le.push((row, 0.0, Some(RowKind::Fit)));
-    }
-    le.push((
-        vec![(v.ta(), 1.0), (v.td(), 1.0), (Vars::LW, -1.0)],
-        0.0,
-        Some(RowKind::Fit),
-    ));
-    le.push((
-        vec![(v.ta(), 1.0), (v.td(), 1.0), (Vars::LW, -1.0)],
-        -g.dwell,
-        Some(RowKind::MinDwell),
-    ));
-    for i in 0..n {
-        le.push((vec![(i, -1.0)], 0.0, Some(RowKind::Positive)));
-    }
-    // objective: P Δd = P − ℓ_w − 2 advance, ℓ_w = Lw − t_A − t_D, advance = u_1 + Σ_{j≥1} L_j
-    // + t_D — no angle in it
-    let mut q = vec![0.0; n];
-    q[Vars::LW] = 1.0;
-    q[v.ta()] = -1.0;
-    q[v.td()] = 1.0;
-    q[u1] = 2.0;
-    for j in 1..m {
-        q[v.l(j)] = 2.0;
-    }
-    let n_eq = eq.len();
-    let mut rows = Vec::with_capacity(eq.len() + le.len());
-    let mut b = Vec::with_capacity(rows.capacity());
-    let mut kinds = Vec::with_capacity(rows.capacity());
-    for (coefs, rhs, kind) in eq.into_iter().chain(le) {
-        let mut dense = vec![0.0; n];
-        for (i, c) in coefs {
-            dense[i] += c;
-        }
-        rows.push(dense);
-        b.push(rhs);
-        kinds.push(kind);
-    }
-    let mut upper = vec![g.upper; n];
-    upper[rho_b] = g.upper_radius;
-    upper[s_var] = g.stroke.1 * (1.0 + 1e-12);
-    Relaxation {
-        n,
-        q,
-        rows,
-        b,
-        n_eq,
-        kinds,
-        upper,
-        offset: g.period,
-    }
-}
-
-/// Variables of the one-piece (oscar) form: the straight parts `ℓ_w` (dwell left by the
-/// fillets), `ℓ_r`, `ℓ_f` (horizontal), the radii `ρ_A`, `ρ_B`, `ρ_D` and the stroke `S`.
-struct OneVars;
-
-impl OneVars {
-    const LW: usize = 0;
-    const LR: usize = 1;
-    const LF: usize = 2;
-    const RA: usize = 3;
-    const RB: usize = 4;
-    const RD: usize = 5;
-    const S: usize = 6;
-    const COUNT: usize = 7;
-}
-
-/// The relaxation of a box for a fall of one piece, in the curve's own terms: each side of
-/// the crest depends on its own angle only (module doc, "one fall piece").
-fn pose_one(g: &Geometry, lo: &[f64], hi: &[f64]) -> Relaxation {
-    use OneVars as V;
-    let n = V::COUNT;
-    let (a_lo, a_hi, b_lo, b_hi) = (lo[0], hi[0], lo[1], hi[1]);
-    let (sa, sb) = ((a_lo.sin(), a_hi.sin()), (b_lo.sin(), b_hi.sin()));
-    let (ca, cb) = ((1.0 - a_lo.cos(), 1.0 - a_hi.cos()), (1.0 - b_lo.cos(), 1.0 - b_hi.cos()));
-    let (ta, tb) = ((a_lo.tan(), a_hi.tan()), (b_lo.tan(), b_hi.tan()));
-    let mut rows: Vec<(Vec<(usize, f64)>, f64, Option<RowKind>)> = Vec::new();
-    // period, both ways: ℓ_w + ℓ_r + ℓ_f + ρ_A sin a + ρ_B (sin a + sin b) + ρ_D sin b = P
-    let period = |s_a: f64, s_b: f64, sign: f64| {
-        vec![
-            (V::LW, sign),
-            (V::LR, sign),
-            (V::LF, sign),
-            (V::RA, sign * s_a),
-            (V::RB, sign * (s_a + s_b)),
-            (V::RD, sign * s_b),
-        ]
-    };
-    rows.push((period(sa.0, sb.0, 1.0), g.period, Some(RowKind::Period)));
-    rows.push((period(sa.1, sb.1, -1.0), -g.period, Some(RowKind::Period)));
-    // the rise and the fall each climb the stroke: (ρ + ρ')(1 − cos α) + ℓ tan α = S
-    for (len, r0, r1, c, t, kind) in [
-        (V::LR, V::RA, V::RB, ca, ta, RowKind::RiseAngle),
-        (V::LF, V::RB, V::RD, cb, tb, RowKind::FallAngle),
-    ] {
-        rows.push((
-            vec![(r0, c.0), (r1, c.0), (len, t.0), (V::S, -1.0)],
-            0.0,
-            None,
-        ));
-        rows.push((
-            vec![(r0, -c.1), (r1, -c.1), (len, -t.1), (V::S, 1.0)],
-            0.0,
-            Some(kind),
-        ));
-    }
-    let (min_kind, max_kind) = if g.exact {
-        (RowKind::Stroke, RowKind::Stroke)
-    } else {
-        (RowKind::StrokeMin, RowKind::StrokeMax)
-    };
-    rows.push((vec![(V::S, -1.0)], -g.stroke.0, Some(min_kind)));
-    rows.push((vec![(V::S, 1.0)], g.stroke.1, Some(max_kind)));
-    rows.push((vec![(V::LW, -1.0)], -g.dwell, Some(RowKind::MinDwell)));
-    let crest_kind = if g.crest > g.blend {
-        RowKind::TipRadius
-    } else {
-        RowKind::MinBlend
-    };
-    rows.push((vec![(V::RA, -1.0)], -g.blend, Some(RowKind::MinBlend)));
-    rows.push((vec![(V::RB, -1.0)], -g.crest, Some(crest_kind)));
-    rows.push((vec![(V::RD, -1.0)], -g.blend, Some(RowKind::MinBlend)));
-    for (i, kind) in [
-        (V::LW, RowKind::Fit),
-        (V::LR, RowKind::Fit),
-        (V::LF, RowKind::Fit),
-        (V::RA, RowKind::Positive),
-        (V::RB, RowKind::Positive),
-        (V::RD, RowKind::Positive),
-        (V::S, RowKind::Positive),
-    ] {
-        rows.push((vec![(i, -1.0)], 0.0, Some(kind)));
-    }
-    // P Δd = P − ℓ_w − 2 (ℓ_f + (ρ_B + ρ_D) sin b): the period spends what the fall does not
-    let mut q = vec![0.0; n];
-    q[V::LW] = 1.0;
-    q[V::LF] = 2.0;
-    q[V::RB] = 2.0 * sb.0;
-    q[V::RD] = 2.0 * sb.0;
-    let mut upper = vec![g.upper; n];
-    for i in [V::RA, V::RB, V::RD] {
-        upper[i] = g.upper_radius;
-    }
-    upper[V::S] = g.stroke.1 * (1.0 + 1e-12);
-    let mut dense_rows = Vec::with_capacity(rows.len());
-    let mut b = Vec::with_capacity(rows.len());
-    let mut kinds = Vec::with_capacity(rows.len());
-    for (coefs, rhs, kind) in rows {
-        let mut dense = vec![0.0; n];
-        for (i, c) in coefs {
-            dense[i] += c;
-        }
-        dense_rows.push(dense);
-        b.push(rhs);
-        kinds.push(kind);
-    }
-    Relaxation {
-        n,
-        q,
-        rows: dense_rows,
-        b,
-        n_eq: 0,
-        kinds,
-        upper,
-        offset: g.period,
-    }
-}
-
-/// The relaxation of a box in the form for its number of fall pieces.
-fn relaxation(g: &Geometry, lo: &[f64], hi: &[f64], point: bool) -> Relaxation {
-    if g.m == 1 {
-        pose_one(g, lo, hi)
-    } else {
-        pose(g, lo, hi, point)
-    }
-}
-
-/// What one box's relaxation proves.
-enum BoxOutcome {
-    /// `Δd ≤ bound` for every design in the box; `x` the relaxation's solution.
-    Bounded { bound: f64, x: Vec<f64> },
-    /// No design in the box: the row kinds of the certificate.
-    Infeasible(Vec<RowKind>),
-    /// Nothing certified.
-    Unknown,
-}
-
-impl BoxOutcome {
-    /// The bound on `Δd` it proves (`−∞` when infeasible, the trivial 1 when unknown).
-    fn bound(&self) -> f64 {
-        match self {
-            BoxOutcome::Bounded { bound, .. } => *bound,
-            BoxOutcome::Infeasible(_) => f64::NEG_INFINITY,
-            BoxOutcome::Unknown => 1.0,
-        }
-    }
-}
-
-impl Relaxation {
-    fn dense(&self) -> Vec<f64> {
-        self.rows.iter().flatten().copied().collect()
-    }
-
-    /// The duals clipped to the cones (`≥ 0` on `≤` rows).
-    fn clip(&self, z: &[f64]) -> Vec<f64> {
-        z.iter()
-            .enumerate()
-            .map(|(i, &z)| if i < self.n_eq { z } else { z.max(0.0) })
-            .collect()
-    }
-
-    /// A proven upper bound on `max −qᵀx` from any duals `z` (weak duality, module doc).
-    fn certified_max(&self, z: &[f64]) -> Option<f64> {
-        let z = self.clip(z);
-        let mut value = self.offset;
-        let mut size = 0.0;
-        for (zi, bi) in z.iter().zip(&self.b) {
-            value += zi * bi;
-            size += (zi * bi).abs();
-        }
-        for j in 0..self.n {
-            let mut r = self.q[j];
-            let mut s = self.q[j].abs();
-            for (zi, row) in z.iter().zip(&self.rows) {
-                r += zi * row[j];
-                s += (zi * row[j]).abs();
-            }
-            value += (-r).max(0.0) * self.upper[j];
-            size += s * self.upper[j];
-        }
-        let bound = value + CERT_REL * (size + self.offset.abs());
-        bound.is_finite().then_some(bound)
-    }
-
-    /// The row kinds of a Farkas certificate `y` when it proves that no `0 ≤ x ≤ U` meets
-    /// the rows (module doc).
-    fn certified_infeasible(&self, y: &[f64]) -> Option<Vec<RowKind>> {
-        let y = self.clip(y);
-        let mut rhs = 0.0;
-        let mut size = 0.0;
-        for (yi, bi) in y.iter().zip(&self.b) {
-            rhs += yi * bi;
-            size += (yi * bi).abs();
-        }
-        let mut least = 0.0;
-        for j in 0..self.n {
-            let mut r = 0.0;
-            for (yi, row) in y.iter().zip(&self.rows) {
-                r += yi * row[j];
-                size += (yi * row[j]).abs() * self.upper[j];
-            }
-            least += r.min(0.0) * self.upper[j];
-        }
-        if !(least > rhs + CERT_REL * size) {
-            return None;
-        }
-        let ymax = y.iter().fold(0.0f64, |s, v| s.max(v.abs()));
-        let mut kinds = Vec::new();
-        for (k, yi) in self.kinds.iter().zip(&y) {
-            if let Some(k) = k
-                && yi.abs() > 1e-9 * ymax
-                && !kinds.contains(k)
-            {
-                kinds.push(*k);
-            }
-        }
-        Some(kinds)
-    }
-
-    /// A Farkas certificate from the phase-1 LP `min σ`, every `≤` row relaxed by `σ ≥ 0`.
-    fn phase_one_certificate(&self) -> Option<Vec<RowKind>> {
-        let n1 = self.n + 1;
-        let mut a = Vec::with_capacity((self.rows.len() + 1) * n1);
-        for (i, row) in self.rows.iter().enumerate() {
-            a.extend_from_slice(row);
-            a.push(if i < self.n_eq { 0.0 } else { -1.0 });
-        }
-        a.extend(std::iter::repeat_n(0.0, self.n));
-        a.push(-1.0);
-        let mut b = self.b.clone();
-        b.push(0.0);
-        let mut q = vec![0.0; n1];
-        q[self.n] = 1.0;
-        match simplex::solve(&q, &a, &b, self.n_eq) {
-            SimplexOutcome::Optimal { z, value, .. } if value > 0.0 => {
-                self.certified_infeasible(&z[..self.rows.len()])
-            }
-            _ => None,
-        }
-    }
-
-    fn clarabel(&self) -> (SolverStatus, Vec<f64>, Vec<f64>) {
-        let a = csc_from_dense(&self.rows, self.n);
-        let p = CscMatrix::zeros((self.n, self.n));
-        let cones: Vec<SupportedConeT<f64>> = vec![
-            ZeroConeT(self.n_eq),
-            NonnegativeConeT(self.b.len() - self.n_eq),
-        ];
-        let settings = DefaultSettingsBuilder::default()
-            .verbose(false)
-            .max_iter(200)
-            .tol_gap_abs(1e-11)
-            .tol_gap_rel(1e-11)
-            .tol_feas(1e-11)
-            .build()
-            .expect("valid settings");
-        match DefaultSolver::new(&p, &self.q, &a, &self.b, &cones, settings) {
-            Ok(mut s) => {
-                s.solve();
-                let sol = &s.solution;
-                (sol.status, sol.x.clone(), sol.z.clone())
-            }
-            Err(_) => (SolverStatus::Unsolved, Vec::new(), Vec::new()),
-        }
-    }
-
-    /// Solves and certifies: the simplex first, Clarabel where the simplex's answer does not
-    /// certify.
-    fn outcome(&self, period: f64) -> BoxOutcome {
-        let to_dd = |v: f64| v / period + 1e-15 * v.abs() / period;
-        match simplex::solve(&self.q, &self.dense(), &self.b, self.n_eq) {
-            SimplexOutcome::Optimal { x, z, .. } => {
-                if let Some(v) = self.certified_max(&z) {
-                    return BoxOutcome::Bounded { bound: to_dd(v), x };
-                }
-            }
-            SimplexOutcome::Infeasible => {
-                if let Some(k) = self.phase_one_certificate() {
-                    return BoxOutcome::Infeasible(k);
-                }
-            }
-            _ => {}
-        }
-        let (status, x, z) = self.clarabel();
-        match status {
-            SolverStatus::Solved | SolverStatus::AlmostSolved => self
-                .certified_max(&z)
-                .map_or(BoxOutcome::Unknown, |v| BoxOutcome::Bounded {
-                    bound: to_dd(v),
-                    x,
-                }),
-            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => self
-                .certified_infeasible(&z)
-                .map_or(BoxOutcome::Unknown, BoxOutcome::Infeasible),
-            _ => BoxOutcome::Unknown,
-        }
-    }
-}
+/// The two halves of a split box with what each proves.
+type Split = [(Vec<f64>, Vec<f64>, BoxOutcome); 2];
 
 /// `Δd` of the best design at the point angles `angles` (rise, then every fall piece): the
 /// point box's LP, whose solution is a design of the family (to round-off).
@@ -1070,7 +474,7 @@ fn lines_bound(lp: &JumpLp) -> AsymmetryBound {
         let node = walk.open.swap_remove(i);
         // strong branching: split every angle, keep the split whose worse half bounds least
         // (the widest on a tie); an angle the bound does not depend on is not split in vain
-        let mut best: Option<(f64, f64, [(Vec<f64>, Vec<f64>, BoxOutcome); 2])> = None;
+        let mut best: Option<(f64, f64, Split)> = None;
         for &d in &dims {
             let mid = 0.5 * (node.lo[d] + node.hi[d]);
             if !(mid > node.lo[d] && mid < node.hi[d]) {
@@ -1084,9 +488,9 @@ fn lines_bound(lp: &JumpLp) -> AsymmetryBound {
             let right = walk.solve(&right_lo, &node.hi);
             let score = left.bound().max(right.bound());
             let width = node.hi[d] - node.lo[d];
-            let better = best.as_ref().is_none_or(|(s, w, _)| {
-                score < *s - 1e-15 || (score <= *s + 1e-15 && width > *w)
-            });
+            let better = best
+                .as_ref()
+                .is_none_or(|(s, w, _)| score < *s - 1e-15 || (score <= *s + 1e-15 && width > *w));
             if better {
                 best = Some((
                     score,
@@ -1151,155 +555,6 @@ fn lines_bound(lp: &JumpLp) -> AsymmetryBound {
         boxes,
         converged,
         note,
-    }
-}
-
-/// The least radius the smooth pieces need: `min_blend` and the tip radius, mm.
-#[derive(Debug, Clone, Copy)]
-struct Need {
-    blend: f64,
-    tip: f64,
-}
-
-impl Need {
-    fn any(self) -> bool {
-        self.blend > 0.0 || self.tip > 0.0
-    }
-
-    /// False only when no piece of `law` over `length` and `height` can meet the need: even
-    /// the upper end of the enclosure of its smallest radius is below it.
-    fn possible(self, law: MotionLaw, length: f64, height: f64) -> bool {
-        if !law.has_flat_ends() || !self.any() {
-            return true;
-        }
-        match Smooth::new(0.0, 0.0, length, height, law) {
-            Ok(piece) => {
-                let r = piece.min_radius(RADIUS_REL_TOLERANCE).upper;
-                r >= self.blend && r >= self.tip
-            }
-            Err(_) => false,
-        }
-    }
-
-    fn kind(self) -> RowKind {
-        if self.tip > self.blend {
-            RowKind::TipRadius
-        } else {
-            RowKind::MinBlend
-        }
-    }
-}
-
-/// The largest length in `[lo, hi]` that is ruled out (`!ok`), by bisection, given `!ok(lo)`
-/// and `ok(hi)`: every length up to it is ruled out where `ok` grows with the length.
-fn longest_ruled_out(mut lo: f64, mut hi: f64, ok: impl Fn(f64) -> bool) -> f64 {
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            break;
-        }
-        if ok(mid) {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    lo
-}
-
-fn smooth_bound(lp: &JumpLp, laws: &JumpLaws) -> AsymmetryBound {
-    let p = lp.period;
-    let (h_min, h_max) = lp.stroke;
-    let exact = (h_max - h_min).abs() <= 1e-12 * h_min.max(1.0);
-    let stroke_kind = if exact {
-        RowKind::Stroke
-    } else {
-        RowKind::StrokeMin
-    };
-    let (m_f, m_r) = (lp.fall_slope_max, lp.rise_slope_max);
-    if !(h_min > 0.0 && m_f > 0.0 && m_r > 0.0 && p > 0.0) {
-        return no_bound("the jump needs a period, a stroke and slope limits > 0");
-    }
-    let h = h_min;
-    let (c_f, c_r) = (laws.fall.peak_velocity(), laws.rise.peak_velocity());
-    let w = lp.min_dwell;
-    let room = p - w;
-    let need = Need {
-        blend: lp.min_blend,
-        tip: lp.min_crest,
-    };
-    let infeasible = |kinds: Vec<RowKind>, why: &str| AsymmetryBound {
-        value: None,
-        design: None,
-        infeasible: Some(kinds),
-        relaxed: Vec::new(),
-        boxes: 0,
-        converged: true,
-        note: why.into(),
-    };
-    let slope_lf = c_f * h / m_f;
-    let slope_lr = c_r * h / m_r;
-    if slope_lf + slope_lr > room * (1.0 + 1e-12) {
-        return infeasible(
-            vec![
-                stroke_kind,
-                RowKind::FallAngle,
-                RowKind::RiseAngle,
-                RowKind::MinDwell,
-                RowKind::Period,
-            ],
-            "no design: the fall and rise slopes need more than the period less the dwell",
-        );
-    }
-    let longest_fall = room - slope_lr;
-    let ok_fall = |l: f64| need.possible(laws.fall, l, h);
-    let lf = if ok_fall(slope_lf) {
-        slope_lf
-    } else if ok_fall(longest_fall) {
-        longest_ruled_out(slope_lf, longest_fall, ok_fall)
-    } else {
-        return infeasible(
-            vec![
-                need.kind(),
-                stroke_kind,
-                RowKind::FallAngle,
-                RowKind::RiseAngle,
-                RowKind::MinDwell,
-            ],
-            "no design: no fall the rise leaves room for is as round as the radius need (taking the smallest radius to grow with the length)",
-        );
-    };
-    if !need.possible(laws.rise, room - lf, h) {
-        return infeasible(
-            vec![need.kind(), stroke_kind, RowKind::FallAngle, RowKind::MinDwell],
-            "no design: no rise the fall leaves room for is as round as the radius need (taking the smallest radius to grow with the length)",
-        );
-    }
-    let lf = lf * (1.0 - 1e-14);
-    let value = (room - 2.0 * lf) / p;
-    let value = value + 1e-15 * (1.0 + value.abs());
-    let radius = lf > slope_lf;
-    let straight = JumpLp {
-        fall_ratio: vec![1.0],
-        ..lp.clone()
-    };
-    let design = match crate::smooth_jump::solve(&straight, laws) {
-        LpOutcome::Solved(s) => Some(s.asymmetry),
-        _ => None,
-    };
-    AsymmetryBound {
-        value: Some(value),
-        design,
-        infeasible: None,
-        relaxed: Vec::new(),
-        boxes: 0,
-        converged: true,
-        note: if radius {
-            "closed form of the smooth jump at the straightest fall shape, the radius need bisected from below (taking the smallest radius to grow with the length)".into()
-        } else {
-            "closed form of the smooth jump at the straightest fall shape (the slope limit binds)"
-                .into()
-        },
     }
 }
 

@@ -1,15 +1,16 @@
 //! Benchmarks of the convex core (one LP by the simplex method and by Clarabel, the sequential
 //! LP) and of a whole optimisation (`fall_chain_k1-3_torque_limited` is
-//! `examples/oscar-torque-limited.toml`'s problem).
+//! `examples/oscar-torque-limited.toml`'s problem), and of the proven bound on `Δd`
+//! (`asymmetry_bound/<family>/<k>`).
 
 use std::f64::consts::TAU;
 use std::hint::black_box;
 
 use camdesign::SliderLoads;
 use camdesign::stickslip::WallParams;
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use optimizer::lp::{Angles, JumpLp, solve_sequential};
-use optimizer::{Capsule, Family, JumpLaws, Limits, Objective, Problem, optimize};
+use optimizer::{Capsule, Family, JumpLaws, Limits, Objective, Problem, asymmetry_bound, optimize};
 
 fn jump_lp() -> JumpLp {
     JumpLp {
@@ -104,6 +105,17 @@ fn bench(c: &mut Criterion) {
     g.bench_function("fall_chain_k1-3_torque_limited", |b| {
         b.iter(|| optimize(black_box(&chain)).unwrap().best)
     });
+    g.finish();
+    // the proven bound on Δd for one jump count (`examples/oscar-optimize.toml` and
+    // `examples/oscar-torque-limited.toml`'s geometric limits)
+    let mut g = c.benchmark_group("asymmetry_bound");
+    for (name, p) in [("oscar", &straight), ("fall_chain_3", &chain)] {
+        for k in 1..=3u32 {
+            g.bench_with_input(BenchmarkId::new(name, k), &k, |b, &k| {
+                b.iter(|| asymmetry_bound(black_box(p), k).value)
+            });
+        }
+    }
     g.finish();
 }
 

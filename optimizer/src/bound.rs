@@ -78,7 +78,9 @@
 //! corners' `τ_lo` is 0 wherever the neighbouring intervals overlap (radius rows `t ≥ 0`) and
 //! its fit takes the root's wide secant — each a weaker row, so still a bound, and at a straight
 //! fall (equal angles, the family's optimum when nothing else binds) the dropped rows cost
-//! nothing. The lines' LP of [`crate::lp`] also keeps `10⁻⁶ mm` of every line free and every
+//! nothing. Where an interior corner does bind (a follower tip radius on a convex chain
+//! corner) the relaxation stays loose there and the walk stops at its budget with the gap in
+//! [`AsymmetryBound::note`] and `converged` false: still a bound, not a tight one. The lines' LP of [`crate::lp`] also keeps `10⁻⁶ mm` of every line free and every
 //! length above `10⁻⁶ mm`; the bound does not (a superset again).
 //!
 //! # From an LP solve to a proof
@@ -150,7 +152,8 @@ pub struct AsymmetryBound {
     /// Proof that no design of the family meets the geometric limits: the kinds of the rows
     /// the certificates combine (every box infeasible).
     pub infeasible: Option<Vec<RowKind>>,
-    /// Spec keys of the limits the problem sets that the bound ignores.
+    /// Spec keys of the limits the problem sets that the bound ignores (the fall shape of the
+    /// outer search, not a spec key, is always relaxed: any fall slopes up to the limit).
     pub relaxed: Vec<&'static str>,
     /// Boxes of angles solved (0 for smooth laws).
     pub boxes: usize,

@@ -226,6 +226,41 @@ fn coeffs_at(a: f64, b: f64) -> (f64, f64) {
 }
 
 #[test]
+fn bound_certificate_holds_for_any_duals_and_is_tight_at_the_optimal_ones() {
+    for pieces in [1, 3] {
+        let lp = jump(1, pieces, 80.0, 45.0, 10.0, 0.3, 0.5, 0.02);
+        let g = Geometry::of(&lp);
+        let mut a = slp_angles(&lp).expect("solves");
+        a[1] = a[1].min(g.m_f.atan());
+        let rel = relaxation(&g, &a, &a, true);
+        let SimplexOutcome::Optimal { z, value, .. } =
+            simplex::solve(&rel.q, &rel.dense(), &rel.b, rel.n_eq)
+        else {
+            panic!("the point LP solves")
+        };
+        let optimum = rel.offset - value;
+        let tight = rel.certified_max(&z).unwrap();
+        assert!(
+            tight >= optimum && tight - optimum <= 1e-9 * rel.offset,
+            "{tight} {optimum}"
+        );
+        // weak duality holds for any duals, if loosely: none, scaled, perturbed
+        let zero = vec![0.0; z.len()];
+        let scaled: Vec<f64> = z.iter().map(|v| 0.5 * v).collect();
+        let noisy: Vec<f64> = z
+            .iter()
+            .enumerate()
+            .map(|(i, v)| v + 1e-3 * ((i % 7) as f64 - 3.0))
+            .collect();
+        for duals in [zero, scaled, noisy] {
+            assert!(rel.certified_max(&duals).unwrap() >= optimum);
+        }
+        // and a Farkas certificate is refused where the rows are feasible
+        assert!(rel.certified_infeasible(&z).is_none());
+    }
+}
+
+#[test]
 fn bound_of_the_paper_lp_is_the_sequential_lp_optimum() {
     for blend in [0.3, 1.0] {
         let lp = paper_lp(blend);
@@ -429,6 +464,7 @@ proptest::proptest! {
             .collect();
         if let Some((dd, x, a)) = design_point(&g, &a) {
             let v = b.value.expect("a design exists, so a bound");
+            proptest::prop_assert!(b.infeasible.is_none());
             proptest::prop_assert!(dd <= v + 1e-12, "design {dd} above the bound {v}");
             // a line the fillets use up keeps a straight part of `shrink` times their tangent
             // lengths; where that is too short for the builder's tangency check, more

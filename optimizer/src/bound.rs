@@ -111,15 +111,17 @@
 //! clock), returning the largest bound left.
 //!
 //! # Smooth laws
-//! With smooth rise and fall (the closed form of `smooth_jump.rs`) there are no angles: `Δd ≤ (P − W −
-//! 2 L_f)/P` at `H = S_min` with `L_f` the least fall length the fall slope (`c_f H ≤ m_f
-//! L_f`, most permissive shape) and the radius need allow. The radius need is bisected on the
-//! side that is not above the true least length: a length is ruled out only where even the
-//! enclosure's upper end of the smallest radius is below the need. Like the solver, this
-//! takes the smallest radius to grow with the length at a fixed height (and `L_f` to grow
-//! with `H`), which holds for the laws and slopes a cam uses but is not proven here; the note
-//! says so. Mixed laws (a line and a smooth piece) get no bound yet.
-
+//! With smooth rise and fall (the closed form of `smooth_jump.rs`) there are no angles:
+//! `Δd ≤ (P − W − 2 L_f)/P` at `H = S_min` with `L_f` the least fall length the fall slope
+//! (`c_f H ≤ m_f L_f`, most permissive shape) and the radius need allow. The radius need is
+//! bisected on the side that is not above the true least length: a length is ruled out only
+//! where even the enclosure's upper end of the smallest radius is below the need. Like the
+//! solver, this takes the smallest radius to grow with the length at a fixed height (and
+//! `L_f` to grow with `H`), which holds for the laws and slopes a cam uses but is not proven
+//! here; the note says so where the radius binds, and no infeasibility is claimed on it (only
+//! slopes that cannot share the period are a proof). Mixed laws (a line and a smooth piece)
+//! get no bound yet.
+//!
 use std::f64::consts::TAU;
 
 use crate::lp::{Angles, JumpLp, LpOutcome, RowKind, solve_sequential};

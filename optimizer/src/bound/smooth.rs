@@ -34,14 +34,6 @@ impl Need {
             Err(_) => false,
         }
     }
-
-    fn kind(self) -> RowKind {
-        if self.tip > self.blend {
-            RowKind::TipRadius
-        } else {
-            RowKind::MinBlend
-        }
-    }
 }
 
 /// The largest length in `[lo, hi]` that is ruled out (`!ok`), by bisection, given `!ok(lo)`
@@ -112,26 +104,13 @@ pub(super) fn smooth_bound(lp: &JumpLp, laws: &JumpLaws) -> AsymmetryBound {
     } else if ok_fall(longest_fall) {
         longest_ruled_out(slope_lf, longest_fall, ok_fall)
     } else {
-        return infeasible(
-            vec![
-                need.kind(),
-                stroke_kind,
-                RowKind::FallAngle,
-                RowKind::RiseAngle,
-                RowKind::MinDwell,
-            ],
-            "no design: no fall the rise leaves room for is as round as the radius need (taking the smallest radius to grow with the length)",
+        return no_bound(
+            "no design found: no fall the rise leaves room for is as round as the radius need; a proof of infeasibility would need the smallest radius to grow with the length, which is assumed, not proven, so none is claimed",
         );
     };
     if !need.possible(laws.rise, room - lf, h) {
-        return infeasible(
-            vec![
-                need.kind(),
-                stroke_kind,
-                RowKind::FallAngle,
-                RowKind::MinDwell,
-            ],
-            "no design: no rise the fall leaves room for is as round as the radius need (taking the smallest radius to grow with the length)",
+        return no_bound(
+            "no design found: no rise the fall leaves room for is as round as the radius need; a proof of infeasibility would need the smallest radius to grow with the length, which is assumed, not proven, so none is claimed",
         );
     }
     let lf = lf * (1.0 - 1e-14);

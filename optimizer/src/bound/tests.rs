@@ -375,9 +375,14 @@ fn bound_smooth_laws_equal_the_closed_form_optimum() {
             opt.asymmetry
         );
     }
-    // too round a need is proven impossible (under the radius's growth with length)
+    // too round a need has no design, but no proof is claimed (it would rest on the radius's
+    // growth with the length); slopes that cannot fit the period are proven
     let b = jump_bound(&paper_lp(500.0), &CYCLOIDAL);
-    assert!(b.infeasible.unwrap().contains(&RowKind::MinBlend));
+    assert_eq!((b.value, b.infeasible.as_ref()), (None, None), "{b:?}");
+    let mut lp = paper_lp(0.0);
+    lp.period /= 6.0;
+    let rows = jump_bound(&lp, &CYCLOIDAL).infeasible.expect("a proof");
+    assert!(rows.contains(&RowKind::FallAngle) && rows.contains(&RowKind::RiseAngle));
 }
 
 #[test]

@@ -5,8 +5,9 @@ use super::*;
 use crate::lp::tests::paper_lp;
 use crate::problem::{Capsule, Limits, Objective};
 use approx::assert_relative_eq;
+use camdesign::smooth::RADIUS_REL_TOLERANCE;
 use camdesign::stickslip::WallParams;
-use camdesign::{SliderLoads, polyline};
+use camdesign::{MotionLaw, SliderLoads, Smooth, polyline};
 
 const CYCLOIDAL: JumpLaws = JumpLaws {
     rise: MotionLaw::Cycloidal,
@@ -14,7 +15,7 @@ const CYCLOIDAL: JumpLaws = JumpLaws {
 };
 
 /// `Δd` of the sequential LP of [`crate::lp`] (straight fall, no separation) from the
-/// search's cold start.
+/// search's cold start, where it converges.
 fn slp_value(lp: &JumpLp) -> Option<f64> {
     let m = lp.pieces();
     let mut lp = JumpLp {
@@ -26,8 +27,10 @@ fn slp_value(lp: &JumpLp) -> Option<f64> {
         rise: (lp.stroke.0 / (0.8 * lp.period)).atan(),
         falls: vec![lp.fall_slope_max.atan(); m],
     };
-    match solve_sequential(&mut lp, start, |_, _| vec![None; m]).0 {
-        LpOutcome::Solved(s) => Some(s.asymmetry),
+    // after its 60 rounds the sequential LP returns its last solution, whose linearisation
+    // angles need not be its own: only a converged one is a design
+    match solve_sequential(&mut lp, start, |_, _| vec![None; m]) {
+        (LpOutcome::Solved(s), rounds) if rounds < 60 => Some(s.asymmetry),
         _ => None,
     }
 }
@@ -60,9 +63,15 @@ fn jump(
 }
 
 /// The law of `k` jumps of a point-box design `x` at `angles` (rise, falls), built by
-/// camdesign from its corners and fillet radii `ρ = t / tan(turn/2)` (shrunk by 1e-6 so that
+/// camdesign from its corners and fillet radii `ρ = t / tan(turn/2)` (shrunk by `shrink` so that
 /// a line the fillets use up keeps a straight part for the builder), and the radii.
-fn law_of(g: &Geometry, x: &[f64], angles: &[f64], k: u32) -> (camdesign::CamLaw, Vec<f64>) {
+fn law_of(
+    g: &Geometry,
+    x: &[f64],
+    angles: &[f64],
+    k: u32,
+    shrink: f64,
+) -> (Result<camdesign::CamLaw, camdesign::LawError>, Vec<f64>) {
     let x = &t_form(g, x, angles);
     let m = g.m;
     let v = Vars { m };
@@ -79,7 +88,7 @@ fn law_of(g: &Geometry, x: &[f64], angles: &[f64], k: u32) -> (camdesign::CamLaw
     let r_p = g.period * k as f64 / TAU; // mm
     let mut corners = Vec::new();
     let mut fillets = Vec::new();
-    let shrink = 1.0 - 1e-6;
+    let shrink = 1.0 - shrink;
     for jump in 0..k {
         let mut s = jump as f64 * g.period;
         corners.push((s / r_p, 0.0));
@@ -99,7 +108,7 @@ fn law_of(g: &Geometry, x: &[f64], angles: &[f64], k: u32) -> (camdesign::CamLaw
         corners.push((s / r_p, 0.0));
         fillets.push(rho_d * shrink / 1e3);
     }
-    let law = polyline(r_p / 1e3, &corners, &fillets).expect("the design builds");
+    let law = polyline(r_p / 1e3, &corners, &fillets);
     let mut radii = vec![rho_a, rho_b];
     radii.extend(rho_c);
     radii.push(rho_d);
@@ -217,6 +226,41 @@ fn coeffs_at(a: f64, b: f64) -> (f64, f64) {
 }
 
 #[test]
+fn bound_certificate_holds_for_any_duals_and_is_tight_at_the_optimal_ones() {
+    for pieces in [1, 3] {
+        let lp = jump(1, pieces, 80.0, 45.0, 10.0, 0.3, 0.5, 0.02);
+        let g = Geometry::of(&lp);
+        let mut a = slp_angles(&lp).expect("solves");
+        a[1] = a[1].min(g.m_f.atan());
+        let rel = relaxation(&g, &a, &a, true);
+        let SimplexOutcome::Optimal { z, value, .. } =
+            simplex::solve(&rel.q, &rel.dense(), &rel.b, rel.n_eq)
+        else {
+            panic!("the point LP solves")
+        };
+        let optimum = rel.offset - value;
+        let tight = rel.certified_max(&z).unwrap();
+        assert!(
+            tight >= optimum && tight - optimum <= 1e-9 * rel.offset,
+            "{tight} {optimum}"
+        );
+        // weak duality holds for any duals, if loosely: none, scaled, perturbed
+        let zero = vec![0.0; z.len()];
+        let scaled: Vec<f64> = z.iter().map(|v| 0.5 * v).collect();
+        let noisy: Vec<f64> = z
+            .iter()
+            .enumerate()
+            .map(|(i, v)| v + 1e-3 * ((i % 7) as f64 - 3.0))
+            .collect();
+        for duals in [zero, scaled, noisy] {
+            assert!(rel.certified_max(&duals).unwrap() >= optimum);
+        }
+        // and a Farkas certificate is refused where the rows are feasible
+        assert!(rel.certified_infeasible(&z).is_none());
+    }
+}
+
+#[test]
 fn bound_of_the_paper_lp_is_the_sequential_lp_optimum() {
     for blend in [0.3, 1.0] {
         let lp = paper_lp(blend);
@@ -331,9 +375,14 @@ fn bound_smooth_laws_equal_the_closed_form_optimum() {
             opt.asymmetry
         );
     }
-    // too round a need is proven impossible (under the radius's growth with length)
+    // too round a need has no design, but no proof is claimed (it would rest on the radius's
+    // growth with the length); slopes that cannot fit the period are proven
     let b = jump_bound(&paper_lp(500.0), &CYCLOIDAL);
-    assert!(b.infeasible.unwrap().contains(&RowKind::MinBlend));
+    assert_eq!((b.value, b.infeasible.as_ref()), (None, None), "{b:?}");
+    let mut lp = paper_lp(0.0);
+    lp.period /= 6.0;
+    let rows = jump_bound(&lp, &CYCLOIDAL).infeasible.expect("a proof");
+    assert!(rows.contains(&RowKind::FallAngle) && rows.contains(&RowKind::RiseAngle));
 }
 
 #[test]
@@ -389,7 +438,7 @@ fn bound_of_the_examples_converges_for_one_to_three_jumps() {
 }
 
 proptest::proptest! {
-    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
 
     /// Designs of the family at random angles (the point box's LP, rebuilt by camdesign as a
     /// law whose exact duty, stroke, slopes and radii are checked) never beat the bound; nor
@@ -406,6 +455,7 @@ proptest::proptest! {
         dwell in 0.01..0.1f64,
         angles in proptest::collection::vec(0.0..1.0f64, 4),
     ) {
+        let blend = if blend < 0.01 { 0.0 } else { blend };
         let lp = jump(k, pieces, fall_deg, rise_deg, stroke, blend, tip.unwrap_or(0.0), dwell);
         let b = jump_bound(&lp, &JumpLaws::default());
         let g = Geometry::of(&lp);
@@ -419,13 +469,28 @@ proptest::proptest! {
             .collect();
         if let Some((dd, x, a)) = design_point(&g, &a) {
             let v = b.value.expect("a design exists, so a bound");
+            proptest::prop_assert!(b.infeasible.is_none());
             proptest::prop_assert!(dd <= v + 1e-12, "design {dd} above the bound {v}");
-            let (law, radii) = law_of(&g, &x, &a, k);
+            // a line the fillets use up keeps a straight part of `shrink` times their tangent
+            // lengths; where that is too short for the builder's tangency check, more
+            let (law, radii, shrink) = match law_of(&g, &x, &a, k, 1e-6) {
+                (Ok(law), radii) => (law, radii, 1e-6),
+                _ => {
+                    let (law, radii) = law_of(&g, &x, &a, k, 1e-4);
+                    (law.expect("the design builds"), radii, 1e-4)
+                }
+            };
             let x = t_form(&g, &x, &a);
             let exact = law.duty().asymmetry();
-            // the shrunk fillets move Δd by at most their tangent lengths × 1e-6 / P
-            proptest::prop_assert!((exact - dd).abs() <= 1e-6, "law Δd {exact}, LP {dd}");
-            proptest::prop_assert!((law.stroke() * 1e3 - stroke).abs() <= 1e-6 * stroke);
+            // the shrunk fillets move Δd by at most 2 × their tangent lengths × shrink / P; the
+            // builder leaves a fillet below MIN_FILLET_RADIUS (1e-3 mm) sharp, which moves it
+            // by more: those laws are not the design
+            let tiny = radii.iter().any(|&r| r > 0.0 && r < 2e-3);
+            proptest::prop_assert!(
+                tiny || (exact - dd).abs() <= 3.0 * shrink,
+                "law Δd {exact}, LP {dd}"
+            );
+            proptest::prop_assert!((law.stroke() * 1e3 - stroke).abs() <= shrink * stroke);
             proptest::prop_assert!(x[Vars::H] <= g.m_r * x[Vars::LR] * (1.0 + 1e-12));
             let v_ = Vars { m: pieces };
             for j in 0..pieces {

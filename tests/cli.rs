@@ -442,7 +442,7 @@ fn optimize_conflicting_limits_exit_3_with_names() {
         "{err}"
     );
     assert!(
-        err.contains("conflicting limits: stroke_mm, max_fall_angle_deg, max_rise_angle_deg"),
+        err.contains("conflicting limits: stroke_mm, max_rise_angle_deg (proven"),
         "{err}"
     );
     // a spec without [optimize] is bad input for optimize

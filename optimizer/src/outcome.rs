@@ -98,7 +98,7 @@ impl SearchStop {
             SearchStop::SolverExit(s) => s.clone(),
             SearchStop::NotTerminated => "stopped".into(),
             SearchStop::Error(e) => format!("search error: {e}"),
-            SearchStop::LpInfeasible => "LP infeasible".into(),
+            SearchStop::LpInfeasible => "proven infeasible".into(),
         }
     }
 }

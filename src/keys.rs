@@ -8,6 +8,7 @@
 //! camforge bug (an internal error), never blamed on an unrelated key.
 
 use camdesign::LawError;
+use capsule::CapsuleError;
 use export::ExportError;
 
 /// A spec key (or section) an error is blamed on.
@@ -184,10 +185,10 @@ pub fn parameter_key(p: camdesign::Parameter) -> Option<&'static str> {
 
 /// The spec key a stick–slip error comes from: the wall parameter it names, or `[wall]` for
 /// any other error of the run.
-pub fn wall_error_key(e: &LawError) -> SpecKey {
-    use camdesign::stickslip::WallParameter as W;
+pub fn wall_error_key(e: &CapsuleError) -> SpecKey {
+    use capsule::stickslip::WallParameter as W;
     match e {
-        LawError::InvalidWallParameter { parameter, .. } => match parameter {
+        CapsuleError::InvalidWallParameter { parameter, .. } => match parameter {
             W::Stiffness => SpecKey::WallStiffness,
             W::Damping => SpecKey::WallDamping,
             W::StaticLimit => SpecKey::WallStatic,

@@ -145,17 +145,6 @@ pub enum LawError {
         /// The rule it breaks, in words, with the bound the caller can act on.
         rule: String,
     },
-    /// A wall parameter of a stick–slip run is outside its valid range (the parameter is
-    /// named, so that a caller can point at its own key for it).
-    #[error("{parameter} = {}: {rule}", LawError::format_number(*value))]
-    InvalidWallParameter {
-        /// Which wall parameter.
-        parameter: crate::stickslip::WallParameter,
-        /// The value given, SI.
-        value: f64,
-        /// The rule it breaks, in words.
-        rule: String,
-    },
 }
 
 /// The parameters [`LawError::BadParameter`] names.

@@ -1,9 +1,13 @@
-//! Slider kinematics at constant cam speed, and the phase of each slider.
+//! Slider kinematics at constant cam speed, the phase of each slider, and its motion
+//! (retract, advance, dwell) over the law.
 
 use std::f64::consts::TAU;
 
+use crate::arc::Bend;
 use crate::law::CamLaw;
+use crate::line::FLAT_SLOPE;
 use crate::segment::{LiftCurve, Segment};
+use crate::smooth::SmoothSpan;
 
 /// State of a slider following the law at constant cam speed `ω`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -143,6 +147,115 @@ impl CamLaw {
             value: factor * v,
             theta: self.theta_of(s).rem_euclid(TAU),
         })
+    }
+}
+
+/// What a slider does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Motion {
+    /// Rising lift: backward, pushes the capsule forward.
+    Retract,
+    /// Falling lift: forward.
+    Advance,
+    /// Flat lift.
+    Dwell,
+}
+
+impl Motion {
+    /// Ideal force factor: +1, −1, 0.
+    pub fn sign(self) -> f64 {
+        match self {
+            Motion::Retract => 1.0,
+            Motion::Advance => -1.0,
+            Motion::Dwell => 0.0,
+        }
+    }
+}
+
+/// A maximal interval `[start, end)` of cam angle (rad) with one motion.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MotionPhase {
+    /// Start angle, rad.
+    pub start: f64,
+    /// End angle, rad.
+    pub end: f64,
+    /// The motion.
+    pub motion: Motion,
+}
+
+/// Motion of a slope `dh/ds` (`|dh/ds| ≤ FLAT_SLOPE` is a dwell).
+pub(crate) fn motion_of_slope(m: f64) -> Motion {
+    if m.abs() <= FLAT_SLOPE {
+        Motion::Dwell
+    } else if m > 0.0 {
+        Motion::Retract
+    } else {
+        Motion::Advance
+    }
+}
+
+impl CamLaw {
+    /// The law's motion phases covering `[0, 2π)` in order, consecutive phases differing in
+    /// motion (the first and last may share one across θ = 0). Exact: lines by their slope,
+    /// arcs split at their apex, a smooth piece (monotone) one phase.
+    pub fn motion_phases(&self) -> Vec<MotionPhase> {
+        let r = self.pitch_radius();
+        let mut out: Vec<MotionPhase> = Vec::new();
+        let mut push = |s0: f64, s1: f64, motion: Motion| {
+            if s1 <= s0 {
+                return;
+            }
+            let (start, end) = (s0 / r, s1 / r);
+            match out.last_mut() {
+                Some(p) if p.motion == motion => p.end = end,
+                _ => out.push(MotionPhase { start, end, motion }),
+            }
+        };
+        for g in self.segments() {
+            match g {
+                Segment::Line(l) => push(l.s0, l.s1, motion_of_slope(l.slope())),
+                Segment::Arc(a) => {
+                    let apex = a.cs.clamp(a.s0, a.s1);
+                    let (before, after) = match a.bend {
+                        Bend::Convex => (Motion::Retract, Motion::Advance),
+                        Bend::Concave => (Motion::Advance, Motion::Retract),
+                    };
+                    push(a.s0, apex, before);
+                    push(apex, a.s1, after);
+                }
+                // monotone: one motion over the whole clip
+                Segment::Smooth(p) => push(p.s0, p.s1, smooth_motion(p)),
+            }
+        }
+        if let Some(first) = out.first_mut() {
+            first.start = 0.0;
+        }
+        if let Some(last) = out.last_mut() {
+            last.end = TAU;
+        }
+        out
+    }
+
+    /// Motion at cam angle θ (any real); a smooth piece's one motion over its whole span.
+    pub fn motion_at(&self, theta: f64) -> Motion {
+        let (i, s) = self.locate(theta);
+        match &self.segments()[i] {
+            // one motion over the whole span, flat ends included
+            Segment::Smooth(p) => smooth_motion(p),
+            g => motion_of_slope(g.dh(s)),
+        }
+    }
+}
+
+/// The one motion of a smooth segment.
+pub(crate) fn smooth_motion(p: &SmoothSpan) -> Motion {
+    let split = p.slope_split();
+    if split.rising > 0.0 {
+        Motion::Retract
+    } else if split.falling > 0.0 {
+        Motion::Advance
+    } else {
+        Motion::Dwell
     }
 }
 

@@ -1,6 +1,8 @@
 //! camdesign: exact cam laws of lines, circular arcs and smooth motion-law pieces (cycloidal,
-//! polynomial, …: [`smooth`]), their kinematics, duty fractions, geometry and thrust, for
-//! spring-loaded face cams driving phase-shifted sliders.
+//! polynomial, …: [`smooth`]), their kinematics, duty fractions and geometry, and the forces on
+//! the cam (torque, follower separation, motor), for spring-loaded face cams driving
+//! phase-shifted sliders. The capsule on the wall (thrust, stick–slip, tissue, sweeps) is the
+//! `capsule` crate.
 //!
 //! Conventions (DESIGN.md §1): SI units, `θ ∈ [0, 2π)`, slider `i` of `n` sees
 //! `h(θ − 2π i / n)`, lift `h ≥ 0` is the slider's backward displacement (rising lift =
@@ -8,7 +10,7 @@
 //! cylinder, `s = r_p θ`, where its segments are true lines, arcs and motion-law pieces.
 //!
 //! ```
-//! use camdesign::{oscar, MotionLaw, OscarParams, ideal_mean_thrust};
+//! use camdesign::{oscar, MotionLaw, OscarParams};
 //! // The paper's single-jump cam: n = 12, stroke 10 mm, r_p = 10 mm.
 //! let law = oscar(0.010, &OscarParams {
 //!     jumps: 1, stroke: 0.010, advance_fraction: 0.085, dwell_fraction: 0.005714, blend: 0.0,
@@ -16,8 +18,6 @@
 //! }).unwrap();
 //! let duty = law.duty();
 //! assert!((duty.asymmetry() - 0.824286).abs() < 1e-6);
-//! let thrust = ideal_mean_thrust(&duty, 12, 0.14, 0.0);
-//! assert!((thrust - 1.3848).abs() < 1e-4);
 //! // steepest reversal angle at the inner contact radius 9 mm
 //! assert!(law.max_fall_angle(0.009).to_degrees() > 64.0);
 //! ```
@@ -33,10 +33,6 @@ mod line;
 mod motor;
 mod segment;
 pub mod smooth;
-pub mod stickslip;
-pub mod sweep;
-mod thrust;
-pub mod tissue;
 mod torque;
 
 pub use crate::arc::{Arc, Bend};
@@ -44,20 +40,12 @@ pub use crate::builders::{MIN_FILLET_RADIUS, OscarParams, oscar, polyline, polyl
 pub use crate::duty::DutyFractions;
 pub use crate::error::{LawError, Parameter};
 pub use crate::geometry::RadiusSummary;
-pub use crate::kinematics::{KinematicPeak, Kinematics, slider_phase};
+pub use crate::kinematics::{KinematicPeak, Kinematics, Motion, MotionPhase, slider_phase};
 pub use crate::law::{CamLaw, Corner, LiftState};
 pub use crate::line::{FLAT_SLOPE, Line};
 pub use crate::motor::{Motor, OperatingPoint};
 pub use crate::segment::{LiftCurve, Segment, SlopeSplit};
 pub use crate::smooth::{MotionLaw, Smooth, SmoothSpan};
-pub use crate::stickslip::{
-    KvCoulombWall, PaperWall, SteadyState, StickSlip, StickSlipSettings, StickSlipSummary,
-    StickSlipTrace, TargetSign, WallContact, WallModel, WallParams, WallSample, simulate_capsule,
-};
-pub use crate::thrust::{
-    EVENT_TOLERANCE, IdealThrust, Motion, MotionPhase, SmoothedThrust, ThrustStep,
-    ideal_mean_thrust,
-};
 pub use crate::torque::{
     ContactState, DriveModel, EXTREME_TOLERANCE, FollowerSeparation, MotorTorque, SliderLoads,
     TorqueExtreme, TorqueExtremes, TorqueReport, rocking_moment_amplitude,

@@ -6,7 +6,7 @@ use std::f64::consts::TAU;
 use std::hint::black_box;
 
 use camdesign::SliderLoads;
-use camdesign::stickslip::WallParams;
+use capsule::stickslip::WallParams;
 use criterion::{Criterion, criterion_group, criterion_main};
 use optimizer::lp::{Angles, JumpLp, solve_sequential};
 use optimizer::{Capsule, Family, JumpLaws, Limits, Objective, Problem, optimize};

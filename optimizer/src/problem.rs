@@ -1,8 +1,8 @@
 //! The optimisation problem as data: fixed data of the capsule, the limits, the objective and
 //! the law family.
 
-use camdesign::stickslip::WallParams;
 use camdesign::{MotionLaw, SliderLoads};
+use capsule::stickslip::WallParams;
 
 use crate::error::OptimizeError;
 

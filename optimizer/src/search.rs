@@ -8,10 +8,9 @@ use std::rc::Rc;
 
 use argmin::core::{CostFunction, Error as ArgminError, Executor, State};
 use argmin::solver::neldermead::NelderMead;
-use camdesign::stickslip::{StickSlipSettings, WallModel, simulate_capsule};
-use camdesign::{
-    CamLaw, DriveModel, IdealThrust, MotionLaw, SliderLoads, TorqueExtreme, polyline_with_laws,
-};
+use camdesign::{CamLaw, DriveModel, MotionLaw, SliderLoads, TorqueExtreme, polyline_with_laws};
+use capsule::IdealThrust;
+use capsule::stickslip::{StickSlipSettings, WallModel, simulate_capsule};
 use serde::Serialize;
 
 use crate::error::OptimizeError;

@@ -1,7 +1,8 @@
 //! Verification of a design from scratch: the law rebuilt from its corners and fillets (what a
 //! spec carries), re-analysed, and every limit checked on the exact figures.
 
-use camdesign::{CamLaw, DriveModel, IdealThrust, SliderLoads, polyline_with_laws};
+use camdesign::{CamLaw, DriveModel, SliderLoads, polyline_with_laws};
+use capsule::IdealThrust;
 use serde::Serialize;
 
 use crate::problem::Problem;

@@ -17,8 +17,8 @@
 
 use std::f64::consts::TAU;
 
-use camdesign::stickslip::WallParams;
 use camdesign::{MotionLaw, OscarParams, SliderLoads, Smooth, oscar};
+use capsule::stickslip::WallParams;
 use optimizer::{
     Capsule, Family, JumpLaws, Limits, Objective, Problem, optimize, rocking_amplitude,
 };

@@ -14,7 +14,7 @@
 
 use std::path::{Path, PathBuf};
 
-use camdesign::stickslip::{TargetSign, WallModel};
+use capsule::stickslip::{TargetSign, WallModel};
 use camforge::error::{BadArgument, Infeasible, OutputError};
 use camforge::pipeline::{self, ParetoLimit, SimulateOptions, TorqueOptions};
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};

@@ -3,9 +3,9 @@
 
 use std::path::PathBuf;
 
-use camdesign::stickslip::{TargetSign, WallModel};
-use camdesign::tissue::ForceConvention;
 use camforge::pipeline::ParetoLimit;
+use capsule::stickslip::{TargetSign, WallModel};
+use capsule::tissue::ForceConvention;
 
 /// Options of `camforge design` and `camforge export`.
 #[derive(Debug, clap::Args)]

@@ -1,8 +1,8 @@
 //! The terminal text of each command (the `--json` output is the report itself).
 
-use camdesign::stickslip::{SteadyState, WallModel};
 use camforge::json::*;
 use camforge::spec::Design;
+use capsule::stickslip::{SteadyState, WallModel};
 
 fn radius_text(r: Option<f64>, sharp: usize) -> String {
     match r {

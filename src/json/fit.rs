@@ -1,6 +1,6 @@
 //! The JSON of `camforge fit-tissue`: keys are a contract.
 
-use camdesign::tissue::ForceConvention;
+use capsule::tissue::ForceConvention;
 use serde::Serialize;
 
 /// The `fit-tissue --json` report (spec units: the keys of `[wall]`).

@@ -1,6 +1,6 @@
 //! The JSON of `camforge simulate`: keys are a contract.
 
-use camdesign::stickslip::{SteadyState, WallModel};
+use capsule::stickslip::{SteadyState, WallModel};
 use serde::Serialize;
 
 /// The `simulate --json` report: numbers are null when the run did not settle.

@@ -2,7 +2,8 @@
 
 use std::path::Path;
 
-use camdesign::{CamLaw, IdealThrust, LiftCurve, Segment, SmoothedThrust};
+use camdesign::{CamLaw, LiftCurve, Segment};
+use capsule::{IdealThrust, SmoothedThrust};
 
 use crate::json::analysis::*;
 use crate::spec::{Design, LawKind, Spec};

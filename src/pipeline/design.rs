@@ -4,8 +4,9 @@
 
 use std::path::Path;
 
-use camdesign::stickslip::{TargetSign, WallModel};
-use camdesign::{DriveModel, IdealThrust, Motion, SliderLoads};
+use camdesign::{DriveModel, Motion, SliderLoads};
+use capsule::IdealThrust;
+use capsule::stickslip::{TargetSign, WallModel};
 use export::{CamBody, ExportError, dxf, gcode, step, stl, toolpath};
 
 use crate::json::{DesignSummary, WrittenFile};
@@ -422,14 +423,14 @@ pub fn build(spec: &Spec, optimise: bool, progress: &dyn Fn(&str)) -> anyhow::Re
     }
     let k = jumps_of(&d);
     let duty = d.law.duty();
-    let map = camdesign::sweep::duty_map(51, &[k], &[d.sliders], &|_| {});
+    let map = capsule::sweep::duty_map(51, &[k], &[d.sliders], &|_| {});
     plot(
         PlotKind::DutyMap,
         plots::duty_map_svg(&map, Some((duty.retract, duty.advance)))?,
         &mut files,
     );
     let sliders: Vec<usize> = (3..=24).collect();
-    let ripple = camdesign::sweep::ripple_map(101, &[k], &sliders, &|_| {});
+    let ripple = capsule::sweep::ripple_map(101, &[k], &sliders, &|_| {});
     plot(
         PlotKind::RippleMap,
         plots::ripple_map_svg(&ripple, Some(duty.asymmetry()))?,

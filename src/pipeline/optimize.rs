@@ -92,7 +92,7 @@ fn pareto_metric(p: &Problem, j: &JumpResult, which: ParetoLimit) -> Option<f64>
     let c = &p.capsule;
     match which {
         ParetoLimit::Ripple => {
-            camdesign::IdealThrust::new(law, c.sliders, c.loads.wall_friction, c.wall_loss)
+            capsule::IdealThrust::new(law, c.sliders, c.loads.wall_friction, c.wall_loss)
                 .ripple_cv()
         }
         ParetoLimit::Torque => {

@@ -2,8 +2,8 @@
 
 use std::fmt::Write as _;
 
-use camdesign::IdealThrust;
-use camdesign::stickslip::{
+use capsule::IdealThrust;
+use capsule::stickslip::{
     MAX_SLIDER_STEPS, StickSlip, StickSlipSettings, TargetSign, WallModel, simulate_capsule,
 };
 

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use camdesign::sweep::{self, Lattice, SweepPoint};
+use capsule::sweep::{self, Lattice, SweepPoint};
 
 use crate::error::BadArgument;
 use crate::output::{self, Sink};

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use camdesign::tissue::{FitOptions, ForceConvention, Recording, fit};
+use capsule::tissue::{FitOptions, ForceConvention, Recording, fit};
 
 use crate::json::FitReport;
 use crate::spec::SpecError;

@@ -1,7 +1,7 @@
 //! The heat maps of the ideal model over the duty fractions: the duty map and the ripple map.
 
 use anyhow::bail;
-use camdesign::sweep::SweepPoint;
+use capsule::sweep::SweepPoint;
 use plotters::prelude::*;
 
 use super::*;
@@ -90,7 +90,7 @@ fn colour_bar(
 }
 
 /// Heat map of the mean normalised ideal thrust `T / (n μk N)` (which equals `Δd` exactly)
-/// over the duty fractions `(d_ret, d_adv)` of a [`camdesign::sweep::duty_map`], one cell per
+/// over the duty fractions `(d_ret, d_adv)` of a [`capsule::sweep::duty_map`], one cell per
 /// grid point, on a diverging blue–white–red scale symmetric about 0, with a colour bar.
 /// Only the first point's `(k, n)` slice is drawn (the sweep may hold several; the mean does
 /// not depend on them). `design`, when given, marks the design's `(d_ret, d_adv)`.
@@ -170,7 +170,7 @@ pub fn duty_map_svg(points: &[SweepPoint], design: Option<(f64, f64)>) -> anyhow
 /// colour (the colour bar says so).
 pub const RIPPLE_CV_CAP: f64 = 1.0;
 
-/// Heat map of the ideal ripple cv (std / |mean|) of a [`camdesign::sweep::ripple_map`]:
+/// Heat map of the ideal ripple cv (std / |mean|) of a [`capsule::sweep::ripple_map`]:
 /// x = `Δd` (dwell-free points only, `d_ret + d_adv = 1`, as in the paper's Fig. 5b), one
 /// row per slider count `n` for the first point's `k` — or, when the sweep holds a single `n`,
 /// one row per `k` for that `n`. Sequential (viridis) scale from 0 to the largest cv, capped

@@ -1,7 +1,8 @@
 //! Tests of the plots: well-formed SVG, the series drawn, the density limits.
 
 use super::*;
-use camdesign::{DriveModel, IdealThrust, MotorTorque, OscarParams, SliderLoads, oscar, polyline};
+use camdesign::{DriveModel, MotorTorque, OscarParams, SliderLoads, oscar, polyline};
+use capsule::IdealThrust;
 
 fn paper_k1(blend: f64) -> CamLaw {
     oscar(0.010, &OscarParams::paper(1, blend)).unwrap()
@@ -206,7 +207,7 @@ fn torque_svg_of_empty_trace() {
 
 #[test]
 fn duty_map_svg_cells_bar_and_marker() {
-    let pts = camdesign::sweep::duty_map(11, &[1, 2], &[12], &|_| {});
+    let pts = capsule::sweep::duty_map(11, &[1, 2], &[12], &|_| {});
     let svg = duty_map_svg(&pts, Some((0.91, 0.085))).unwrap();
     check(&svg, "Duty map");
     assert!(svg.contains("k = 1, n = 12"));
@@ -216,13 +217,13 @@ fn duty_map_svg_cells_bar_and_marker() {
     assert!(svg.contains("<circle") && svg.contains(">\ndesign\n"));
     assert!(duty_map_svg(&[], None).is_err());
     // a single point and a constant map still draw
-    let one = [camdesign::sweep::evaluate(1, 12, 0.5, 0.5)];
+    let one = [capsule::sweep::evaluate(1, 12, 0.5, 0.5)];
     check(&duty_map_svg(&one, None).unwrap(), "Duty map");
 }
 
 #[test]
 fn ripple_map_svg_rows_by_n_or_k() {
-    let pts = camdesign::sweep::ripple_map(41, &[1, 2], &[3, 12, 24], &|_| {});
+    let pts = capsule::sweep::ripple_map(41, &[1, 2], &[3, 12, 24], &|_| {});
     let svg = ripple_map_svg(&pts, Some(0.824)).unwrap();
     check(&svg, "Ripple map: ideal thrust cv over Δd and n, k = 1");
     assert!(svg.contains("sliders n"));
@@ -230,11 +231,11 @@ fn ripple_map_svg_rows_by_n_or_k() {
     assert!((3 * 41 + 64..3 * 41 + 64 + 6).contains(&rects), "{rects}");
     // Δd = 0 has mean 0: a grey cell and the caption says why
     assert!(svg.contains("cv undefined"));
-    let single_n = camdesign::sweep::ripple_map(21, &[1, 2, 3], &[12], &|_| {});
+    let single_n = capsule::sweep::ripple_map(21, &[1, 2, 3], &[12], &|_| {});
     let svg = ripple_map_svg(&single_n, None).unwrap();
     check(&svg, "cv over Δd and k, n = 12");
     assert!(ripple_map_svg(&[], None).is_err());
-    let with_dwell = [camdesign::sweep::evaluate(1, 12, 0.5, 0.2)];
+    let with_dwell = [capsule::sweep::evaluate(1, 12, 0.5, 0.2)];
     assert!(ripple_map_svg(&with_dwell, None).is_err());
 }
 

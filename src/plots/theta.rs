@@ -3,7 +3,8 @@
 use std::f64::consts::TAU;
 
 use anyhow::bail;
-use camdesign::{CamLaw, DriveModel, IdealThrust, MotorTorque};
+use camdesign::{CamLaw, DriveModel, MotorTorque};
+use capsule::IdealThrust;
 use plotters::prelude::*;
 
 use super::*;

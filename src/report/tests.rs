@@ -88,10 +88,10 @@ fn filled() -> ReportData {
     });
     d.viscoelastic = vec![
         SimulateReport {
-            model: camdesign::stickslip::WallModel::KvCoulomb,
+            model: capsule::stickslip::WallModel::KvCoulomb,
             rpm: 10.0,
             converged: true,
-            status: camdesign::stickslip::SteadyState::Converged,
+            status: capsule::stickslip::SteadyState::Converged,
             revolutions: 9,
             steps_per_rev: 3600,
             mean_thrust_n: Some(1.0819),
@@ -102,10 +102,10 @@ fn filled() -> ReportData {
             ..SimulateReport::default()
         },
         SimulateReport {
-            model: camdesign::stickslip::WallModel::Paper,
+            model: capsule::stickslip::WallModel::Paper,
             rpm: 60.0,
             converged: false,
-            status: camdesign::stickslip::SteadyState::Runaway,
+            status: capsule::stickslip::SteadyState::Runaway,
             revolutions: 4,
             steps_per_rev: 3600,
             mean_thrust_n: Some(987.654),

@@ -81,8 +81,8 @@ pub struct Design {
 
 impl Design {
     /// The viscoelastic wall of the spec: `[wall]` friction limits and tissue parameters.
-    pub fn wall_params(&self) -> camdesign::stickslip::WallParams {
-        camdesign::stickslip::WallParams {
+    pub fn wall_params(&self) -> capsule::stickslip::WallParams {
+        capsule::stickslip::WallParams {
             stiffness: self.tissue.stiffness,
             damping: self.tissue.damping,
             static_limit: self.static_limit,

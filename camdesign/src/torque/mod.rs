@@ -43,13 +43,12 @@ mod regress;
 use std::f64::consts::TAU;
 
 use crate::error::LawError;
+use crate::kinematics::Motion;
 use crate::law::CamLaw;
 use crate::segment::{LiftCurve, Segment};
-use crate::thrust::Motion;
 
 pub use self::exact::{EXTREME_TOLERANCE, TorqueExtreme, TorqueExtremes};
 use self::exact::{TorqueSweep, piece_work};
-pub(crate) use self::pieces::smooth_motion;
 use self::pieces::{Forces, SliderPiece, slider_pieces};
 
 /// What loads one slider and the cam (SI).

@@ -1,9 +1,9 @@
 //! The pieces of one slider's law on which its force balance and torque are smooth, and what
 //! each segment kind must answer about them (cuts, derivative bounds, integration).
 
+use crate::kinematics::{Motion, motion_of_slope, smooth_motion};
 use crate::segment::{LiftCurve, Segment};
 use crate::smooth::SmoothSpan;
-use crate::thrust::{Motion, motion_of_slope};
 use crate::{Arc, Line};
 
 use super::SliderLoads;
@@ -541,18 +541,6 @@ pub(crate) fn motion_of(g: &Segment, s: f64) -> Motion {
         _ if m > 0.0 => Motion::Retract,
         _ if m < 0.0 => Motion::Advance,
         _ => Motion::Dwell,
-    }
-}
-
-/// The one motion of a smooth segment.
-pub(crate) fn smooth_motion(p: &SmoothSpan) -> Motion {
-    let split = p.slope_split();
-    if split.rising > 0.0 {
-        Motion::Retract
-    } else if split.falling > 0.0 {
-        Motion::Advance
-    } else {
-        Motion::Dwell
     }
 }
 

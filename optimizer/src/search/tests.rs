@@ -3,8 +3,8 @@
 use super::*;
 use crate::problem::{Capsule, JumpLaws, Limits};
 use crate::verify::verify;
-use camdesign::stickslip::WallParams;
 use camdesign::{OscarParams, oscar};
+use capsule::stickslip::WallParams;
 
 fn capsule(spring: f64, mass: f64) -> Capsule {
     Capsule {

@@ -2,8 +2,7 @@
 
 use std::f64::consts::TAU;
 
-use crate::law::CamLaw;
-use crate::segment::LiftCurve;
+use camdesign::{CamLaw, LiftCurve};
 
 /// One slider's place on the law: the segment its last sample fell on. Sampled at
 /// increasing angles (wrapping once per revolution), the slider walks the segments in order

@@ -3,9 +3,8 @@
 
 use std::f64::consts::TAU;
 
-use crate::error::LawError;
-use crate::kinematics::slider_phase;
-use crate::law::CamLaw;
+use crate::error::CapsuleError;
+use camdesign::{CamLaw, slider_phase};
 
 use super::kv_coulomb::{KvConsts, KvCoulombWall, KvState};
 use super::outcome::Replay;
@@ -41,7 +40,7 @@ pub fn simulate_capsule(
     law: &CamLaw,
     wall: &WallParams,
     settings: &StickSlipSettings,
-) -> Result<StickSlip, LawError> {
+) -> Result<StickSlip, CapsuleError> {
     wall.validate()?;
     settings.validate()?;
     let mut run = run_model(law, wall, settings)?;
@@ -113,7 +112,7 @@ fn run_model(
     law: &CamLaw,
     wall: &WallParams,
     settings: &StickSlipSettings,
-) -> Result<StickSlip, LawError> {
+) -> Result<StickSlip, CapsuleError> {
     let dt = settings.dt();
     check_dt(dt)?;
     let n = settings.sliders;
@@ -310,8 +309,8 @@ fn run_capsule<B: WallBank>(
     law: &CamLaw,
     params: &WallParams,
     settings: &StickSlipSettings,
-    make: impl FnOnce(&[f64]) -> Result<B, LawError>,
-) -> Result<StickSlip, LawError> {
+    make: impl FnOnce(&[f64]) -> Result<B, CapsuleError>,
+) -> Result<StickSlip, CapsuleError> {
     let n = settings.sliders;
     let steps = settings.steps_per_rev;
     let dt = settings.dt();
@@ -462,7 +461,7 @@ fn mean(v: &[f64]) -> f64 {
 mod tests {
     use super::*;
     use crate::stickslip::samples::{SliderCursor, segment_starts};
-    use crate::{OscarParams, oscar, polyline};
+    use camdesign::{OscarParams, oscar, polyline};
 
     #[test]
     fn settled_rejects_steady_drift() {

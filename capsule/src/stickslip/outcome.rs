@@ -2,8 +2,7 @@
 
 use serde::Serialize;
 
-use crate::kinematics::slider_phase;
-use crate::law::CamLaw;
+use camdesign::{CamLaw, slider_phase};
 
 use super::samples::{SliderCursor, segment_starts};
 use super::{SteadyState, Wall, WallContact, WallModel, WallSample};

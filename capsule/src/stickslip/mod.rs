@@ -171,7 +171,7 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::LawError;
+use crate::error::CapsuleError;
 
 mod capsule;
 mod contact;
@@ -182,12 +182,13 @@ mod params;
 mod samples;
 mod settings;
 
+pub use crate::error::WallParameter;
 pub use capsule::simulate_capsule;
 pub use contact::{Wall, WallContact, WallSample, simulate_series};
 pub use kv_coulomb::KvCoulombWall;
 pub use outcome::{StickSlip, StickSlipSummary, StickSlipTrace, TraceRow};
 pub use paper::PaperWall;
-pub use params::{WallParameter, WallParams};
+pub use params::WallParams;
 pub use settings::{SteadyState, StickSlipSettings};
 
 /// A run is a runaway when a wall or elastic force exceeds this many times the admissible
@@ -215,8 +216,8 @@ fn sign(x: f64) -> f64 {
     }
 }
 
-fn invalid(name: &'static str, value: f64, rule: &str) -> LawError {
-    LawError::InvalidInput {
+fn invalid(name: &'static str, value: f64, rule: &str) -> CapsuleError {
+    CapsuleError::InvalidInput {
         name,
         value,
         rule: rule.into(),
@@ -224,7 +225,7 @@ fn invalid(name: &'static str, value: f64, rule: &str) -> LawError {
 }
 
 /// Checks `(name, value, strictly positive, rule)` entries: finite and `> 0` or `≥ 0`.
-fn check_ranges(checks: &[(&'static str, f64, bool, &str)]) -> Result<(), LawError> {
+fn check_ranges(checks: &[(&'static str, f64, bool, &str)]) -> Result<(), CapsuleError> {
     for &(name, v, strictly, rule) in checks {
         let ok = v.is_finite() && if strictly { v > 0.0 } else { v >= 0.0 };
         if !ok {
@@ -290,7 +291,7 @@ pub enum TargetSign {
     RelativeVelocity,
 }
 
-fn check_dt(dt: f64) -> Result<(), LawError> {
+fn check_dt(dt: f64) -> Result<(), CapsuleError> {
     if !(dt.is_finite() && dt > 0.0) {
         return Err(invalid("time step", dt, "must be a finite time above 0 s"));
     }

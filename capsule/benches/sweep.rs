@@ -3,8 +3,9 @@
 
 use std::hint::black_box;
 
-use camdesign::sweep::{CHUNK, Lattice, cells, evaluate, for_each_chunk};
-use camdesign::{DriveModel, IdealThrust, OscarParams, SliderLoads, oscar};
+use camdesign::{DriveModel, OscarParams, SliderLoads, oscar};
+use capsule::IdealThrust;
+use capsule::sweep::{CHUNK, Lattice, cells, evaluate, for_each_chunk};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 
 /// The cap sweep's `(k, n)` pairs on a coarser lattice: 360 × 13 × 21 = 98 280 cells (the

@@ -5,7 +5,7 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::LawError;
+use crate::error::CapsuleError;
 
 use super::{MAX_SLIDER_STEPS, TargetSign, WallModel, check_ranges, invalid};
 
@@ -83,7 +83,7 @@ impl StickSlipSettings {
     }
 
     /// Checks every setting's range.
-    pub fn validate(&self) -> Result<(), LawError> {
+    pub fn validate(&self) -> Result<(), CapsuleError> {
         if self.sliders == 0 {
             return Err(invalid("sliders", 0.0, "must be at least 1"));
         }

@@ -1,7 +1,7 @@
 //! The tissue fit does not depend on the units of the recording (issue 10.7), and reads CSV
 //! as spreadsheets write it (issue 10.8).
 
-use camdesign::tissue::{FitOptions, Recording, TissueError, TissueFit, fit, model_force};
+use capsule::tissue::{FitOptions, Recording, TissueError, TissueFit, fit, model_force};
 use proptest::prelude::*;
 use std::sync::OnceLock;
 
@@ -135,7 +135,7 @@ fn model_force_is_scale_free() {
     let f = fit(&rec, &FitOptions::default()).unwrap();
     let m = model_force(&rec, &f.params, f.convention, Default::default()).unwrap();
     let (b, a) = (1e-250, 1e-100);
-    let p = camdesign::stickslip::WallParams {
+    let p = capsule::stickslip::WallParams {
         stiffness: f.params.stiffness * a / b,
         damping: f.params.damping * a / b,
         static_limit: f.params.static_limit * a,

@@ -4,9 +4,10 @@
 use std::f64::consts::TAU;
 use std::hint::black_box;
 
-use camdesign::{
-    CamLaw, KvCoulombWall, OscarParams, PaperWall, StickSlipSettings, TargetSign, WallContact,
-    WallModel, WallParams, oscar, polyline, simulate_capsule, slider_phase,
+use camdesign::{CamLaw, OscarParams, oscar, polyline, slider_phase};
+use capsule::{
+    KvCoulombWall, PaperWall, StickSlipSettings, TargetSign, WallContact, WallModel, WallParams,
+    simulate_capsule,
 };
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 

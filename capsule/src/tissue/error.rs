@@ -109,5 +109,5 @@ pub enum TissueError {
     Optimizer(String),
     /// The wall model refused the fitted parameters or the step.
     #[error("the wall model refused the fit: {0}")]
-    Model(#[from] LawError),
+    Model(#[from] CapsuleError),
 }

@@ -1,11 +1,12 @@
-//! The sweep's cells (`camdesign::sweep::evaluate`) reduce the `k`-jump law on `n` sliders to
+//! The sweep's cells (`capsule::sweep::evaluate`) reduce the `k`-jump law on `n` sliders to
 //! one jump on `n / gcd(k, n)` sliders (issue 10.10): the reduction agrees with the `k`-jump
 //! law's own events and with brute-force sampling.
 
 use std::f64::consts::TAU;
 
-use camdesign::sweep::{evaluate, jump_phases};
-use camdesign::{IdealThrust, Motion, MotionPhase};
+use camdesign::{Motion, MotionPhase};
+use capsule::IdealThrust;
+use capsule::sweep::{evaluate, jump_phases};
 use proptest::prelude::*;
 
 /// The cell without the reduction: the exact event evaluation of the `k`-jump law's `3k`

@@ -3,11 +3,12 @@
 
 use std::f64::consts::TAU;
 
-use camdesign::stickslip::{
+use camdesign::{CamLaw, OscarParams, oscar, polyline};
+use capsule::stickslip::{
     MAX_SLIDER_STEPS, PaperWall, SteadyState, StickSlip, StickSlipSettings, StickSlipSummary,
     TargetSign, WallContact, WallModel, WallParams, WallSample, simulate_capsule,
 };
-use camdesign::{CamLaw, LawError, OscarParams, ideal_mean_thrust, oscar, polyline};
+use capsule::{CapsuleError, ideal_mean_thrust};
 
 fn mean(v: &[f64]) -> f64 {
     v.iter().sum::<f64>() / v.len() as f64
@@ -437,7 +438,7 @@ fn settings_reject_bad_input() {
     let law = paper_cam();
     let ok = StickSlipSettings::new(WallModel::Paper, 12, 1.0);
     let bad = |s: StickSlipSettings| match simulate_capsule(&law, &WallParams::PAPER, &s) {
-        Err(LawError::InvalidInput { name, .. }) => name,
+        Err(CapsuleError::InvalidInput { name, .. }) => name,
         other => panic!("{other:?}"),
     };
     assert!(ok.validate().is_ok());
@@ -624,7 +625,7 @@ fn settings_bound_the_work_per_revolution() {
     assert!(s.validate().is_ok());
     s.steps_per_rev += 1;
     match simulate_capsule(&law, &WallParams::PAPER, &s) {
-        Err(LawError::InvalidInput { name, value, rule }) => {
+        Err(CapsuleError::InvalidInput { name, value, rule }) => {
             assert_eq!(name, "sliders × steps per revolution");
             assert_eq!(value, 4_001_000.0);
             assert!(rule.contains("4000000"), "{rule}");

@@ -2,8 +2,9 @@
 
 use std::hint::black_box;
 
-use camdesign::sweep::{duty_map, ripple_map};
-use camdesign::{IdealThrust, OscarParams, oscar};
+use camdesign::{OscarParams, oscar};
+use capsule::IdealThrust;
+use capsule::sweep::{duty_map, ripple_map};
 use criterion::{Criterion, criterion_group, criterion_main};
 
 fn bench_ideal(c: &mut Criterion) {

@@ -1,8 +1,8 @@
 //! Single-slider wall models: Algorithm 1 ([`PaperWall`]) and the Kelvin–Voigt–Coulomb wall
 //! ([`KvCoulombWall`]), their parameters and their series runner.
 
-use camdesign::LawError;
-use camdesign::stickslip::{
+use capsule::CapsuleError;
+use capsule::stickslip::{
     KvCoulombWall, PaperWall, SteadyState, TargetSign, Wall, WallContact, WallModel, WallParameter,
     WallParams, WallSample, simulate_series,
 };
@@ -285,7 +285,7 @@ fn kv_wall_massless_spring_is_the_limit_of_small_damping() {
 #[test]
 fn wall_params_reject_bad_input() {
     let bad = |p: WallParams| match p.validate() {
-        Err(LawError::InvalidWallParameter { parameter, .. }) => parameter.as_str(),
+        Err(CapsuleError::InvalidWallParameter { parameter, .. }) => parameter.as_str(),
         other => panic!("{other:?}"),
     };
     let p = WallParams::PAPER;
@@ -522,7 +522,7 @@ fn wall_errors_name_the_parameter() {
     assert!(
         matches!(
             e,
-            LawError::InvalidWallParameter {
+            CapsuleError::InvalidWallParameter {
                 parameter: WallParameter::Stiffness,
                 ..
             }

@@ -14,9 +14,10 @@
 
 use std::f64::consts::TAU;
 
+use camdesign::{Motion, MotionPhase};
 use rayon::prelude::*;
 
-use crate::thrust::{IdealThrust, Motion, MotionPhase};
+use crate::thrust::IdealThrust;
 
 /// One grid point of a sweep.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -311,8 +312,8 @@ pub fn ripple_map(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{OscarParams, oscar};
     use approx::assert_relative_eq;
+    use camdesign::{OscarParams, oscar};
 
     #[test]
     fn sweep_point_matches_built_law() {

@@ -1,10 +1,8 @@
 //! Wall and friction parameters of one slider's contact, and their ranges.
 
-use std::fmt;
-
 use serde::{Deserialize, Serialize};
 
-use crate::error::LawError;
+use crate::error::{CapsuleError, WallParameter};
 
 /// Wall and friction parameters of one slider's contact, SI.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -38,8 +36,8 @@ impl WallParams {
     };
 
     /// Checks every parameter's range (the relaxation times are checked for both models);
-    /// an error names the parameter ([`LawError::InvalidWallParameter`]).
-    pub fn validate(&self) -> Result<(), LawError> {
+    /// an error names the parameter ([`CapsuleError::InvalidWallParameter`]).
+    pub fn validate(&self) -> Result<(), CapsuleError> {
         use WallParameter as P;
         // (parameter, value, must be strictly positive, rule)
         let checks = [
@@ -83,7 +81,7 @@ impl WallParams {
         for (parameter, value, strictly, rule) in checks {
             let ok = value.is_finite() && if strictly { value > 0.0 } else { value >= 0.0 };
             if !ok {
-                return Err(LawError::InvalidWallParameter {
+                return Err(CapsuleError::InvalidWallParameter {
                     parameter,
                     value,
                     rule: rule.into(),
@@ -96,44 +94,5 @@ impl WallParams {
     /// Static limit of the `kv-coulomb` model, `L_s = max(mu_s N, mu_k N)`, N.
     pub fn kv_static_limit(&self) -> f64 {
         self.static_limit.max(self.friction_limit)
-    }
-}
-
-/// One field of [`WallParams`], as named in an [`LawError::InvalidWallParameter`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-#[non_exhaustive]
-pub enum WallParameter {
-    /// [`WallParams::stiffness`].
-    Stiffness,
-    /// [`WallParams::damping`].
-    Damping,
-    /// [`WallParams::static_limit`].
-    StaticLimit,
-    /// [`WallParams::friction_limit`].
-    FrictionLimit,
-    /// [`WallParams::tau_retract`].
-    TauRetract,
-    /// [`WallParams::tau_advance`].
-    TauAdvance,
-}
-
-impl WallParameter {
-    /// The parameter in words, as messages name it (`wall stiffness`, …).
-    pub fn as_str(self) -> &'static str {
-        match self {
-            WallParameter::Stiffness => "wall stiffness",
-            WallParameter::Damping => "wall damping",
-            WallParameter::StaticLimit => "static friction limit",
-            WallParameter::FrictionLimit => "kinetic friction limit",
-            WallParameter::TauRetract => "retraction relaxation time",
-            WallParameter::TauAdvance => "advance relaxation time",
-        }
-    }
-}
-
-impl fmt::Display for WallParameter {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.as_str())
     }
 }

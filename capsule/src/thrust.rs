@@ -20,10 +20,7 @@
 
 use std::f64::consts::{PI, TAU};
 
-use crate::duty::DutyFractions;
-use crate::law::CamLaw;
-use crate::segment::{LiftCurve, Segment};
-use crate::{Bend, FLAT_SLOPE};
+use camdesign::{CamLaw, DutyFractions, Motion, MotionPhase};
 
 /// Switching events closer than this (rad) are one event.
 pub const EVENT_TOLERANCE: f64 = 1e-11;
@@ -39,107 +36,12 @@ pub fn ideal_mean_thrust(
     sliders as f64 * (friction_limit * duty.asymmetry() - loss)
 }
 
-/// What a slider does.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Motion {
-    /// Rising lift: backward, pushes the capsule forward.
-    Retract,
-    /// Falling lift: forward.
-    Advance,
-    /// Flat lift.
-    Dwell,
-}
-
-impl Motion {
-    /// Ideal force factor: +1, −1, 0.
-    pub fn sign(self) -> f64 {
-        match self {
-            Motion::Retract => 1.0,
-            Motion::Advance => -1.0,
-            Motion::Dwell => 0.0,
-        }
-    }
-    fn index(self) -> usize {
-        match self {
-            Motion::Retract => 0,
-            Motion::Advance => 1,
-            Motion::Dwell => 2,
-        }
-    }
-}
-
-/// A maximal interval `[start, end)` of cam angle (rad) with one motion.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MotionPhase {
-    /// Start angle, rad.
-    pub start: f64,
-    /// End angle, rad.
-    pub end: f64,
-    /// The motion.
-    pub motion: Motion,
-}
-
-/// Motion of a slope `dh/ds` (`|dh/ds| ≤ FLAT_SLOPE` is a dwell).
-pub(crate) fn motion_of_slope(m: f64) -> Motion {
-    if m.abs() <= FLAT_SLOPE {
-        Motion::Dwell
-    } else if m > 0.0 {
-        Motion::Retract
-    } else {
-        Motion::Advance
-    }
-}
-
-impl CamLaw {
-    /// The law's motion phases covering `[0, 2π)` in order, consecutive phases differing in
-    /// motion (the first and last may share one across θ = 0). Exact: lines by their slope,
-    /// arcs split at their apex, a smooth piece (monotone) one phase.
-    pub fn motion_phases(&self) -> Vec<MotionPhase> {
-        let r = self.pitch_radius();
-        let mut out: Vec<MotionPhase> = Vec::new();
-        let mut push = |s0: f64, s1: f64, motion: Motion| {
-            if s1 <= s0 {
-                return;
-            }
-            let (start, end) = (s0 / r, s1 / r);
-            match out.last_mut() {
-                Some(p) if p.motion == motion => p.end = end,
-                _ => out.push(MotionPhase { start, end, motion }),
-            }
-        };
-        for g in self.segments() {
-            match g {
-                Segment::Line(l) => push(l.s0, l.s1, motion_of_slope(l.slope())),
-                Segment::Arc(a) => {
-                    let apex = a.cs.clamp(a.s0, a.s1);
-                    let (before, after) = match a.bend {
-                        Bend::Convex => (Motion::Retract, Motion::Advance),
-                        Bend::Concave => (Motion::Advance, Motion::Retract),
-                    };
-                    push(a.s0, apex, before);
-                    push(apex, a.s1, after);
-                }
-                // monotone: one motion over the whole clip
-                Segment::Smooth(p) => push(p.s0, p.s1, crate::torque::smooth_motion(p)),
-            }
-        }
-        if let Some(first) = out.first_mut() {
-            first.start = 0.0;
-        }
-        if let Some(last) = out.last_mut() {
-            last.end = TAU;
-        }
-        out
-    }
-
-    /// Motion at cam angle θ (any real); a smooth piece's one motion over its whole span.
-    pub fn motion_at(&self, theta: f64) -> Motion {
-        let (i, s) = self.locate(theta);
-        match &self.segments()[i] {
-            // one motion over the whole span, flat ends included
-            Segment::Smooth(p) => crate::torque::smooth_motion(p),
-            g => motion_of_slope(g.dh(s)),
-        }
+/// The slot of a motion in a `[retracting, advancing, dwelling]` count.
+fn slot(m: Motion) -> usize {
+    match m {
+        Motion::Retract => 0,
+        Motion::Advance => 1,
+        Motion::Dwell => 2,
     }
 }
 
@@ -236,7 +138,7 @@ impl IdealThrust {
         let mid = 0.5 * (q0 + q1);
         let mut c = [0i64; 3];
         for i in 0..n {
-            c[motion_in(phases, mid - i as f64 * period).index()] += 1;
+            c[slot(motion_in(phases, mid - i as f64 * period))] += 1;
         }
         let mut steps = Vec::with_capacity(events.len() + 2);
         let mut start = q0;
@@ -245,8 +147,8 @@ impl IdealThrust {
             steps.push(step(start, q, &c));
             while k < events.len() && events[k].0 - q < EVENT_TOLERANCE {
                 let (_, from, to) = events[k];
-                c[from.index()] -= 1;
-                c[to.index()] += 1;
+                c[slot(from)] -= 1;
+                c[slot(to)] += 1;
                 k += 1;
             }
             start = q;
@@ -466,8 +368,8 @@ impl SmoothedThrust {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{OscarParams, oscar, polyline};
     use approx::assert_relative_eq;
+    use camdesign::{OscarParams, oscar, polyline};
 
     fn paper(k: u32, blend: f64) -> CamLaw {
         oscar(0.010, &OscarParams::paper(k, blend)).unwrap()
@@ -479,7 +381,7 @@ mod tests {
             .map(|j| {
                 let th = TAU * (j as f64 + 0.5) / m as f64;
                 (0..n)
-                    .map(|i| fk * law.motion_at(th - crate::slider_phase(i, n)).sign() - loss)
+                    .map(|i| fk * law.motion_at(th - camdesign::slider_phase(i, n)).sign() - loss)
                     .sum()
             })
             .collect()
@@ -583,8 +485,8 @@ mod tests {
                         advance_fraction: 0.1 / k as f64,
                         dwell_fraction: 0.02 / k as f64,
                         blend: 0.0,
-                        rise_law: crate::MotionLaw::Line,
-                        fall_law: crate::MotionLaw::Line,
+                        rise_law: camdesign::MotionLaw::Line,
+                        fall_law: camdesign::MotionLaw::Line,
                     },
                 )
                 .unwrap();

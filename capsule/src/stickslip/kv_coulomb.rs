@@ -1,6 +1,6 @@
 //! The Kelvin–Voigt wall with Coulomb friction for one slider ([`KvCoulombWall`]).
 
-use crate::error::LawError;
+use crate::error::CapsuleError;
 
 use super::{MAX_EVENTS, WallContact, WallParams, WallSample, check_dt, invalid, sign};
 
@@ -53,7 +53,11 @@ struct StepSums {
 impl KvCoulombWall {
     /// Starts in stick with the wall unstretched (`x_w = 0`) and the slider at `x_slider0`
     /// (m), for a fixed step `dt` (s). The relaxation times of `params` are not used.
-    pub fn new(params: &WallParams, dt: f64, x_slider0: f64) -> Result<KvCoulombWall, LawError> {
+    pub fn new(
+        params: &WallParams,
+        dt: f64,
+        x_slider0: f64,
+    ) -> Result<KvCoulombWall, CapsuleError> {
         params.validate()?;
         check_dt(dt)?;
         if !x_slider0.is_finite() {

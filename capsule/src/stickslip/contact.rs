@@ -1,6 +1,6 @@
 //! What a wall model reports per step, the stepping trait, and the two models behind one type.
 
-use crate::error::LawError;
+use crate::error::CapsuleError;
 
 use super::{KvCoulombWall, PaperWall, TargetSign, WallModel, WallParams};
 
@@ -47,7 +47,7 @@ impl Wall {
         dt: f64,
         x_slider0: f64,
         target: TargetSign,
-    ) -> Result<Wall, LawError> {
+    ) -> Result<Wall, CapsuleError> {
         Ok(match model {
             WallModel::Paper => Wall::Paper(PaperWall::new(params, dt, x_slider0, target)?),
             WallModel::KvCoulomb => Wall::KvCoulomb(KvCoulombWall::new(params, dt, x_slider0)?),
@@ -100,7 +100,7 @@ pub fn simulate_series(
     dt: f64,
     target: TargetSign,
     xs: &[f64],
-) -> Result<Vec<WallSample>, LawError> {
+) -> Result<Vec<WallSample>, CapsuleError> {
     let Some(&x0) = xs.first() else {
         return Ok(Vec::new());
     };

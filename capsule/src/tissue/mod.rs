@@ -140,7 +140,7 @@ use faer::prelude::*;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::error::LawError;
+use crate::error::CapsuleError;
 use crate::stickslip::{TargetSign, WallModel, WallParams, simulate_series};
 
 /// The header line of a recording's CSV text.

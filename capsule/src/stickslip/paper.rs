@@ -1,7 +1,7 @@
 //! The paper's Algorithm 1 for one slider ([`PaperWall`]), and the step it shares with the
 //! capsule runner's arrays of sliders.
 
-use crate::error::LawError;
+use crate::error::CapsuleError;
 
 use super::{TargetSign, WallContact, WallParams, WallSample, check_dt, invalid, sign};
 
@@ -39,7 +39,7 @@ impl PaperConsts {
         params: &WallParams,
         dt: f64,
         target: TargetSign,
-    ) -> Result<PaperConsts, LawError> {
+    ) -> Result<PaperConsts, CapsuleError> {
         params.validate()?;
         check_dt(dt)?;
         let c = params.damping;
@@ -146,7 +146,7 @@ impl PaperWall {
         dt: f64,
         x_slider0: f64,
         target: TargetSign,
-    ) -> Result<PaperWall, LawError> {
+    ) -> Result<PaperWall, CapsuleError> {
         let consts = PaperConsts::new(params, dt, target)?;
         if !x_slider0.is_finite() {
             return Err(invalid(

@@ -1,10 +1,10 @@
-//! Tissue identification (`camdesign::tissue`): recordings, their CSV form and the fit of
+//! Tissue identification (`capsule::tissue`): recordings, their CSV form and the fit of
 //! Algorithm 1's wall parameters, against traces simulated with known parameters and the
 //! shipped recording.
 
-use camdesign::stickslip::{TargetSign, WallModel, WallParams, WallSample, simulate_series};
-use camdesign::tissue::*;
 use camdesign::{CamLaw, OscarParams, oscar};
+use capsule::stickslip::{TargetSign, WallModel, WallParams, WallSample, simulate_series};
+use capsule::tissue::*;
 use std::f64::consts::TAU;
 
 /// The shipped recording (see `tests/data/tissue-paper-10rpm.md`).

@@ -54,6 +54,77 @@ fn crates_have_no_import_circle() {
     );
 }
 
+/// The rooms (top-level modules) of `camdesign` and `capsule` by floor, lowest first: an arrow
+/// runs to its own floor or below, never up (`lib.rs`, the facade, is on no floor). A new room
+/// is given its floor here.
+const FLOORS: &[(&str, &[&[&str]])] = &[
+    (
+        "camdesign",
+        &[
+            // the errors, the capability traits of a segment kind, the shared numerics
+            &["error", "curve", "quad"],
+            // the segment kinds and the enum of them
+            &["segment", "line", "arc", "smooth"],
+            // the law: a closed chain of segments
+            &["law"],
+            // what a law is and does: builders, geometry, kinematics and motion, duty
+            &["builders", "geometry", "kinematics", "duty"],
+            // the forces on the cam
+            &["torque", "motor"],
+        ],
+    ),
+    (
+        "capsule",
+        &[&["error"], &["thrust", "stickslip"], &["sweep", "tissue"]],
+    ),
+];
+
+/// Arrows up a floor that stay, each with its reason.
+const KNOWN_UP: &[(&str, &str, &str)] = &[(
+    "smooth::fit_law",
+    "law",
+    "the arc-spline fit of a whole law (`camdesign::smooth::fit_law`, which export calls) \
+     lives with the smooth pieces it fits",
+)];
+
+#[test]
+fn rooms_only_look_down() {
+    let mut failures = Vec::new();
+    for (krate, floors) in FLOORS {
+        let floor_of = |m: &str| {
+            let room = m.split("::").next().unwrap();
+            floors.iter().position(|f| f.contains(&room))
+        };
+        let graph = crate_graph(&workspace().join(krate).join("src"));
+        for (from, arrows) in &graph {
+            if from.is_empty() {
+                continue;
+            }
+            let Some(here) = floor_of(from) else {
+                failures.push(format!(
+                    "  {krate}: room of `{from}` is on no floor (add it to FLOORS)"
+                ));
+                continue;
+            };
+            for (to, places) in arrows {
+                let up = !to.is_empty() && floor_of(to).is_some_and(|there| there > here);
+                let known = KNOWN_UP.iter().any(|k| k.0 == from && k.1 == to);
+                if up && !known {
+                    failures.push(format!(
+                        "  {krate}: {from} → {to} runs up a floor: {}",
+                        places[0]
+                    ));
+                }
+            }
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "arrows up a floor:\n{}",
+        failures.join("\n")
+    );
+}
+
 #[test]
 fn export_has_no_new_import_circle() {
     let graph = crate_graph(&workspace().join("export/src"));

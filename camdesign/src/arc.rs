@@ -1,6 +1,6 @@
 //! A circular arc of lift law, with every derivative in closed form.
 
-use crate::segment::{LiftCurve, SlopeSplit};
+use crate::curve::{LiftCurve, SlopeSplit};
 
 /// Which half of its circle an arc lies on, seen from the cam (below the curve).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

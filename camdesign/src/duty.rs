@@ -1,7 +1,7 @@
 //! Duty fractions: the exact shares of a revolution spent retracting, advancing and dwelling.
 
+use crate::curve::{LiftCurve, SlopeSplit};
 use crate::law::CamLaw;
-use crate::segment::{LiftCurve, SlopeSplit};
 
 /// Fractions of one revolution with rising (retract), falling (advance) and flat (dwell)
 /// lift. They sum to 1. Exact: lines by the sign of their slope, arcs split at their apex.

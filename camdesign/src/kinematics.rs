@@ -4,9 +4,10 @@
 use std::f64::consts::TAU;
 
 use crate::arc::Bend;
+use crate::curve::LiftCurve;
 use crate::law::CamLaw;
 use crate::line::FLAT_SLOPE;
-use crate::segment::{LiftCurve, Segment};
+use crate::segment::Segment;
 use crate::smooth::SmoothSpan;
 
 /// State of a slider following the law at constant cam speed `ω`.

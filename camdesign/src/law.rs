@@ -2,9 +2,17 @@
 
 use std::f64::consts::TAU;
 
+use crate::curve::LiftCurve;
 use crate::error::LawError;
-use crate::segment::{LiftCurve, Segment};
-use crate::{GEOMETRY_TOLERANCE, TANGENT_TOLERANCE};
+use crate::line::Line;
+use crate::segment::Segment;
+
+/// C0 tolerance of a law's joints and of its closure, m.
+pub const GEOMETRY_TOLERANCE: f64 = 1e-9;
+
+/// C1 tolerance where an arc meets a neighbour: the largest kink in slope angle, rad (plus the
+/// round-off of the arc's end slope, which [`CamLaw::new`] allows for steep, small arcs).
+pub const TANGENT_TOLERANCE: f64 = 1e-9;
 
 /// A sharp corner of the law: a joint with a kink between two segments that are not arcs (two
 /// lines, or a smooth piece and a line or another smooth piece).
@@ -91,7 +99,7 @@ impl CamLaw {
                 Segment::Smooth(p)
                     if p.piece.law == crate::smooth::MotionLaw::Line && p.offset == 0.0 =>
                 {
-                    Segment::Line(crate::Line::new(p.s0, p.h(p.s0), p.s1, p.h(p.s1)))
+                    Segment::Line(Line::new(p.s0, p.h(p.s0), p.s1, p.h(p.s1)))
                 }
                 g => g,
             })

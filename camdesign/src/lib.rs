@@ -24,6 +24,7 @@
 
 mod arc;
 mod builders;
+mod curve;
 mod duty;
 mod error;
 mod geometry;
@@ -31,29 +32,24 @@ mod kinematics;
 mod law;
 mod line;
 mod motor;
+mod quad;
 mod segment;
 pub mod smooth;
 mod torque;
 
 pub use crate::arc::{Arc, Bend};
 pub use crate::builders::{MIN_FILLET_RADIUS, OscarParams, oscar, polyline, polyline_with_laws};
+pub use crate::curve::{LiftCurve, SlopeSplit};
 pub use crate::duty::DutyFractions;
 pub use crate::error::{LawError, Parameter};
 pub use crate::geometry::RadiusSummary;
 pub use crate::kinematics::{KinematicPeak, Kinematics, Motion, MotionPhase, slider_phase};
-pub use crate::law::{CamLaw, Corner, LiftState};
+pub use crate::law::{CamLaw, Corner, GEOMETRY_TOLERANCE, LiftState, TANGENT_TOLERANCE};
 pub use crate::line::{FLAT_SLOPE, Line};
 pub use crate::motor::{Motor, OperatingPoint};
-pub use crate::segment::{LiftCurve, Segment, SlopeSplit};
+pub use crate::segment::Segment;
 pub use crate::smooth::{MotionLaw, Smooth, SmoothSpan};
 pub use crate::torque::{
     ContactState, DriveModel, EXTREME_TOLERANCE, FollowerSeparation, MotorTorque, SliderLoads,
     TorqueExtreme, TorqueExtremes, TorqueReport, rocking_moment_amplitude,
 };
-
-/// C0 tolerance of a law's joints and of its closure, m.
-pub const GEOMETRY_TOLERANCE: f64 = 1e-9;
-
-/// C1 tolerance where an arc meets a neighbour: the largest kink in slope angle, rad (plus the
-/// round-off of the arc's end slope, which [`CamLaw::new`] allows for steep, small arcs).
-pub const TANGENT_TOLERANCE: f64 = 1e-9;

@@ -1,6 +1,6 @@
 //! A straight segment of lift law.
 
-use crate::segment::{LiftCurve, SlopeSplit};
+use crate::curve::{LiftCurve, SlopeSplit};
 
 /// Slopes with `|dh/ds|` at most this are flat (a dwell).
 pub const FLAT_SLOPE: f64 = 1e-12;

@@ -3,7 +3,7 @@
 //!
 //! # The problem
 //! `minimise qᵀx` subject to `a_iᵀx = b_i` (the first `n_eq` rows) and `a_iᵀx ≤ b_i` (the
-//! others), `x` free. This is the form [`crate::lp`] poses to Clarabel; the jump LPs have
+//! others), `x` free. This is the form `lp.rs` poses to Clarabel; the jump LPs have
 //! about 15 variables and 35 rows, where an interior-point solve costs far more than a few
 //! simplex pivots.
 //!

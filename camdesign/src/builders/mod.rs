@@ -2,10 +2,13 @@
 
 use std::f64::consts::TAU;
 
+use crate::arc::{Arc, Bend};
+use crate::curve::LiftCurve;
 use crate::error::LawError;
 use crate::law::CamLaw;
+use crate::line::Line;
+use crate::segment::Segment;
 use crate::smooth::{MotionLaw, Smooth, SmoothSpan};
-use crate::{Arc, Bend, LiftCurve, Line, Segment};
 
 /// Lines shorter than this (m) left between two fillets that use them up are dropped.
 const MIN_LINE: f64 = 1e-13;

@@ -3,9 +3,9 @@
 use std::f64::consts::TAU;
 
 use super::polyline_with_laws;
-use crate::Segment;
 use crate::error::{LawError, Parameter};
-use crate::law::CamLaw;
+use crate::law::{CamLaw, GEOMETRY_TOLERANCE};
+use crate::segment::Segment;
 use crate::smooth::{MotionLaw, RADIUS_REL_TOLERANCE};
 
 /// Parameters of the OSCAR family (SI; fractions of one revolution, per jump).
@@ -148,7 +148,7 @@ impl OscarParams {
     /// fraction of a revolution whose arc on the pitch circle is
     /// [`crate::GEOMETRY_TOLERANCE`] long, `GEOMETRY_TOLERANCE / (2π r_p)`.
     pub fn min_fraction(pitch_radius: f64) -> f64 {
-        crate::GEOMETRY_TOLERANCE / (TAU * pitch_radius)
+        GEOMETRY_TOLERANCE / (TAU * pitch_radius)
     }
 
     /// Refuses a rise, fall or dwell of the computed corners shorter than half the geometry
@@ -161,7 +161,7 @@ impl OscarParams {
         let per = 1.0 / self.jumps as f64;
         let (a, w) = (self.advance_fraction, self.dwell_fraction);
         let len_mm = |run: f64| LawError::format_mm(run * pitch_radius);
-        let tol_mm = LawError::format_mm(crate::GEOMETRY_TOLERANCE);
+        let tol_mm = LawError::format_mm(GEOMETRY_TOLERANCE);
         let r_mm = LawError::format_mm(pitch_radius);
         let n = corners.len();
         let per_jump = if w > 0.0 { 3 } else { 2 };
@@ -177,7 +177,7 @@ impl OscarParams {
         let computed = (0..n).find_map(|i| {
             let t1 = if i + 1 < n { corners[i + 1].0 } else { TAU };
             let run = t1 - corners[i].0;
-            (run * pitch_radius < 0.5 * crate::GEOMETRY_TOLERANCE).then_some((i % per_jump, run))
+            (run * pitch_radius < 0.5 * GEOMETRY_TOLERANCE).then_some((i % per_jump, run))
         });
         if let Some((kind, run)) = given.or(computed) {
             let err = |parameter, value, rule| {

@@ -1,11 +1,13 @@
 //! Geometry of a law: slope (reversal) angles at a radius, radii of curvature, and the cam
 //! surface as the exact offset of the pitch curve by the follower tip radius.
 
+use crate::arc::{Arc, Bend};
+use crate::curve::LiftCurve;
 use crate::error::{LawError, reduce_deg};
-use crate::law::CamLaw;
-use crate::segment::{LiftCurve, Segment};
+use crate::law::{CamLaw, Corner, GEOMETRY_TOLERANCE};
+use crate::line::Line;
+use crate::segment::Segment;
 use crate::smooth::{RADIUS_REL_TOLERANCE, SmoothError, SmoothSpan};
-use crate::{Bend, GEOMETRY_TOLERANCE, Line};
 
 /// Smallest radii of curvature of a law in the developed plane.
 ///
@@ -330,14 +332,7 @@ impl CamLaw {
             if c.is_convex() {
                 let (s0, s1) = (a.s1 - wrap, b.s0);
                 if s1 - s0 > 1e-12 {
-                    rolls[j] = Some(Segment::Arc(crate::Arc::new(
-                        cs,
-                        ch,
-                        d,
-                        s0,
-                        s1,
-                        Bend::Convex,
-                    )));
+                    rolls[j] = Some(Segment::Arc(Arc::new(cs, ch, d, s0, s1, Bend::Convex)));
                 } else {
                     // a kink of ~1e-9 rad: the offset lines meet within 1e-12 m
                     off[j] = Some(Segment::Line(Line::new(s0, a.h1, b.s1, b.h1)));
@@ -404,7 +399,7 @@ fn join_smooth_corner(
     extra: &mut [Option<Segment>],
     i: usize,
     j: usize,
-    c: &crate::Corner,
+    c: &Corner,
     ch: f64,
     delta: f64,
     wrap: f64,
@@ -427,7 +422,7 @@ fn join_smooth_corner(
         }
         let (s0, s1) = (prev.end(), cur.start());
         if s1 - s0 > 1e-12 {
-            extra[j] = Some(Segment::Arc(crate::Arc::new(
+            extra[j] = Some(Segment::Arc(Arc::new(
                 c.s,
                 ch,
                 -delta,

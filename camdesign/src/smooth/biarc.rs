@@ -2,8 +2,9 @@
 //! a certified deviation.
 
 use crate::arc::{Arc, Bend};
+use crate::curve::LiftCurve;
 use crate::line::Line;
-use crate::segment::{LiftCurve, Segment};
+use crate::segment::Segment;
 
 use super::error::SmoothError;
 use super::piece::{RadiusBound, Smooth};

@@ -29,10 +29,11 @@ use std::f64::consts::TAU;
 
 use thiserror::Error;
 
+use crate::curve::LiftCurve;
 use crate::error::LawError;
 use crate::law::CamLaw;
 use crate::line::Line;
-use crate::segment::{LiftCurve, Segment};
+use crate::segment::Segment;
 
 use super::biarc::fit_arc_spline;
 use super::error::SmoothError;

@@ -1,7 +1,7 @@
 //! [`Smooth`]: a rise or fall of the developed plane following a [`MotionLaw`].
 
+use crate::curve::{LiftCurve, SlopeSplit};
 use crate::line::FLAT_SLOPE;
-use crate::segment::{LiftCurve, SlopeSplit};
 
 use super::error::SmoothError;
 use super::law::{LawValue, MotionLaw};

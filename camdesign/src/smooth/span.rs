@@ -1,8 +1,8 @@
 //! [`SmoothSpan`]: the segment form of a [`Smooth`] piece — the whole piece or a clipped part
 //! of it, on the pitch curve or on an exact offset of it.
 
+use crate::curve::{LiftCurve, SlopeSplit};
 use crate::line::FLAT_SLOPE;
-use crate::segment::{LiftCurve, SlopeSplit};
 
 use super::error::SmoothError;
 use super::piece::Smooth;
@@ -269,7 +269,7 @@ impl SmoothSpan {
         }
         cuts.push(b);
         let spans: Vec<(f64, f64)> = cuts.windows(2).map(|w| (w[0], w[1])).collect();
-        let (values, error) = crate::torque::quad::integrate_all(&spans, &|_, x| f(x), 1e-14);
+        let (values, error) = crate::quad::integrate_all(&spans, &|_, x| f(x), 1e-14);
         let value = values.iter().sum();
         (value, error)
     }

@@ -4,7 +4,7 @@
 use std::f64::consts::TAU;
 
 use super::pieces::{Forces, SliderPiece};
-use super::quad::integrate_all;
+use crate::quad::integrate_all;
 
 /// Relative tolerance to which an extreme is proven (the gap between the reported value,
 /// which is attained, and the proven bound of the true extreme).
@@ -369,7 +369,7 @@ impl<'a> TorqueSweep<'a> {
 /// gross work `Σ ∫|τ| dθ` of those pieces.
 /// Returns the work of every piece and the summed error estimate.
 pub(crate) fn piece_work(pieces: &[SliderPiece], f: &Forces) -> (Vec<f64>, f64) {
-    use crate::segment::LiftCurve;
+    use crate::curve::LiftCurve;
 
     use super::pieces::TorquePiece;
     let closed = |p: &SliderPiece| -> Option<f64> {

@@ -36,16 +36,17 @@
 
 mod exact;
 mod pieces;
-pub(crate) mod quad;
+
 #[cfg(test)]
 mod regress;
 
 use std::f64::consts::TAU;
 
+use crate::curve::LiftCurve;
 use crate::error::LawError;
 use crate::kinematics::Motion;
 use crate::law::CamLaw;
-use crate::segment::{LiftCurve, Segment};
+use crate::segment::Segment;
 
 pub use self::exact::{EXTREME_TOLERANCE, TorqueExtreme, TorqueExtremes};
 use self::exact::{TorqueSweep, piece_work};

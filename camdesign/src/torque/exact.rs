@@ -119,7 +119,7 @@ impl<'a> TorqueSweep<'a> {
         let n = sliders.max(1);
         let mut events: Vec<(f64, usize, usize)> = Vec::with_capacity(n * pieces.len());
         for i in 0..n {
-            let phi = crate::slider_phase(i, n);
+            let phi = crate::kinematics::slider_phase(i, n);
             for (j, p) in pieces.iter().enumerate() {
                 let mut t = (p.s0 / r + phi).rem_euclid(TAU);
                 if t >= TAU {
@@ -166,7 +166,7 @@ impl<'a> TorqueSweep<'a> {
             }
         };
         for i in 0..n {
-            let s = (-crate::slider_phase(i, n) * r).rem_euclid(period);
+            let s = (-crate::kinematics::slider_phase(i, n) * r).rem_euclid(period);
             let s = if s >= period { 0.0 } else { s };
             let j = starts.partition_point(|&st| st <= s).saturating_sub(1);
             set(i, j, 0.0, -s, &mut line, &mut slots);

@@ -505,7 +505,7 @@ pub fn rocking_moment_amplitude(
         let th = TAU * j as f64 / samples.max(1) as f64;
         let (mut mx, mut my) = (0.0, 0.0);
         for i in 0..n {
-            let phi = crate::slider_phase(i, n);
+            let phi = crate::kinematics::slider_phase(i, n);
             let a = omega * omega * law.eval(th - phi).d2h;
             mx += mass * a * r * phi.sin();
             my -= mass * a * r * phi.cos();

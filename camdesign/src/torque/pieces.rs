@@ -1,11 +1,12 @@
 //! The pieces of one slider's law on which its force balance and torque are smooth, and what
 //! each segment kind must answer about them (cuts, derivative bounds, integration).
 
+use crate::arc::Arc;
 use crate::curve::LiftCurve;
 use crate::kinematics::{Motion, motion_of_slope, smooth_motion};
+use crate::line::Line;
 use crate::segment::Segment;
 use crate::smooth::SmoothSpan;
-use crate::{Arc, Line};
 
 use super::SliderLoads;
 

@@ -540,7 +540,7 @@ fn shipped_recording_matches_its_generator() {
     assert!(SHIPPED.len() < 200_000);
 }
 
-/// Writes `tests/data/tissue-paper-10rpm.csv`: `cargo test -p camdesign --test
+/// Writes `tests/data/tissue-paper-10rpm.csv`: `cargo test -p capsule --test
 /// tissue write_shipped_recording -- --ignored`.
 #[test]
 #[ignore]
@@ -553,7 +553,7 @@ fn write_shipped_recording() {
 }
 
 /// The survey behind the noisy tolerances: 20 seeds per setting (slow in debug:
-/// `cargo test --release -p camdesign --test tissue fit_accuracy -- --ignored
+/// `cargo test --release -p capsule --test tissue fit_accuracy -- --ignored
 /// --nocapture`).
 #[test]
 #[ignore]

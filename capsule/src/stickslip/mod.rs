@@ -153,7 +153,7 @@
 //!
 //! ```
 //! use camdesign::{oscar, MotionLaw, OscarParams};
-//! use camdesign::stickslip::{simulate_capsule, StickSlipSettings, WallModel, WallParams};
+//! use capsule::stickslip::{simulate_capsule, StickSlipSettings, WallModel, WallParams};
 //! let law = oscar(0.010, &OscarParams {
 //!     jumps: 1, stroke: 0.010, advance_fraction: 0.085, dwell_fraction: 0.005714, blend: 0.0,
 //!     rise_law: MotionLaw::Line, fall_law: MotionLaw::Line,

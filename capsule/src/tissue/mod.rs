@@ -92,8 +92,8 @@
 //! ```
 //! use std::f64::consts::TAU;
 //! use camdesign::{oscar, MotionLaw, OscarParams};
-//! use camdesign::stickslip::{simulate_series, TargetSign, WallModel, WallParams};
-//! use camdesign::tissue::{fit, FitOptions, Recording};
+//! use capsule::stickslip::{simulate_series, TargetSign, WallModel, WallParams};
+//! use capsule::tissue::{fit, FitOptions, Recording};
 //! // one revolution of the paper's single-jump cam at 10 rpm, sampled at 500 Hz
 //! let law = oscar(0.010, &OscarParams {
 //!     jumps: 1, stroke: 0.010, advance_fraction: 0.085, dwell_fraction: 0.005714, blend: 0.0,
@@ -118,7 +118,7 @@
 //! # Accuracy found
 //!
 //! Algorithm 1 with known parameters on the paper's single-jump cam at 10 rpm (the tests in
-//! `camdesign/tests/tissue.rs`). Relative errors of `k`, `c`, `mu_s N`, `mu_k N`, `tau_ret`, `tau_adv`:
+//! `capsule/tests/tissue.rs`). Relative errors of `k`, `c`, `mu_s N`, `mu_k N`, `tau_ret`, `tau_adv`:
 //!
 //! | recording | `k` | `c` | `mu_s N` | `mu_k N` | `tau_ret` | `tau_adv` |
 //! | --- | --- | --- | --- | --- | --- | --- |

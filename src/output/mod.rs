@@ -41,7 +41,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Writes to `path`, or to standard output when `path` is `None` (see [`print`]).
+/// Writes to `path`, or to standard output when `path` is `None` (see [`print()`]).
 pub fn emit(path: Option<&Path>, text: &str) -> anyhow::Result<()> {
     match path {
         Some(p) => write_atomic(p, text.as_bytes()),

@@ -38,7 +38,7 @@ impl SpecError {
     /// An error about the dotted `key` of the spec file `path`, found after loading (by a
     /// command or an export): reads the file again to give the line and column of the key,
     /// else of its nearest section, else of the end of the file, where a missing section
-    /// would be added (see [`locate::locate`]). Without a readable file, no position.
+    /// would be added (see [`locate()`]). Without a readable file, no position.
     pub fn at_key(path: &Path, key: &str, message: impl Into<String>) -> SpecError {
         SpecError {
             file: path.to_path_buf(),

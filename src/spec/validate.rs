@@ -1,4 +1,4 @@
-//! Validation of the spec file into the SI [`Design`](super::Design).
+//! Validation of the spec file into the SI [`Design`].
 
 use super::error::{Invalid, invalid};
 use super::limits::*;

@@ -22,8 +22,9 @@ pub struct OscarParams {
     /// Fillet radius at every corner with a kink, m (0 = sharp): between two lines, and at a
     /// slope corner between a smooth piece and a sloped line (see [`polyline_with_laws`]).
     /// It is the least radius of curvature the law may have: every smooth piece's certified
-    /// smallest radius ([`Smooth::min_radius`]) must be at least `blend`; where a smooth piece
-    /// meets a dwell or another smooth piece it needs no fillet.
+    /// smallest radius ([`Smooth::min_radius`](crate::smooth::Smooth::min_radius)) must be at
+    /// least `blend`; where a smooth piece meets a dwell or another smooth piece it needs no
+    /// fillet.
     pub blend: f64,
     /// Motion law of every rise (retraction); [`MotionLaw::Line`] for the linear rise.
     pub rise_law: MotionLaw,

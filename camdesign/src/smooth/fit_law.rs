@@ -96,7 +96,7 @@ pub enum LawFitError {
 
 /// The law `law` with every smooth segment replaced by its arc-spline fit within `tolerance`
 /// (m, e.g. [`super::DEFAULT_FIT_TOLERANCE`]), clipped to the segment's span; see the
-/// [module docs](self). A law without smooth segments comes back as it is, with
+/// module docs of `smooth/fit_law.rs`. A law without smooth segments comes back as it is, with
 /// `deviation: None`.
 ///
 /// Errors: a tolerance that is not finite and positive, a fit that fails

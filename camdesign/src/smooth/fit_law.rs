@@ -29,10 +29,11 @@ use std::f64::consts::TAU;
 
 use thiserror::Error;
 
+use crate::curve::LiftCurve;
 use crate::error::LawError;
 use crate::law::CamLaw;
 use crate::line::Line;
-use crate::segment::{LiftCurve, Segment};
+use crate::segment::Segment;
 
 use super::biarc::fit_arc_spline;
 use super::error::SmoothError;
@@ -95,7 +96,7 @@ pub enum LawFitError {
 
 /// The law `law` with every smooth segment replaced by its arc-spline fit within `tolerance`
 /// (m, e.g. [`super::DEFAULT_FIT_TOLERANCE`]), clipped to the segment's span; see the
-/// [module docs](self). A law without smooth segments comes back as it is, with
+/// module docs of `smooth/fit_law.rs`. A law without smooth segments comes back as it is, with
 /// `deviation: None`.
 ///
 /// Errors: a tolerance that is not finite and positive, a fit that fails

@@ -36,20 +36,20 @@
 
 mod exact;
 mod pieces;
-pub(crate) mod quad;
+
 #[cfg(test)]
 mod regress;
 
 use std::f64::consts::TAU;
 
+use crate::curve::LiftCurve;
 use crate::error::LawError;
+use crate::kinematics::Motion;
 use crate::law::CamLaw;
-use crate::segment::{LiftCurve, Segment};
-use crate::thrust::Motion;
+use crate::segment::Segment;
 
 pub use self::exact::{EXTREME_TOLERANCE, TorqueExtreme, TorqueExtremes};
 use self::exact::{TorqueSweep, piece_work};
-pub(crate) use self::pieces::smooth_motion;
 use self::pieces::{Forces, SliderPiece, slider_pieces};
 
 /// What loads one slider and the cam (SI).
@@ -505,7 +505,7 @@ pub fn rocking_moment_amplitude(
         let th = TAU * j as f64 / samples.max(1) as f64;
         let (mut mx, mut my) = (0.0, 0.0);
         for i in 0..n {
-            let phi = crate::slider_phase(i, n);
+            let phi = crate::kinematics::slider_phase(i, n);
             let a = omega * omega * law.eval(th - phi).d2h;
             mx += mass * a * r * phi.sin();
             my -= mass * a * r * phi.cos();

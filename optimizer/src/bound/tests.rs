@@ -6,7 +6,7 @@ use crate::lp::tests::paper_lp;
 use crate::problem::{Capsule, Limits, Objective};
 use approx::assert_relative_eq;
 use camdesign::smooth::RADIUS_REL_TOLERANCE;
-use camdesign::stickslip::WallParams;
+use capsule::stickslip::WallParams;
 use camdesign::{MotionLaw, SliderLoads, Smooth, polyline};
 
 const CYCLOIDAL: JumpLaws = JumpLaws {

@@ -6,8 +6,9 @@ use std::collections::HashMap;
 use std::f64::consts::TAU;
 use std::sync::{Arc, Mutex};
 
-use camdesign::stickslip::{StickSlipSettings, WallModel, simulate_capsule};
-use camdesign::{CamLaw, DriveModel, IdealThrust, SliderLoads, TorqueExtreme, polyline_with_laws};
+use camdesign::{CamLaw, DriveModel, SliderLoads, TorqueExtreme, polyline_with_laws};
+use capsule::IdealThrust;
+use capsule::stickslip::{StickSlipSettings, WallModel, simulate_capsule};
 
 use super::{GEOMETRY_SLACK, MARGIN_SLACK, TORQUE_SLACK, mm};
 use crate::lp::{Angles, JumpLp, JumpSolution, LpOutcome, solve_sequential};

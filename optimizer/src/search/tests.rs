@@ -3,9 +3,10 @@
 use super::*;
 use crate::problem::{Capsule, Family, JumpLaws, Limits};
 use crate::verify::verify;
-use camdesign::stickslip::{StickSlipSettings, WallModel, WallParams, simulate_capsule};
-use camdesign::{DriveModel, IdealThrust, SliderLoads};
+use camdesign::{DriveModel, SliderLoads};
 use camdesign::{OscarParams, oscar};
+use capsule::IdealThrust;
+use capsule::stickslip::{StickSlipSettings, WallModel, WallParams, simulate_capsule};
 
 fn capsule(spring: f64, mass: f64) -> Capsule {
     Capsule {

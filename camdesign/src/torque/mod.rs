@@ -33,12 +33,18 @@
 //! (`docs/torque.md` gives the proofs). Sharp corners carry velocity jumps, whose impulses are
 //! outside a rigid kinematic model: they are excluded from the torque and reported by the
 //! separation analysis (a crest corner separates at any speed).
+//!
+//! # Rocking
+//! The transverse moment of the sliders' inertial forces and its exact amplitude over a
+//! revolution, by branch and bound between the same kind of breakpoints:
+//! [`rocking_moment_amplitude`] (the proof is in its module's docs).
 
 mod exact;
 mod pieces;
 pub(crate) mod quad;
 #[cfg(test)]
 mod regress;
+mod rocking;
 
 use std::f64::consts::TAU;
 
@@ -48,6 +54,7 @@ use crate::segment::{LiftCurve, Segment};
 use crate::thrust::Motion;
 
 pub use self::exact::{EXTREME_TOLERANCE, TorqueExtreme, TorqueExtremes};
+pub use self::rocking::{RockingAmplitude, rocking_moment_amplitude, rocking_moment_at};
 use self::exact::{TorqueSweep, piece_work};
 pub(crate) use self::pieces::smooth_motion;
 use self::pieces::{Forces, SliderPiece, slider_pieces};
@@ -486,35 +493,6 @@ impl<'a> DriveModel<'a> {
     }
 }
 
-/// Amplitude of the transverse (rocking) moment of the sliders' inertial forces about the
-/// capsule centre, N·m: slider `i` at angular position `φ_i` and radius `r_p` carries the
-/// axial force `m a_i`, so `M = Σ m a_i r_p (sin φ_i, −cos φ_i)`; the amplitude is the largest
-/// `|M|` over `samples` angles of a revolution (sampled; sharp corners give impulses that no
-/// sample sees, so blend the law before trusting it).
-pub fn rocking_moment_amplitude(
-    law: &CamLaw,
-    sliders: usize,
-    mass: f64,
-    omega: f64,
-    samples: usize,
-) -> f64 {
-    let n = sliders.max(1);
-    let r = law.pitch_radius();
-    let mut amp: f64 = 0.0;
-    for j in 0..samples.max(1) {
-        let th = TAU * j as f64 / samples.max(1) as f64;
-        let (mut mx, mut my) = (0.0, 0.0);
-        for i in 0..n {
-            let phi = crate::slider_phase(i, n);
-            let a = omega * omega * law.eval(th - phi).d2h;
-            mx += mass * a * r * phi.sin();
-            my -= mass * a * r * phi.cos();
-        }
-        amp = amp.max(mx.hypot(my));
-    }
-    amp
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -752,16 +730,5 @@ mod tests {
         let e = DriveModel::new(&steep, 12, l, 0.0, 0.003).unwrap_err();
         assert!(e.to_string().contains("self-locks"), "{e}");
         assert!(DriveModel::new(&steep, 12, loads(), 0.0, 0.003).is_ok());
-    }
-
-    #[test]
-    fn rocking_balanced_for_symmetric_jumps() {
-        let m1 = rocking_moment_amplitude(&law(1, 0.0008), 12, 0.0015, 10.0, 7200);
-        let m2 = rocking_moment_amplitude(&law(2, 0.0008), 12, 0.0015, 10.0, 7200);
-        let m3 = rocking_moment_amplitude(&law(3, 0.0008), 12, 0.0015, 10.0, 7200);
-        assert!(m1 > 0.0);
-        // k = 2 and 3 cancel by symmetry (opposite / 120° groups of sliders)
-        assert!(m2 < 1e-12 * m1.max(1.0) + 1e-15, "{m2}");
-        assert!(m3 < 1e-9 * m1, "{m3} vs {m1}");
     }
 }

@@ -236,7 +236,11 @@ fn law_of(fall: MotionLaw, rise: MotionLaw, blend: f64) -> Result<CamLaw, LawErr
 fn smooth_fall_rocks_less_than_a_filleted_line_fall() {
     let omega = 10.0 * TAU / 60.0;
     let (n, mass) = (12, 0.002);
-    let samples = 36_000;
+    let amplitude = |law: &CamLaw| {
+        let a = rocking_moment_amplitude(law, n, mass, omega).unwrap();
+        assert!(a.gap <= 1e-9 * a.value, "{a:?}");
+        a.value
+    };
     for smooth in [
         MotionLaw::Cycloidal,
         MotionLaw::Poly345,
@@ -245,14 +249,14 @@ fn smooth_fall_rocks_less_than_a_filleted_line_fall() {
         MotionLaw::ModifiedTrapezoid,
     ] {
         let cam = law_of(smooth, smooth, 0.0).unwrap();
-        let m_smooth = rocking_moment_amplitude(&cam, n, mass, omega, samples);
+        let m_smooth = amplitude(&cam);
         let mut compared = 0;
         for blend in [0.0002, 0.0005, 0.001, 0.002] {
             let Ok(lines) = law_of(MotionLaw::Line, MotionLaw::Line, blend) else {
                 continue;
             };
             compared += 1;
-            let m_lines = rocking_moment_amplitude(&lines, n, mass, omega, samples);
+            let m_lines = amplitude(&lines);
             assert!(
                 m_smooth < m_lines,
                 "{smooth}: {m_smooth} N·m, lines with {blend} m fillets: {m_lines} N·m"

@@ -20,7 +20,7 @@ pub enum Objective {
     /// Minimise the peak motor (drive) torque.
     MinPeakTorque,
     /// Minimise the amplitude of the rocking moment of the sliders' inertial forces
-    /// ([`crate::rocking_amplitude`], sampled), N·m.
+    /// ([`crate::rocking_amplitude`], exact), N·m.
     MinRocking,
 }
 
@@ -140,7 +140,7 @@ pub struct Limits {
     pub max_ripple_cv: Option<f64>,
     /// Smallest follower contact margin at the operating speed, N (`None` = no check).
     pub min_separation_margin: Option<f64>,
-    /// Largest rocking-moment amplitude ([`crate::rocking_amplitude`], sampled), N·m
+    /// Largest rocking-moment amplitude ([`crate::rocking_amplitude`], exact), N·m
     /// (`None` = no limit).
     pub max_rocking_moment: Option<f64>,
 }

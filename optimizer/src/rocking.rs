@@ -1,62 +1,25 @@
-//! The rocking moment the optimiser minimises or bounds: the amplitude of the transverse
-//! moment of the sliders' inertial forces, sampled, with one revolution's samples reduced to
-//! one slider period.
-
-use std::f64::consts::TAU;
+//! The rocking moment the optimiser minimises or bounds: the exact amplitude of the transverse
+//! moment of the sliders' inertial forces ([`camdesign::rocking_moment_amplitude`]).
 
 use camdesign::CamLaw;
 
-/// Samples per revolution of [`rocking_amplitude`] (rounded up to a multiple of the slider
-/// count): 0.05° apart.
-pub const ROCKING_SAMPLES: usize = 7200;
-
-/// The sample count [`rocking_amplitude`] uses for `sliders` sliders: [`ROCKING_SAMPLES`]
-/// rounded up to a multiple of `sliders`, so that one slider period holds a whole number of
-/// samples.
-pub fn rocking_samples(sliders: usize) -> usize {
-    let n = sliders.max(1);
-    ROCKING_SAMPLES.div_ceil(n) * n
-}
-
-/// Amplitude of the rocking moment, N·m: the largest `|M(θ)|` of
+/// Amplitude of the rocking moment, N·m: the largest `|M(θ)|` over a revolution of
 /// `M = Σ m a_i r_p (sin φ_i, −cos φ_i)` (slider `i` at `φ_i = 2π i/n` with acceleration
-/// `a_i = ω² d²h/dθ²(θ − φ_i)`) over the [`rocking_samples`] angles `θ_j = 2π j/S` of a
-/// revolution — **sampled**: the sup between samples may be slightly larger. It is the
-/// figure of [`camdesign::rocking_moment_amplitude`] with `S` samples: turning the cam by
-/// `2π/n` permutes the sliders and turns `M` by `2π/n`, so `|M|` repeats every `2π/n` and
-/// the first `S/n` samples give the same maximum (`n` times fewer evaluations).
+/// `a_i = ω² d²h/dθ²(θ − φ_i)`), **exact**: [`camdesign::rocking_moment_amplitude`]'s value,
+/// proven by branch and bound between the breakpoints to within
+/// [`camdesign::EXTREME_TOLERANCE`] relative (its gap), independent of any sample count.
 ///
-/// A law with sharp corners has impulsive accelerations there (an unbounded moment no sample
-/// sees): its amplitude is `+∞`. With zero mass it is 0.
+/// A law with sharp corners has impulsive accelerations there: its amplitude is `+∞`, never a
+/// design. With zero mass it is 0. A law that is not a pitch law (offset smooth pieces, which
+/// the optimiser never builds) has no rocking figure: `+∞` too.
 pub fn rocking_amplitude(law: &CamLaw, sliders: usize, mass: f64, omega: f64) -> f64 {
-    if !law.corners().is_empty() && mass > 0.0 {
-        return f64::INFINITY;
-    }
-    let n = sliders.max(1);
-    let total = rocking_samples(n);
-    let r = law.pitch_radius();
-    let phases: Vec<(f64, f64, f64)> = (0..n)
-        .map(|i| {
-            let phi = camdesign::slider_phase(i, n);
-            (phi, phi.sin(), phi.cos())
-        })
-        .collect();
-    let mut amp: f64 = 0.0;
-    for j in 0..total / n {
-        let th = TAU * j as f64 / total as f64;
-        let (mut mx, mut my) = (0.0, 0.0);
-        for &(phi, sn, cs) in &phases {
-            let a = omega * omega * law.eval(th - phi).d2h;
-            mx += mass * a * r * sn;
-            my -= mass * a * r * cs;
-        }
-        amp = amp.max(mx.hypot(my));
-    }
-    amp
+    camdesign::rocking_moment_amplitude(law, sliders, mass, omega).map_or(f64::INFINITY, |a| a.value)
 }
 
 #[cfg(test)]
 mod tests {
+    use std::f64::consts::TAU;
+
     use super::*;
     use approx::assert_relative_eq;
     use camdesign::{MotionLaw, OscarParams, oscar};
@@ -78,7 +41,7 @@ mod tests {
     }
 
     #[test]
-    fn one_slider_period_gives_the_whole_revolution() {
+    fn the_amplitude_bounds_a_dense_series_and_is_attained() {
         for (n, law) in [
             (12, law(0.0008, MotionLaw::Line, MotionLaw::Line, 0.02)),
             (
@@ -88,11 +51,20 @@ mod tests {
             (5, law(0.0, MotionLaw::Poly345, MotionLaw::Cycloidal, 0.03)),
         ] {
             let omega = 10.0;
+            let exact = camdesign::rocking_moment_amplitude(&law, n, 0.0015, omega).unwrap();
             let fast = rocking_amplitude(&law, n, 0.0015, omega);
-            let full =
-                camdesign::rocking_moment_amplitude(&law, n, 0.0015, omega, rocking_samples(n));
             assert!(fast > 0.0);
-            assert_relative_eq!(fast, full, max_relative = 1e-9);
+            assert_eq!(fast, exact.value);
+            let dense = (0..100_000)
+                .map(|j| {
+                    let th = TAU * j as f64 / 100_000.0;
+                    let (x, y) = camdesign::rocking_moment_at(&law, n, 0.0015, omega, th);
+                    x.hypot(y)
+                })
+                .fold(0.0, f64::max);
+            assert!(dense <= exact.value + exact.gap, "{dense} {exact:?}");
+            let (x, y) = camdesign::rocking_moment_at(&law, n, 0.0015, omega, exact.at_theta);
+            assert_relative_eq!(x.hypot(y), fast, max_relative = 1e-9);
         }
     }
 

@@ -202,9 +202,17 @@ pub fn verify(
         push("max_ripple_cv", cv, max, 0.0, cv <= max);
     }
     if let Some(max) = l.max_rocking_moment {
-        // sampled (see `rocking_amplitude`), so checked with no allowance on the samples
-        let r = crate::rocking::rocking_amplitude(&law, c.sliders, c.loads.mass, c.omega);
-        push("max_rocking_moment_mnm", r * 1e3, max * 1e3, 0.0, r <= max);
+        // exact: the value plus its proven gap must meet the bound, as for the torque limits
+        let (r, gap) =
+            camdesign::rocking_moment_amplitude(&law, c.sliders, c.loads.mass, c.omega)
+                .map_or((f64::INFINITY, 0.0), |a| (a.value, a.gap));
+        push(
+            "max_rocking_moment_mnm",
+            r * 1e3,
+            max * 1e3,
+            -gap * 1e3,
+            r + gap <= max,
+        );
     }
     (Some(law), checks)
 }

@@ -124,9 +124,9 @@ fn kinematics_text(k: &camforge::json::analysis::KinematicsReport) -> String {
     }
     o += &match k.rocking_moment_nm {
         Some(m) => format!(
-            "  rocking moment amplitude {:.6} mN·m (sampled, {} per revolution)\n",
+            "  rocking moment amplitude {:.6} mN·m (exact, at {:.3}°)\n",
             m * 1e3,
-            k.rocking_samples
+            k.rocking_moment_at_deg
         ),
         None => "  rocking moment impulsive at the sharp corners\n".to_string(),
     };
@@ -287,10 +287,14 @@ pub fn torque(r: &TorqueReport) -> String {
             ))
         );
     }
-    o += &format!(
-        "\nrocking moment amplitude   {:.4} mN·m (inertial forces of the sliders)\n",
-        r.rocking.amplitude_nm * 1e3
-    );
+    o += &match r.rocking.amplitude_nm {
+        Some(m) => format!(
+            "\nrocking moment amplitude   {:.4} mN·m at {:.3}° (inertial forces of the sliders, exact)\n",
+            m * 1e3,
+            r.rocking.at_deg
+        ),
+        None => "\nrocking moment             impulsive at the sharp corners\n".to_string(),
+    };
     o
 }
 

@@ -47,10 +47,17 @@ pub struct KinematicsReport {
     /// steps to at a fillet's steep end), m/s²; null with sharp corners (impulses).
     pub acceleration_sup_m_s2: Option<f64>,
     /// Amplitude of the rocking moment of the sliders' inertial forces (`follower.mass_g`),
-    /// N·m, **sampled** at `rocking_samples` angles per revolution; null with sharp corners
-    /// (impulses); 0 without a mass.
+    /// N·m, exact: the largest `|M(θ)|` over a revolution, proven to within
+    /// `rocking_moment_gap_nm` (the figure `optimize` minimises and bounds); null with sharp
+    /// corners (impulses); 0 without a mass.
     pub rocking_moment_nm: Option<f64>,
-    /// Samples per revolution of `rocking_moment_nm`.
+    /// Cam angle of `rocking_moment_nm`, degrees, in `[0, 360/n)` (the amplitude repeats every
+    /// `360/n`; the first sharp corner's angle when it is null).
+    pub rocking_moment_at_deg: f64,
+    /// Proven bound of the true amplitude minus `rocking_moment_nm`, N·m.
+    pub rocking_moment_gap_nm: f64,
+    /// Angles at which the exact computation evaluated the moment (the breakpoints of one
+    /// slider period and the branch and bound's midpoints): a cost figure, not a resolution.
     pub rocking_samples: usize,
 }
 

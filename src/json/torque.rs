@@ -67,11 +67,18 @@ pub struct MotorReport {
     pub brake_nm: f64,
 }
 
-/// Rocking summary.
+/// Rocking summary: the exact amplitude of the sliders' inertial rocking moment.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct RockingReport {
-    /// Largest transverse moment of the sliders' inertial forces, N·m.
-    pub amplitude_nm: f64,
+    /// Largest transverse moment `|Σ m a_i r_p (sin φ_i, −cos φ_i)|` of the sliders' inertial
+    /// forces over a revolution, N·m, exact (proven to within `gap_nm`, independent of
+    /// `--samples`); null with sharp corners (impulses); 0 without a mass.
+    pub amplitude_nm: Option<f64>,
+    /// Cam angle of the amplitude, degrees, in `[0, 360/n)` (it repeats every `360/n`; the
+    /// first sharp corner's angle when the amplitude is null).
+    pub at_deg: f64,
+    /// Proven bound of the true amplitude minus `amplitude_nm`, N·m.
+    pub gap_nm: f64,
 }
 
 /// The `torque --json` report.

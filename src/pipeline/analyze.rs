@@ -165,15 +165,20 @@ pub fn report(d: &Design, spec_path: &Path) -> AnalysisReport {
             let omega = d.speed_rpm * std::f64::consts::TAU / 60.0;
             let k = kinematic_peaks(law, omega);
             let mass = d.mass;
-            let rocking = optimizer::rocking_amplitude(law, d.sliders, mass, omega);
+            // the exact amplitude (the optimiser's `rocking_amplitude` is its value); a pitch
+            // law always has one, so an error leaves the figure null
+            let rocking = camdesign::rocking_moment_amplitude(law, d.sliders, mass, omega).ok();
+            let value = rocking.map(|r| r.value).filter(|v| v.is_finite());
             KinematicsReport {
                 speed_rpm: d.speed_rpm,
                 acceleration_continuous: k.continuous,
                 max_acceleration_m_s2: k.acceleration,
                 max_jerk_m_s3: k.jerk,
                 acceleration_sup_m_s2: k.acceleration_sup,
-                rocking_moment_nm: rocking.is_finite().then_some(rocking),
-                rocking_samples: optimizer::rocking_samples(d.sliders),
+                rocking_moment_nm: value,
+                rocking_moment_at_deg: rocking.map_or(0.0, |r| r.at_theta.to_degrees()),
+                rocking_moment_gap_nm: rocking.map_or(0.0, |r| r.gap),
+                rocking_samples: rocking.map_or(0, |r| r.evaluations),
             }
         },
     }

@@ -95,7 +95,9 @@ pub fn analyse(
             brake_nm: (-x.min.value).max(0.0),
         }
     });
-    let rocking = rocking_moment_amplitude(&d.law, d.sliders, loads.mass, omega, samples);
+    // exact, independent of `samples` (which sets only the plotted and traced series)
+    let rocking = rocking_moment_amplitude(&d.law, d.sliders, loads.mass, omega)
+        .map_err(|e| drive_error(spec, &e))?;
     let trace = want_trace.then(|| {
         let mut s = String::from("theta_deg,motor_torque_nm");
         for i in 0..d.sliders {
@@ -138,7 +140,9 @@ pub fn analyse(
         },
         motor,
         rocking: RockingReport {
-            amplitude_nm: rocking,
+            amplitude_nm: rocking.value.is_finite().then_some(rocking.value),
+            at_deg: rocking.at_theta.to_degrees(),
+            gap_nm: rocking.gap,
         },
         sharp_corners: d.law.corners().len(),
     };

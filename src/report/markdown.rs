@@ -236,9 +236,9 @@ fn design_section(md: &mut Md, d: &ReportData) {
     };
     let rocking = k.rocking_moment_nm.map_or(String::new(), |m| {
         format!(
-            " The sliders' inertial forces rock the capsule with a moment of amplitude {} mN·m (sampled, {} angles per revolution).",
+            " The sliders' inertial forces rock the capsule with a moment of amplitude {} mN·m (exact, at {}°).",
             sig(m * 1e3),
-            k.rocking_samples
+            sig(k.rocking_moment_at_deg)
         )
     });
     if k.speed_rpm > 0.0 {
@@ -490,9 +490,12 @@ fn torque_tables(md: &mut Md, r: &TorqueReport) {
         ]),
         row(&[
             "rocking moment amplitude",
-            &sig(r.rocking.amplitude_nm * 1e3),
+            &r
+                .rocking
+                .amplitude_nm
+                .map_or("impulsive (sharp corners)".to_string(), |m| sig(m * 1e3)),
             "mN·m",
-            "sampled",
+            "exact",
         ]),
     ];
     md.table(&["quantity", "value", "unit", "basis"], &rows);

@@ -146,7 +146,9 @@ fn filled() -> ReportData {
             brake_nm: 0.529,
         }),
         rocking: RockingReport {
-            amplitude_nm: 0.001,
+            amplitude_nm: Some(0.001),
+            at_deg: 12.5,
+            gap_nm: 1e-13,
         },
         ..TorqueReport::default()
     });

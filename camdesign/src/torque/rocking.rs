@@ -25,12 +25,13 @@
 //! same arc or smooth piece at the same cam angle: a law with `k`-fold symmetry and
 //! `gcd(k, n) ≥ 2` puts `gcd(k, n)` sliders in one group), each with the sum `U_g` of its
 //! sliders' unit vectors, so that exact cancellations (`U_g = 0`) cost nothing; the members'
-//! positions may differ from their group's by round-off `δ`, which adds the proven
-//! `m ω² r_p³ δ sup|h'''|` per member to the gap. `sup|h''''|` comes from each segment kind's
+//! positions may differ from their group's by round-off `δ`, which adds
+//! `m ω² r_p³ δ sup|h'''|` per member to the cell's bound, as do a few ulps of every slider's
+//! abscissa and `h''` (the round-off of `s = r_p θ − off` and of the closed form). `sup|h''''|` comes from each segment kind's
 //! closed-form bounds (an arc's at the end of the cell farthest from its centre, a smooth
 //! piece's law constant). A cell is dropped once its bound is within the tolerance of the best
 //! value found, and bisected otherwise; the gap is the largest excess of a dropped cell's
-//! bound, plus a round-off allowance.
+//! bound (with its round-off terms) over the value.
 //!
 //! A law with sharp corners has velocity jumps: the accelerations are impulses there and the
 //! amplitude is `+∞`. Without mass (or speed) it is 0.
@@ -44,11 +45,12 @@ use crate::segment::{LiftCurve, Segment};
 use super::exact::EXTREME_TOLERANCE;
 use super::pieces::TorquePiece;
 
-/// Relative allowance (of the amplitude) the gap includes for round-off: `s = r_p θ − off`
-/// carries about an ulp of `s`, and at the steep end of a small fillet `|h'''/h''| = 3|u|/q²`
-/// reaches `2e7`/m (0.15 mm fillet on an 88° fall), so one ulp of `s` moves a slider's
-/// acceleration by about 1e-10 of itself.
-const ROUNDING_ALLOWANCE: f64 = 1e-10;
+/// Round-off, in ulps, the gap allows for each slider's abscissa `s = r_p θ − off` (of the
+/// revolution's length) and for its `h''` (of itself): at the steep end of a small fillet
+/// `|h'''/h''| = 3|u|/q²` reaches `2e7`/m (0.15 mm fillet on an 88° fall), so an ulp of `s`
+/// moves a slider's acceleration by about 1e-10 of itself; each cell's bound adds
+/// `ROUNDING_ULPS ε (L sup|h'''| + sup|h''|)` per slider (`L = 2π r_p`).
+const ROUNDING_ULPS: f64 = 8.0;
 
 /// Absolute floor of the tolerance, relative to the gross moment `Σ_i m |a_i| r_p` (what
 /// balanced designs, whose moment cancels to round-off, are resolved to).
@@ -155,19 +157,21 @@ pub fn rocking_moment_amplitude(
 }
 
 /// Sliders whose accelerations are one function of θ on an interval: the representative's
-/// segment and offset (`s = r_p θ − off`), the sum of the members' unit vectors and the sum of
-/// the members' position differences from the representative.
+/// segment and offset (`s = r_p θ − off`), the sum of the members' unit vectors, and what the
+/// members' functions may differ from the representative's by round-off: a shift along `s`
+/// (m) and a relative scale of `h''`.
 #[derive(Debug, Clone, Copy)]
 struct Group {
     seg: Segment,
     off: f64,
     u: (f64, f64),
     spread: f64,
+    shape: f64,
+    members: usize,
 }
 
 impl Group {
-    /// Where the segment's acceleration function sits along `s + off`, and whether `other`
-    /// has the same shape.
+    /// Where the segment's acceleration function sits along `s + off` (`None` on a line).
     fn position(seg: &Segment, off: f64) -> Option<f64> {
         match seg {
             Segment::Line(_) => None,
@@ -176,15 +180,26 @@ impl Group {
         }
     }
 
-    fn same_shape(a: &Segment, b: &Segment) -> bool {
+    /// Whether `b` has the shape of `a` (an arc of the same radius and bend, a piece of the
+    /// same law, rise and length within [`SAME_POSITION`] relative), with what its `h''` may
+    /// differ by: `(shift, scale)` such that `|h''_b − h''_a| ≤ shift sup|h'''| + scale
+    /// sup|h''|` at equal positions. A smooth piece's `h'' = Δh f''((s − s₀)/Δs)/Δs²` moves by
+    /// `|δΔh/Δh| + 2|δΔs/Δs|` of itself (3 allows for the second order) and its argument by at
+    /// most `|δΔs|` along `s`. Arcs must have bitwise the same radius (at a steep end `h''` is
+    /// too sensitive to it).
+    fn likeness(a: &Segment, b: &Segment) -> Option<(f64, f64)> {
         match (a, b) {
-            (Segment::Arc(x), Segment::Arc(y)) => x.radius == y.radius && x.bend == y.bend,
-            (Segment::Smooth(x), Segment::Smooth(y)) => {
-                x.piece.law == y.piece.law
-                    && x.piece.rise() == y.piece.rise()
-                    && x.piece.s1 - x.piece.s0 == y.piece.s1 - y.piece.s0
+            (Segment::Arc(x), Segment::Arc(y)) => {
+                (x.radius == y.radius && x.bend == y.bend).then_some((0.0, 0.0))
             }
-            _ => false,
+            (Segment::Smooth(x), Segment::Smooth(y)) if x.piece.law == y.piece.law => {
+                let (rx, ry) = (x.piece.rise(), y.piece.rise());
+                let (lx, ly) = (x.piece.s1 - x.piece.s0, y.piece.s1 - y.piece.s0);
+                let (dr, dl) = ((rx - ry).abs() / rx.abs(), (lx - ly).abs() / lx);
+                (dr <= SAME_POSITION && dl <= SAME_POSITION)
+                    .then_some(((lx - ly).abs(), dr + 3.0 * dl))
+            }
+            _ => None,
         }
     }
 
@@ -264,22 +279,26 @@ impl RockingSweep {
                 };
                 let u = (phi.sin(), -phi.cos());
                 let tol = SAME_POSITION * period;
-                let found = groups.iter_mut().find(|g| {
-                    Group::same_shape(&g.seg, &seg)
-                        && Group::position(&g.seg, g.off).is_some_and(|p| (p - pos).abs() <= tol)
+                let found = groups.iter_mut().find_map(|g| {
+                    let p = Group::position(&g.seg, g.off)?;
+                    let (shift, scale) = Group::likeness(&g.seg, &seg)?;
+                    ((p - pos).abs() <= tol).then_some((g, (p - pos).abs() + shift, scale))
                 });
                 match found {
-                    Some(g) => {
+                    Some((g, shift, scale)) => {
                         g.u.0 += u.0;
                         g.u.1 += u.1;
-                        let p = Group::position(&g.seg, g.off).unwrap_or(pos);
-                        g.spread += (p - pos).abs();
+                        g.spread += shift;
+                        g.shape += scale;
+                        g.members += 1;
                     }
                     None => groups.push(Group {
                         seg,
                         off,
                         u,
                         spread: 0.0,
+                        shape: 0.0,
+                        members: 1,
                     }),
                 }
             }
@@ -304,32 +323,20 @@ impl RockingSweep {
         ((self.scale * x, self.scale * y), self.scale * gross)
     }
 
-    /// Bound of `|M''|` (θ) over `[x, y]` of an interval.
-    fn curvature_bound(&self, iv: &Interval, x: f64, y: f64) -> f64 {
-        let r2 = self.r * self.r;
-        iv.groups
-            .iter()
-            .map(|g| {
-                let d4 = g.seg.bounds(g.s(self.r, x), g.s(self.r, y)).d4;
-                g.u.0.hypot(g.u.1) * d4
-            })
-            .sum::<f64>()
-            * self.scale
-            * r2
-    }
-
-    /// Proven bound of `|M_true − M_grouped|` over an interval: the members' round-off
-    /// position differences times `sup |h'''|` of their group's segment.
-    fn grouping_error(&self, iv: &Interval) -> f64 {
-        iv.groups
-            .iter()
-            .filter(|g| g.spread > 0.0)
-            .map(|g| {
-                let (s0, s1) = (g.s(self.r, iv.a), g.s(self.r, iv.b));
-                g.spread * g.seg.bounds(s0, s1).d3
-            })
-            .sum::<f64>()
-            * self.scale
+    /// Over `[x, y]` of an interval: a bound of `|M''|` (θ), and a bound of the difference
+    /// between the true `M` and the computed one (each member's round-off difference from its
+    /// group's representative, [`Group::likeness`], and [`ROUNDING_ULPS`] of its abscissa and
+    /// its `h''`, times `sup|h'''|` and `sup|h''|`).
+    fn cell_bounds(&self, iv: &Interval, x: f64, y: f64) -> (f64, f64) {
+        let len = TAU * self.r;
+        let (mut curv, mut err) = (0.0, 0.0);
+        for g in &iv.groups {
+            let b = g.seg.bounds(g.s(self.r, x), g.s(self.r, y));
+            curv += g.u.0.hypot(g.u.1) * b.d4;
+            let k = g.members as f64 * ROUNDING_ULPS * f64::EPSILON;
+            err += (g.spread + k * len) * b.d3 + (g.shape + k) * b.d2;
+        }
+        (curv * self.scale * self.r * self.r, err * self.scale)
     }
 
     /// The amplitude by branch and bound (see the module docs).
@@ -355,24 +362,22 @@ impl RockingSweep {
         }
         let tol_of = |best: f64, gross: f64| EXTREME_TOLERANCE * best + GROSS_FLOOR * gross;
         let mut gap = 0.0f64;
-        let mut grouping = 0.0f64;
         for (iv, &(ma, mb)) in self.intervals.iter().zip(&ends) {
             if iv.groups.is_empty() {
                 continue; // every slider on a line: M = 0
             }
-            grouping = grouping.max(self.grouping_error(iv));
             let mut stack = vec![(iv.a, ma, iv.b, mb)];
             while let Some((x, mx, y, my)) = stack.pop() {
                 let w = y - x;
-                let ub = mx.0.hypot(mx.1).max(my.0.hypot(my.1))
-                    + self.curvature_bound(iv, x, y) * w * w / 8.0;
+                let (curv, err) = self.cell_bounds(iv, x, y);
+                let ub = mx.0.hypot(mx.1).max(my.0.hypot(my.1)) + curv * w * w / 8.0;
                 let mid = 0.5 * (x + y);
                 if ub <= best + tol_of(best, gross)
                     || mid <= x
                     || mid >= y
                     || evaluations >= MAX_EVALUATIONS
                 {
-                    gap = gap.max(ub - best);
+                    gap = gap.max(ub + err - best);
                     continue;
                 }
                 let (mm, gm) = self.eval(iv, mid);
@@ -390,7 +395,7 @@ impl RockingSweep {
         RockingAmplitude {
             value: best,
             at_theta: at,
-            gap: gap.max(0.0) + grouping + ROUNDING_ALLOWANCE * best + 1e-15 * gross,
+            gap: gap.max(0.0),
             evaluations,
         }
     }
@@ -526,14 +531,15 @@ mod tests {
             10.0,
         )
         .unwrap();
-        for k in [2, 3] {
-            let mk = rocking_moment_amplitude(
-                &paper(k, 0.0008, MotionLaw::Line, MotionLaw::Line),
-                12,
-                0.0015,
-                10.0,
-            )
-            .unwrap();
+        for (k, blend, rise, fall) in [
+            (2, 0.0008, MotionLaw::Line, MotionLaw::Line),
+            (3, 0.0008, MotionLaw::Line, MotionLaw::Line),
+            (2, 0.0, MotionLaw::Cycloidal, MotionLaw::ModifiedSine),
+            (3, 0.0, MotionLaw::Poly345, MotionLaw::Cycloidal),
+            (4, 0.0, MotionLaw::ModifiedTrapezoid, MotionLaw::Poly4567),
+        ] {
+            let mk = rocking_moment_amplitude(&paper(k, blend, rise, fall), 12, 0.0015, 10.0)
+                .unwrap();
             assert!(mk.value + mk.gap < 1e-9 * m1.value, "k = {k}: {mk:?} vs {m1:?}");
             assert!(mk.evaluations < 1000, "{mk:?}");
         }

@@ -259,6 +259,7 @@ fn torque_json_has_contract_keys_and_honest_numbers() {
         "{m}"
     );
     assert!(v["rocking"]["amplitude_nm"].is_f64());
+    assert!(v["rocking"]["at_deg"].is_f64() && v["rocking"]["gap_nm"].is_f64());
 }
 
 #[test]

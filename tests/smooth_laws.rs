@@ -97,8 +97,11 @@ fn analyze_json_has_the_kinematics_keys() {
     let j = omega.powi(3) * 1e-6 * 4.0 * std::f64::consts::PI.powi(2) * 0.010 / lf.powi(3);
     let got = k["max_jerk_m_s3"].as_f64().unwrap();
     assert!((got - j).abs() <= 1e-12 * j, "{got} vs {j}");
-    assert!(k["rocking_moment_nm"].as_f64().unwrap() > 0.0);
-    assert_eq!(k["rocking_samples"], 7200);
+    let rocking = k["rocking_moment_nm"].as_f64().unwrap();
+    assert!(rocking > 0.0);
+    assert!(k["rocking_moment_gap_nm"].as_f64().unwrap() <= 1e-9 * rocking);
+    assert!((0.0..30.0).contains(&k["rocking_moment_at_deg"].as_f64().unwrap()));
+    assert!(k["rocking_samples"].as_u64().unwrap() > 0);
     // the paper's cam has sharp corners: no figure
     let v = json(&["analyze", "examples/oscar-k1.toml", "--json"]);
     let k = &v["kinematics"];

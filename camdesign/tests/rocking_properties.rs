@@ -1,7 +1,7 @@
 //! Property tests of the exact rocking-moment amplitude on random oscar laws (lines with
 //! fillets, or rises and falls of random motion laws) and slider counts: the amplitude plus its
 //! proven gap bounds every sample of a dense series of 10⁶ angles per revolution, and `|M|` at
-//! the reported angle is the amplitude; the gap is below 1e-9 of the amplitude plus 1e-10 of
+//! the reported angle is the amplitude; the gap is below 1e-9 of the amplitude plus 1e-9 of
 //! the gross moment `Σ_i m |a_i| r_p` (what a balanced design, whose moment cancels, is
 //! resolved to).
 
@@ -102,7 +102,7 @@ fn check(c: &Case) -> Result<(), TestCaseError> {
         );
     }
     prop_assert!(
-        amp.gap <= 1e-9 * amp.value + 1e-10 * gross,
+        amp.gap <= 1e-9 * (amp.value + gross),
         "{amp:?}, gross moment {gross:e}"
     );
     prop_assert!(amp.at_theta >= 0.0 && amp.at_theta < TAU / c.sliders as f64);

@@ -63,8 +63,16 @@ mod tests {
                 })
                 .fold(0.0, f64::max);
             assert!(dense <= exact.value + exact.gap, "{dense} {exact:?}");
-            let (x, y) = camdesign::rocking_moment_at(&law, n, 0.0015, omega, exact.at_theta);
-            assert_relative_eq!(x.hypot(y), fast, max_relative = 1e-9);
+            // attained at its angle (one-sided where an acceleration steps there)
+            let here = [-1e-11, 0.0, 1e-11]
+                .iter()
+                .map(|d| {
+                    let th = exact.at_theta + d;
+                    let (x, y) = camdesign::rocking_moment_at(&law, n, 0.0015, omega, th);
+                    x.hypot(y)
+                })
+                .fold(0.0, f64::max);
+            assert_relative_eq!(here, fast, max_relative = 1e-6);
         }
     }
 

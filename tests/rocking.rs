@@ -50,9 +50,16 @@ fn torque_rocking_amplitude_does_not_depend_on_samples() {
             .fold(0.0, f64::max)
     };
     let dense = sampled(1_000_000);
-    assert!(dense <= amp + gap + 1e-15 * amp, "dense {dense} > {amp} + {gap}");
+    assert!(
+        dense <= amp + gap + 1e-15 * amp,
+        "dense {dense} > {amp} + {gap}"
+    );
     assert!(dense >= amp * (1.0 - 1e-3), "dense {dense} vs {amp}");
-    assert!(sampled(7200) < 0.8 * amp, "7200 samples {} vs {amp}", sampled(7200));
+    assert!(
+        sampled(7200) < 0.8 * amp,
+        "7200 samples {} vs {amp}",
+        sampled(7200)
+    );
     // attained at its angle: there the falling slider leaves its fillet's steep end for the
     // line, so the amplitude is the one-sided limit (|M| moves by about 2e5 of itself per
     // radian next to it)
@@ -63,7 +70,10 @@ fn torque_rocking_amplitude_does_not_depend_on_samples() {
             x.hypot(y)
         })
         .fold(0.0, f64::max);
-    assert!((here - amp).abs() <= 1e-5 * amp, "|M| next to {at}° = {here}");
+    assert!(
+        (here - amp).abs() <= 1e-5 * amp,
+        "|M| next to {at}° = {here}"
+    );
 }
 
 #[test]

@@ -59,9 +59,9 @@ pub use crate::thrust::{
     ideal_mean_thrust,
 };
 pub use crate::torque::{
-    ContactState, DriveModel, EXTREME_TOLERANCE, FollowerSeparation, MotorTorque,
-    RockingAmplitude, SliderLoads, TorqueExtreme, TorqueExtremes, TorqueReport,
-    rocking_moment_amplitude, rocking_moment_at,
+    ContactState, DriveModel, EXTREME_TOLERANCE, FollowerSeparation, MotorTorque, RockingAmplitude,
+    SliderLoads, TorqueExtreme, TorqueExtremes, TorqueReport, rocking_moment_amplitude,
+    rocking_moment_at,
 };
 
 /// C0 tolerance of a law's joints and of its closure, m.

@@ -106,18 +106,25 @@ fn check(c: &Case) -> Result<(), TestCaseError> {
         "{amp:?}, gross moment {gross:e}"
     );
     prop_assert!(amp.at_theta >= 0.0 && amp.at_theta < TAU / c.sliders as f64);
-    // attained at its angle: one-sided where an acceleration steps (a hair either side; the
-    // steepest fillet end moves |M| by 2e5 of itself per radian)
-    let e = 1e-13;
+    // attained at its angle: one-sided where an acceleration steps, so a hair either side
+    // (not at the angle itself: it may be a joint that a law with k-fold symmetry hands to
+    // several sliders a few ulps apart, which the amplitude takes to coincide and a point
+    // evaluation exactly there does not; the steepest fillet end moves |M| by 2e5 of itself
+    // per radian)
+    let e = 1e-10;
     let (x, y) = rocking_moment_at(&c.law, c.sliders, c.mass, c.omega, amp.at_theta);
     let (m_at, g_at, _) = moment(c, amp.at_theta);
     prop_assert!((x.hypot(y) - m_at).abs() <= 1e-12 * g_at);
-    let (here, own) = [-e, 0.0, e]
-        .iter()
-        .map(|d| moment(c, amp.at_theta + d))
-        .fold((0.0, 0.0), |b, (m, _, own)| if m > b.0 { (m, own) } else { b });
+    let (here, own) =
+        [-e, e]
+            .iter()
+            .map(|d| moment(c, amp.at_theta + d))
+            .fold(
+                (0.0, 0.0),
+                |b, (m, _, own)| if m > b.0 { (m, own) } else { b },
+            );
     prop_assert!(
-        (here - amp.value).abs() <= amp.gap + 1e-7 * amp.value + own,
+        (here - amp.value).abs() <= amp.gap + 1e-4 * amp.value + own,
         "|M| at {} rad is {here:e}, amplitude {amp:?}",
         amp.at_theta
     );

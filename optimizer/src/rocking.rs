@@ -13,7 +13,8 @@ use camdesign::CamLaw;
 /// design. With zero mass it is 0. A law that is not a pitch law (offset smooth pieces, which
 /// the optimiser never builds) has no rocking figure: `+∞` too.
 pub fn rocking_amplitude(law: &CamLaw, sliders: usize, mass: f64, omega: f64) -> f64 {
-    camdesign::rocking_moment_amplitude(law, sliders, mass, omega).map_or(f64::INFINITY, |a| a.value)
+    camdesign::rocking_moment_amplitude(law, sliders, mass, omega)
+        .map_or(f64::INFINITY, |a| a.value)
 }
 
 #[cfg(test)]

@@ -203,9 +203,8 @@ pub fn verify(
     }
     if let Some(max) = l.max_rocking_moment {
         // exact: the value plus its proven gap must meet the bound, as for the torque limits
-        let (r, gap) =
-            camdesign::rocking_moment_amplitude(&law, c.sliders, c.loads.mass, c.omega)
-                .map_or((f64::INFINITY, 0.0), |a| (a.value, a.gap));
+        let (r, gap) = camdesign::rocking_moment_amplitude(&law, c.sliders, c.loads.mass, c.omega)
+            .map_or((f64::INFINITY, 0.0), |a| (a.value, a.gap));
         push(
             "max_rocking_moment_mnm",
             r * 1e3,

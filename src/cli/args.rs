@@ -78,7 +78,7 @@ pub struct OptimizeArgs {
     pub emit_spec: Option<PathBuf>,
     /// Sweep one limit from the unconstrained optimum's value down and write the front
     /// (objective against the limit) as CSV: `ripple` (`max_ripple_cv`), `torque`
-    /// (`max_motor_torque_mnm`) or `rocking` (`max_rocking_moment_mnm`, sampled).
+    /// (`max_motor_torque_mnm`) or `rocking` (`max_rocking_moment_mnm`, exact).
     #[arg(long, value_enum)]
     pub pareto: Option<Pareto>,
     /// Points of the Pareto front (with `--pareto`).
@@ -193,7 +193,7 @@ pub enum Pareto {
     Ripple,
     /// `max_motor_torque_mnm`.
     Torque,
-    /// `max_rocking_moment_mnm` (the sliders' rocking moment, sampled).
+    /// `max_rocking_moment_mnm` (the sliders' rocking moment, exact).
     Rocking,
 }
 

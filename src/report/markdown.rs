@@ -490,8 +490,7 @@ fn torque_tables(md: &mut Md, r: &TorqueReport) {
         ]),
         row(&[
             "rocking moment amplitude",
-            &r
-                .rocking
+            &r.rocking
                 .amplitude_nm
                 .map_or("impulsive (sharp corners)".to_string(), |m| sig(m * 1e3)),
             "mN·m",

@@ -186,7 +186,7 @@ pub struct LimitsSection {
     pub max_ripple_cv: Option<f64>,
     /// Smallest follower contact margin at the speed, N.
     pub min_separation_margin_n: Option<f64>,
-    /// Largest amplitude of the sliders' rocking moment at the speed (sampled), mN·m.
+    /// Largest amplitude of the sliders' rocking moment at the speed (exact), mN·m.
     pub max_rocking_moment_mnm: Option<f64>,
 }
 

@@ -54,10 +54,10 @@ use crate::segment::{LiftCurve, Segment};
 use crate::thrust::Motion;
 
 pub use self::exact::{EXTREME_TOLERANCE, TorqueExtreme, TorqueExtremes};
-pub use self::rocking::{RockingAmplitude, rocking_moment_amplitude, rocking_moment_at};
 use self::exact::{TorqueSweep, piece_work};
 pub(crate) use self::pieces::smooth_motion;
 use self::pieces::{Forces, SliderPiece, slider_pieces};
+pub use self::rocking::{RockingAmplitude, rocking_moment_amplitude, rocking_moment_at};
 
 /// What loads one slider and the cam (SI).
 #[derive(Debug, Clone, Copy, PartialEq)]

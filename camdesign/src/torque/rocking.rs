@@ -13,7 +13,10 @@
 //! `|M(θ + 2π/n)| = |M(θ)|` exactly. The amplitude is the maximum over `[0, 2π/n]`.
 //!
 //! # The proof
-//! The breakpoints are every slider's segment starts shifted by its phase. Between two of
+//! The breakpoints are every slider's segment starts shifted by its phase (those within
+//! 1e-12 of a revolution of each other are one: the copies of one joint that a law with
+//! `k`-fold symmetry hands to several sliders, a few ulps apart, are taken to coincide, so no
+//! round-off sliver puts those sliders on different segments). Between two of
 //! them every slider stays on one segment and `M` is a closed form: a slider on a line
 //! contributes 0, one on an arc `−σ R²/q³` (`q = √(R² − (s − s_c)²)`), one on a smooth piece
 //! `Δh f''(u)/Δs²`. On a cell `[x, y]` inside such an interval, with `|M''| ≤ S`, the linear
@@ -454,7 +457,10 @@ mod tests {
             })
             .fold(0.0, f64::max);
         let exact = m * w * w * r * r * r * sup;
-        assert!(amp.value <= exact && exact <= amp.value + amp.gap, "{amp:?} {exact}");
+        assert!(
+            amp.value <= exact && exact <= amp.value + amp.gap,
+            "{amp:?} {exact}"
+        );
         assert_relative_eq!(amp.value, exact, max_relative = 1e-9);
         // a cycloidal law: sup |h''| = 2π |Δh| / Δs², at u = ¼ of the fall or the rise
         let law = paper(1, 0.0, MotionLaw::Cycloidal, MotionLaw::Cycloidal);
@@ -468,7 +474,10 @@ mod tests {
             .fold(0.0, f64::max);
         let amp = rocking_moment_amplitude(&law, 1, m, w).unwrap();
         let exact = m * w * w * r * r * r * sup;
-        assert!(amp.value <= exact && exact <= amp.value + amp.gap, "{amp:?} {exact}");
+        assert!(
+            amp.value <= exact && exact <= amp.value + amp.gap,
+            "{amp:?} {exact}"
+        );
         assert!(amp.gap <= 3e-10 * exact, "{amp:?}");
     }
 
@@ -492,7 +501,10 @@ mod tests {
         for (n, factor) in [(1, 0.5), (2, 1.0), (3, 0.75), (12, 3.0), (13, 3.25)] {
             let amp = rocking_moment_amplitude(&law, n, m, w).unwrap();
             let exact = m * w * w * r * big * factor;
-            assert!(amp.value <= exact * (1.0 + 1e-12), "n = {n}: {amp:?} {exact}");
+            assert!(
+                amp.value <= exact * (1.0 + 1e-12),
+                "n = {n}: {amp:?} {exact}"
+            );
             assert!(exact <= amp.value + amp.gap, "n = {n}: {amp:?} {exact}");
             assert!(amp.gap <= 1e-9 * exact, "n = {n}: {amp:?}");
             let at = norm(rocking_moment_at(&law, n, m, w, amp.at_theta));
@@ -505,8 +517,14 @@ mod tests {
         for (law, n) in [
             (paper(1, 0.00015, MotionLaw::Line, MotionLaw::Line), 12),
             (paper(1, 0.0008, MotionLaw::Line, MotionLaw::Line), 7),
-            (paper(1, 0.0, MotionLaw::Cycloidal, MotionLaw::ModifiedSine), 12),
-            (paper(2, 0.0, MotionLaw::Poly345, MotionLaw::ModifiedTrapezoid), 5),
+            (
+                paper(1, 0.0, MotionLaw::Cycloidal, MotionLaw::ModifiedSine),
+                12,
+            ),
+            (
+                paper(2, 0.0, MotionLaw::Poly345, MotionLaw::ModifiedTrapezoid),
+                5,
+            ),
         ] {
             let (m, w) = (0.0015, 1.047);
             let amp = rocking_moment_amplitude(&law, n, m, w).unwrap();
@@ -538,9 +556,12 @@ mod tests {
             (3, 0.0, MotionLaw::Poly345, MotionLaw::Cycloidal),
             (4, 0.0, MotionLaw::ModifiedTrapezoid, MotionLaw::Poly4567),
         ] {
-            let mk = rocking_moment_amplitude(&paper(k, blend, rise, fall), 12, 0.0015, 10.0)
-                .unwrap();
-            assert!(mk.value + mk.gap < 1e-9 * m1.value, "k = {k}: {mk:?} vs {m1:?}");
+            let mk =
+                rocking_moment_amplitude(&paper(k, blend, rise, fall), 12, 0.0015, 10.0).unwrap();
+            assert!(
+                mk.value + mk.gap < 1e-9 * m1.value,
+                "k = {k}: {mk:?} vs {m1:?}"
+            );
             assert!(mk.evaluations < 1000, "{mk:?}");
         }
     }
@@ -551,12 +572,16 @@ mod tests {
         let a = rocking_moment_amplitude(&sharp, 12, 0.0015, 1.0).unwrap();
         assert_eq!(a.value, f64::INFINITY);
         assert_eq!(
-            rocking_moment_amplitude(&sharp, 12, 0.0, 1.0).unwrap().value,
+            rocking_moment_amplitude(&sharp, 12, 0.0, 1.0)
+                .unwrap()
+                .value,
             0.0
         );
         let smooth = paper(1, 0.0, MotionLaw::Cycloidal, MotionLaw::Cycloidal);
         assert_eq!(
-            rocking_moment_amplitude(&smooth, 12, 0.0015, 0.0).unwrap().value,
+            rocking_moment_amplitude(&smooth, 12, 0.0015, 0.0)
+                .unwrap()
+                .value,
             0.0
         );
         let r = 0.01;
@@ -568,10 +593,9 @@ mod tests {
                 Segment::Smooth(SmoothSpan::offset_of(p, 0.0005)),
                 Segment::Smooth(SmoothSpan::offset_of(q, 0.0005)),
             ],
-        );
-        if let Ok(off) = off {
-            assert!(rocking_moment_amplitude(&off, 12, 0.0015, 1.0).is_err());
-        }
+        )
+        .unwrap();
+        assert!(rocking_moment_amplitude(&off, 12, 0.0015, 1.0).is_err());
         assert!(rocking_moment_amplitude(&smooth, 12, -1.0, 1.0).is_err());
     }
 }

@@ -318,7 +318,13 @@ impl RockingSweep {
     fn eval(&self, iv: &Interval, theta: f64) -> ((f64, f64), f64) {
         let (mut x, mut y, mut gross) = (0.0, 0.0, 0.0);
         for g in &iv.groups {
-            let a = g.seg.d2h(g.s(self.r, theta));
+            let s = g.s(self.r, theta);
+            let a = match &g.seg {
+                // a pitch span's h'' is its piece's (the span's own form also finds the offset
+                // point and the other derivatives)
+                Segment::Smooth(p) => p.piece.d2h(s),
+                seg => seg.d2h(s),
+            };
             x += a * g.u.0;
             y += a * g.u.1;
             gross += a.abs() * g.u.0.hypot(g.u.1);

@@ -259,8 +259,9 @@ fn report_filled_has_every_section_and_link() {
     assert!(md.contains("**The `paper` run did not converge**"));
     assert!(!md.contains("987"), "a non-converged figure leaked");
     assert!(md.contains("1.0819"));
-    // exact vs sampled
-    assert!(md.contains("exact (work per revolution / 2π)") && md.contains("| sampled |"));
+    // every torque figure is exact now, the rocking moment too
+    assert!(md.contains("exact (work per revolution / 2π)") && !md.contains("| sampled |"));
+    assert!(md.contains("| rocking moment amplitude | 1.000 | mN·m | exact |"), "{md}");
     assert!(md.contains("6.10") && md.contains("| -529.00 at θ = 330.00° |"));
     assert!(md.contains("| 489.00 at θ = 320.00° |"));
     assert!(md.contains("| 529.00 mN·m against the gearhead's 100.00 mN·m |"));

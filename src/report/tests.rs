@@ -261,7 +261,10 @@ fn report_filled_has_every_section_and_link() {
     assert!(md.contains("1.0819"));
     // every torque figure is exact now, the rocking moment too
     assert!(md.contains("exact (work per revolution / 2π)") && !md.contains("| sampled |"));
-    assert!(md.contains("| rocking moment amplitude | 1.000 | mN·m | exact |"), "{md}");
+    assert!(
+        md.contains("| rocking moment amplitude | 1.000 | mN·m | exact |"),
+        "{md}"
+    );
     assert!(md.contains("6.10") && md.contains("| -529.00 at θ = 330.00° |"));
     assert!(md.contains("| 489.00 at θ = 320.00° |"));
     assert!(md.contains("| 529.00 mN·m against the gearhead's 100.00 mN·m |"));

@@ -30,8 +30,8 @@
 //! sliders' unit vectors, so that exact cancellations (`U_g = 0`) cost nothing; the members'
 //! positions may differ from their group's by round-off `δ`, which adds
 //! `m ω² r_p³ δ sup|h'''|` per member to the cell's bound, as do a few ulps of every slider's
-//! abscissa and `h''` (the round-off of `s = r_p θ − off` and of the closed form). `sup|h''''|` comes from each segment kind's
-//! closed-form bounds (an arc's at the end of the cell farthest from its centre, a smooth
+//! abscissa and `h''` (the round-off of `s = r_p θ − off` and of the closed form).
+//! `sup|h''''|` comes from each segment kind's closed-form bounds (an arc's at the end of the cell farthest from its centre, a smooth
 //! piece's law constant). A cell is dropped once its bound is within the tolerance of the best
 //! value found, and bisected otherwise; the gap is the largest excess of a dropped cell's
 //! bound (with its round-off terms) over the value.
@@ -223,6 +223,8 @@ struct Interval {
 /// The rocking moment between its breakpoints over one slider period.
 struct RockingSweep {
     r: f64,
+    /// One slider period `2π/n`, rad.
+    span: f64,
     /// `m ω² r_p³`: the moment per unit `h''` (1/m) and unit vector, N·m².
     scale: f64,
     intervals: Vec<Interval>,
@@ -309,6 +311,7 @@ impl RockingSweep {
         }
         RockingSweep {
             r,
+            span: end,
             scale: m_omega2 * r * r * r,
             intervals,
         }
@@ -403,7 +406,8 @@ impl RockingSweep {
         }
         RockingAmplitude {
             value: best,
-            at_theta: at,
+            // the period's end is its start
+            at_theta: if at >= self.span { 0.0 } else { at },
             gap: gap.max(0.0),
             evaluations,
         }

@@ -50,6 +50,7 @@ pub use crate::motor::{Motor, OperatingPoint};
 pub use crate::segment::Segment;
 pub use crate::smooth::{MotionLaw, Smooth, SmoothSpan};
 pub use crate::torque::{
-    ContactState, DriveModel, EXTREME_TOLERANCE, FollowerSeparation, MotorTorque, SliderLoads,
-    TorqueExtreme, TorqueExtremes, TorqueReport, rocking_moment_amplitude,
+    ContactState, DriveModel, EXTREME_TOLERANCE, FollowerSeparation, MotorTorque, RockingAmplitude,
+    SliderLoads, TorqueExtreme, TorqueExtremes, TorqueReport, rocking_moment_amplitude,
+    rocking_moment_at,
 };

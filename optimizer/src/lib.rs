@@ -45,7 +45,7 @@ pub use crate::bound::{AsymmetryBound, asymmetry_bound};
 pub use crate::error::OptimizeError;
 pub use crate::outcome::{JumpStatus, SearchStop};
 pub use crate::problem::{Capsule, Family, JumpLaws, Limits, Objective, Problem};
-pub use crate::rocking::{ROCKING_SAMPLES, rocking_amplitude, rocking_samples};
+pub use crate::rocking::rocking_amplitude;
 pub use crate::search::{
     Binding, Check, DEFAULT_STARTS, JumpResult, ObjectiveBound, OptimizeResult, SearchSettings,
     optimize, optimize_with,

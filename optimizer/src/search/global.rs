@@ -20,7 +20,7 @@ const MAX_ITERS: u64 = 200;
 /// Refinements started per limit set, from its best distinct starts: more where a design's
 /// figures are closed forms of the law (cheap), fewer where each needs the exact torque, a
 /// rocking moment or a simulation.
-const RUNS_PER_SET: (usize, usize) = (4, 2);
+const RUNS_PER_SET: (usize, usize) = (4, 4);
 /// Weight of the normalised violation (and of a step outside the unit box) in a run's cost.
 const PENALTY: f64 = 10.0;
 
@@ -243,16 +243,31 @@ fn limit_sets(active: u8) -> Vec<u8> {
     sets
 }
 
+/// How much of the search to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Reach {
+    /// The whole search: space-filling starts, refinements under every limit set, the polish.
+    Global,
+    /// Only the polish from the best design of the cache under the problem's limits: for a
+    /// re-optimisation whose limits differ slightly from a search already in the cache (the
+    /// finite-difference gains of a binding limit).
+    Local,
+}
+
 /// Runs the global search of one jump count: every design it evaluates lands in the search's
 /// cache, from which the caller picks the best.
-pub(super) fn run(search: &Search, starts: Option<usize>) -> GlobalRun {
+pub(super) fn run(search: &Search, starts: Option<usize>, reach: Reach) -> GlobalRun {
     let cheap = search.cheap();
     let pick = |(a, b): (usize, usize)| if cheap { a } else { b };
     let starts = starts.unwrap_or(pick(DEFAULT_STARTS));
     let runs_per_set = pick(RUNS_PER_SET);
     let space = Space::of(search);
     let d = space.dims();
-    let points = space.starts(starts);
+    let points = if reach == Reach::Global {
+        space.starts(starts)
+    } else {
+        Vec::new()
+    };
     let alts: Vec<_> = points.par_iter().map(|u| search.point(u)).collect();
     let active = search.active_limits();
     let step = 0.5 / (starts.max(1) as f64).powf(1.0 / d as f64);

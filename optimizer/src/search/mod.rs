@@ -295,6 +295,7 @@ fn optimize_jumps(
     designs: &Designs,
     settings: &SearchSettings,
     asym_bound: &AsymmetryBound,
+    reach: global::Reach,
 ) -> JumpResult {
     let search = Search::with_designs(problem, jumps, Arc::clone(designs));
     let result = |outcome: JumpStatus, stops: Vec<SearchStop>| -> JumpResult {
@@ -353,7 +354,7 @@ fn optimize_jumps(
             )
         };
     }
-    let run = global::run(&search, settings.starts);
+    let run = global::run(&search, settings.starts, reach);
     let stops = run.stops.clone();
     let evaluations = designs.lock().expect("no panic holds the lock").len();
     let active = search.active_limits();
@@ -551,7 +552,9 @@ fn overall_bound(problem: &Problem, per_jumps: &[JumpResult]) -> ObjectiveBound 
 }
 
 /// Optimises every jump count of the problem. Finite-difference gains of binding nonlinear
-/// limits are filled by re-optimising with the limit relaxed by 2 %.
+/// limits are filled by re-optimising with the limit relaxed by 2 % (a local polish from the
+/// first search's designs, which the relaxed problem shares).
+
 pub fn optimize(problem: &Problem) -> Result<OptimizeResult, OptimizeError> {
     optimize_with(problem, &SearchSettings::default())
 }
@@ -578,7 +581,7 @@ pub fn optimize_with(
         .iter()
         .zip(&designs)
         .zip(&bounds)
-        .map(|((&k, d), b)| optimize_jumps(problem, k, d, settings, b))
+        .map(|((&k, d), b)| optimize_jumps(problem, k, d, settings, b, global::Reach::Global))
         .collect();
     for ((r, designs), asym_bound) in per_jumps.iter_mut().zip(&designs).zip(&bounds) {
         let Some(v0) = r.value else { continue };
@@ -602,7 +605,15 @@ pub fn optimize_with(
                 step * unit
             });
             let Some(step) = step else { continue };
-            if let Some(v1) = optimize_jumps(&relaxed, r.jumps, designs, settings, asym_bound).value
+            if let Some(v1) = optimize_jumps(
+                &relaxed,
+                r.jumps,
+                designs,
+                settings,
+                asym_bound,
+                global::Reach::Local,
+            )
+            .value
             {
                 b.gain_per_unit = (v1 - v0) / step;
             }

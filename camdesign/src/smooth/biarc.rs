@@ -20,6 +20,10 @@ pub const MAX_FIT_PIECES: usize = 200_000;
 /// is produced.
 const LINE_TURN: f64 = 5e-10;
 
+/// Forced joints ([`fit_arc_spline_with_breaks`]) this close (m) to another joint are merged
+/// into it: the law's clips snap onto a joint within [`crate::smooth::SLIVER`] anyway.
+pub const BREAK_MERGE: f64 = 1e-12;
+
 /// Grid cells per primitive beyond which the primitive is split instead of certified.
 const MAX_CELLS: usize = 4096;
 
@@ -67,6 +71,22 @@ struct Point {
 ///
 /// A [`crate::smooth::MotionLaw::Line`] piece returns its exact (offset) line.
 pub fn fit_arc_spline(piece: &Smooth, offset: f64, tolerance: f64) -> Result<ArcFit, SmoothError> {
+    fit_arc_spline_with_breaks(piece, offset, tolerance, &[])
+}
+
+/// [`fit_arc_spline`] with joints forced at the pitch abscissae `breaks` (m, inside the
+/// piece): the spline passes through the exact curve's point there with its exact tangent,
+/// so a clip of the piece cut at a break ends on the exact curve. That is where a fillet
+/// meets the piece at a slope corner (the piece is clipped at the tangent point `σ`): the
+/// fillet arc ends exactly on the curve, and so does the fitted clip. Breaks within
+/// [`BREAK_MERGE`] of the piece's ends, of its midpoint (always a joint) or of each other are
+/// merged into those. Without breaks this is [`fit_arc_spline`].
+pub fn fit_arc_spline_with_breaks(
+    piece: &Smooth,
+    offset: f64,
+    tolerance: f64,
+    breaks: &[f64],
+) -> Result<ArcFit, SmoothError> {
     let rho = offset;
     if !(tolerance.is_finite() && tolerance > 0.0) {
         return Err(SmoothError::InvalidInput {
@@ -109,7 +129,15 @@ pub fn fit_arc_spline(piece: &Smooth, offset: f64, tolerance: f64) -> Result<Arc
         radius,
     };
     // Depth-first, left part first, so the output is in order of s.
-    let mut stack = vec![(mid, piece.s1), (piece.s0, mid)];
+    let mut joints = vec![piece.s0, mid, piece.s1];
+    for &b in breaks {
+        if b.is_finite() && joints.iter().all(|&j| (j - b).abs() > BREAK_MERGE) {
+            joints.push(b);
+        }
+    }
+    joints.retain(|&j| j >= piece.s0 && j <= piece.s1);
+    joints.sort_by(f64::total_cmp);
+    let mut stack: Vec<(f64, f64)> = joints.windows(2).rev().map(|w| (w[0], w[1])).collect();
     let fail = || SmoothError::FitFailed {
         law: piece.law.name(),
         s0: piece.s0,

@@ -34,7 +34,7 @@ use crate::law::CamLaw;
 use crate::line::Line;
 use crate::segment::{LiftCurve, Segment};
 
-use super::biarc::fit_arc_spline;
+use super::biarc::fit_arc_spline_with_breaks;
 use super::error::SmoothError;
 use super::span::SmoothSpan;
 
@@ -139,6 +139,36 @@ pub fn fit_law(law: &CamLaw, tolerance: f64) -> Result<LawFit, LawFitError> {
             });
         }
     }
+    // Clip ends where the neighbour is not another clip of the same piece (a fillet meeting
+    // the piece at a slope corner, clipped at its tangent point): forced joints of the fit,
+    // so the fitted clip ends on the exact curve where the fillet does.
+    let canonical_of = |span: &SmoothSpan| SmoothSpan {
+        piece: span.piece.shifted(-span.piece.s0),
+        s0: 0.0,
+        s1: 0.0,
+        offset: span.offset,
+    };
+    let same_piece = |g: &Segment, key: &SmoothSpan| {
+        matches!(g, Segment::Smooth(other) if canonical_of(other) == *key)
+    };
+    let mut breaks: Vec<(SmoothSpan, Vec<f64>)> = Vec::new();
+    for (index, g) in segs.iter().enumerate() {
+        let Segment::Smooth(span) = g else {
+            continue;
+        };
+        let key = canonical_of(span);
+        let mut at = Vec::new();
+        if !same_piece(&segs[(index + n - 1) % n], &key) {
+            at.push(span.sigma(span.s0) - span.piece.s0);
+        }
+        if !same_piece(&segs[(index + 1) % n], &key) {
+            at.push(span.sigma(span.s1) - span.piece.s0);
+        }
+        match breaks.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, b)) => b.extend(at),
+            None => breaks.push((key, at)),
+        }
+    }
     let mut out: Vec<Segment> = Vec::with_capacity(n);
     let mut deviation = 0.0f64;
     let mut sampled = 0.0f64;
@@ -162,8 +192,17 @@ pub fn fit_law(law: &CamLaw, tolerance: f64) -> Result<LawFit, LawFitError> {
         let at = match found {
             Some(i) => i,
             None => {
-                let fit =
-                    fit_arc_spline(&canonical.piece, span.offset, tolerance).map_err(|source| {
+                let forced = breaks
+                    .iter()
+                    .find(|(k, _)| *k == canonical)
+                    .map_or(&[][..], |(_, b)| &b[..]);
+                let fit = fit_arc_spline_with_breaks(
+                    &canonical.piece,
+                    span.offset,
+                    tolerance,
+                    forced,
+                )
+                .map_err(|source| {
                         LawFitError::Fit {
                             index,
                             theta_start_deg: deg(span.s0),
@@ -347,6 +386,40 @@ mod tests {
                 .collect();
             for l in lines {
                 assert!(segs.contains(l), "{l:?}");
+            }
+        }
+    }
+
+    /// Largest lift step between consecutive segments of a law (the closing joint too), m.
+    fn largest_joint_step(law: &CamLaw) -> f64 {
+        let segs = law.segments();
+        let n = segs.len();
+        (0..n)
+            .map(|k| (segs[k].h_end() - segs[(k + 1) % n].h_start()).abs())
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn fit_law_ends_clips_at_slope_corner_fillets_on_the_exact_curve() {
+        // a line rise and a cycloidal fall (and the reverse), filleted at their slope
+        // corners: the fitted clips end where the fillets do, C0 within 1e-9 mm
+        let corners = [(0.0, 0.0), (300f64.to_radians(), 0.01), (340f64.to_radians(), 0.0)];
+        let fillets = [0.00015; 3];
+        for laws in [
+            [MotionLaw::Line, MotionLaw::Cycloidal, MotionLaw::Line],
+            [MotionLaw::Cycloidal, MotionLaw::Line, MotionLaw::Line],
+        ] {
+            let law = crate::polyline_with_laws(RP, &corners, &fillets, &laws).unwrap();
+            assert!(law.corners().is_empty(), "{:?}", law.corners());
+            for tip in [0.0, 0.0001] {
+                let exact = law.surface(tip).unwrap();
+                let fit = fit_law(&exact, DEFAULT_FIT_TOLERANCE).unwrap();
+                let dev = fit.deviation.unwrap();
+                assert!(dev <= DEFAULT_FIT_TOLERANCE, "{dev:e}");
+                let step = largest_joint_step(&fit.law);
+                assert!(step <= 1e-12, "{laws:?} tip {tip}: {step:e}");
+                let gap = vertical_gap(&exact, &fit.law);
+                assert!(gap <= dev * (1.0 + 1e-9), "{gap:e} vs {dev:e}");
             }
         }
     }

@@ -8,7 +8,10 @@ mod law;
 mod piece;
 mod span;
 
-pub use biarc::{ArcFit, DEFAULT_FIT_TOLERANCE, MAX_FIT_PIECES, fit_arc_spline};
+pub use biarc::{
+    ArcFit, BREAK_MERGE, DEFAULT_FIT_TOLERANCE, MAX_FIT_PIECES, fit_arc_spline,
+    fit_arc_spline_with_breaks,
+};
 pub use error::SmoothError;
 pub use fit_law::{LawFit, LawFitError, SLIVER, fit_law};
 pub use law::{LawValue, MotionLaw};

@@ -52,6 +52,7 @@ fn problem(family: Family, torque: Option<f64>) -> Problem {
             max_fall_angle: 80f64.to_radians(),
             max_rise_angle: 45f64.to_radians(),
             min_blend: 0.0003,
+            min_radius_margin: optimizer::DEFAULT_RADIUS_MARGIN,
             min_dwell_fraction: 0.0,
             preload_min: 0.5,
             preload_max: 10.0,

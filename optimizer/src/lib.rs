@@ -38,7 +38,9 @@ mod verify;
 
 pub use crate::error::OptimizeError;
 pub use crate::outcome::{JumpStatus, SearchStop};
-pub use crate::problem::{Capsule, Family, JumpLaws, Limits, Objective, Problem};
+pub use crate::problem::{
+    Capsule, DEFAULT_RADIUS_MARGIN, Family, JumpLaws, Limits, Objective, Problem,
+};
 pub use crate::rocking::{ROCKING_SAMPLES, rocking_amplitude, rocking_samples};
 pub use crate::search::{Binding, Check, JumpResult, OptimizeResult, optimize};
 pub use crate::verify::verify;

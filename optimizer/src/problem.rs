@@ -55,10 +55,10 @@ impl Objective {
 /// linear in the lengths for a fixed law, so the fall and rise angle limits stay linear rows.
 /// It meets a dwell or another smooth piece tangentially (no fillet there); its smallest
 /// radius of curvature (certified, [`camdesign::Smooth::min_radius`]) is what `min_blend`
-/// and the follower tip radius bound. A smooth piece meeting a line piece makes a slope
-/// corner, which the optimiser's jump model leaves sharp (the builder's fillet there is not
-/// modelled in it yet), so a line rise with a smooth fall (or the reverse) needs
-/// `min_blend = 0` and no follower tip radius.
+/// and the follower tip radius (plus [`Limits::min_radius_margin`]) bound. A smooth piece
+/// meeting a line piece makes a slope corner, whose exact fillet the jump model builds
+/// (`smooth_jump::solve_mixed`), so a line rise with a smooth fall (or the reverse) takes
+/// `min_blend > 0` and a follower tip radius like any other pair of laws.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct JumpLaws {
     /// Law of every rise (retraction).
@@ -111,6 +111,12 @@ pub enum Family {
     },
 }
 
+/// Default [`Limits::min_radius_margin`], m (0.01 mm): five times the default STL chordal
+/// tolerance (0.002 mm), so the cam surface's sharpest crest is resolved by several chords at
+/// that tolerance instead of lying within it of a sharp edge (a cusp), and its offsets have
+/// bounded curvature for the exports' arc fits.
+pub const DEFAULT_RADIUS_MARGIN: f64 = 0.01e-3;
+
 /// Limits of the design (SI).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Limits {
@@ -124,6 +130,12 @@ pub struct Limits {
     pub max_rise_angle: f64,
     /// Smallest fillet radius, m.
     pub min_blend: f64,
+    /// Margin of every crest above the follower tip radius, m (`[limits]
+    /// min_radius_margin_mm`): with a tip of radius `ρ > 0`, every convex fillet and every
+    /// smooth piece's certified smallest radius is at least `ρ` plus this, so the cam surface
+    /// (the law offset by `ρ`) keeps a crest radius of at least the margin — no near-cusp for
+    /// the exports to tessellate or fit ([`DEFAULT_RADIUS_MARGIN`]). Unused without a tip.
+    pub min_radius_margin: f64,
     /// Smallest dwell fraction per revolution.
     pub min_dwell_fraction: f64,
     /// Preload range, N.
@@ -186,6 +198,18 @@ pub struct Problem {
 }
 
 impl Problem {
+    /// The least radius of every crest of the law (convex fillets, and the certified smallest
+    /// radius of the smooth pieces), m: the follower tip radius plus
+    /// [`Limits::min_radius_margin`] with a tip, 0 without one.
+    pub fn min_crest_radius(&self) -> f64 {
+        let tip = self.capsule.tip_radius;
+        if tip > 0.0 {
+            tip + self.limits.min_radius_margin
+        } else {
+            0.0
+        }
+    }
+
     /// Checks the data.
     pub fn validate(&self) -> Result<(), OptimizeError> {
         let l = &self.limits;
@@ -217,6 +241,13 @@ impl Problem {
         }
         if !(l.min_blend.is_finite() && l.min_blend >= 0.0) {
             return bad("min_blend_mm", l.min_blend * 1e3, "must be ≥ 0");
+        }
+        if !(l.min_radius_margin.is_finite() && l.min_radius_margin >= 0.0) {
+            return bad(
+                "min_radius_margin_mm",
+                l.min_radius_margin * 1e3,
+                "must be ≥ 0",
+            );
         }
         if !(l.min_dwell_fraction >= 0.0 && l.min_dwell_fraction < 1.0) {
             return bad(
@@ -250,24 +281,12 @@ impl Problem {
         {
             return bad("fall_segments", segments as f64, "must lie in 2..=12");
         }
-        if !self.laws.is_lines() {
-            if self.family != Family::Oscar {
-                return bad(
-                    "fall_segments",
-                    0.0,
-                    "the fall-chain family is a chain of lines: smooth rise and fall laws belong to the oscar family",
-                );
-            }
-            if !self.laws.is_smooth() && (l.min_blend > 0.0 || self.capsule.tip_radius > 0.0) {
-                return bad(
-                    "min_blend_mm",
-                    l.min_blend * 1e3,
-                    &format!(
-                        "a {} rise meets a {} fall at slope corners, which the optimiser leaves sharp (it does not model their fillets yet), so the smallest radius is 0: set min_blend_mm = 0 and no follower tip radius, or make both laws smooth",
-                        self.laws.rise, self.laws.fall
-                    ),
-                );
-            }
+        if !self.laws.is_lines() && self.family != Family::Oscar {
+            return bad(
+                "fall_segments",
+                0.0,
+                "the fall-chain family is a chain of lines: smooth rise and fall laws belong to the oscar family",
+            );
         }
         if let Some(m) = l.max_rocking_moment
             && !(m.is_finite() && m > 0.0)

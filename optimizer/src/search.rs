@@ -198,7 +198,7 @@ impl<'a> Search<'a> {
             fall_ratio: ratio,
             fall_share: share,
             min_blend: mm(l.min_blend) * (1.0 + GEOMETRY_SLACK),
-            min_crest: mm(c.tip_radius) * (1.0 + GEOMETRY_SLACK),
+            min_crest: mm(problem.min_crest_radius()) * (1.0 + GEOMETRY_SLACK),
             min_dwell: l.min_dwell_fraction * period * (1.0 + GEOMETRY_SLACK),
         };
         Search {

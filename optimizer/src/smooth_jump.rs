@@ -94,7 +94,141 @@ fn least_length(mut lo: f64, mut hi: f64, ok: impl Fn(f64) -> bool) -> f64 {
 /// Solves one jump of the oscar family with the motion laws `laws` (at least one smooth) on
 /// the rows of `lp` (its `fall_ratio[0]` is the shape, its fillet rows become the radius
 /// bounds; separation bounds are not used: the outer search checks separation exactly).
+/// A line next to a smooth piece gets its fillets ([`solve_mixed`]).
 pub(crate) fn solve(lp: &JumpLp, laws: &JumpLaws) -> LpOutcome {
+    if !laws.is_smooth() && (lp.min_blend > 0.0 || lp.min_crest > 0.0) {
+        return solve_mixed(lp, laws);
+    }
+    solve_sharp(lp, laws)
+}
+
+/// Rounds of the fixed point of [`solve_mixed`] (it settles in a few).
+const MIXED_ROUNDS: usize = 40;
+/// Flat the dwell line keeps beyond `min_dwell` and the valley fillet's tangent length, mm
+/// (10 nm, a change of Δd of 1.6e-7 on the paper's cam): a dwell the fillet ate to a sliver
+/// (1e-14 m) is merged away by the builder, which moves the fillet's start off its tangent
+/// point by the sliver, and on a tool path that offsets a 0.15 mm fillet to 0.005 mm that is a
+/// slope step of 2.5e-9 rad, beyond the laws' C1 tolerance.
+const DWELL_FLAT_MM: f64 = 1e-5;
+
+/// One jump with a line next to a smooth piece (a line rise with a smooth fall, or the
+/// reverse), with the exact fillets of the builder ([`camdesign::polyline_with_laws`]):
+///
+/// - the crest is a *slope corner* (the line meets the smooth piece's flat end); its fillet
+///   `ρ_B = max(min_blend, min_crest)` is the circle tangent to the line and to the curve;
+/// - the valley between the line and the dwell is a line-line fillet `ρ_V = min_blend`, whose
+///   tangent length `ρ_V tan(α/2)` (`α` the line's slope angle) the dwell line gets on top of
+///   `min_dwell` (and a flat of [`DWELL_FLAT_MM`]), so the dwell left is at least `min_dwell`
+///   and the smooth piece meets the dwell tangentially at its other end (no slope corner in
+///   the valley, even with `min_dwell = 0`);
+/// - the smooth piece's certified smallest radius meets `min_blend` and the crest need, as in
+///   [`solve_sharp`] (which also makes the crest fillet fit on the curve's side).
+///
+/// The crest fillet lowers the top: the sharp height `H` is raised until the built law's
+/// stroke ([`camdesign::CamLaw::stroke`], exact) is the stroke the limits ask for, and the
+/// dwell line follows the line's angle; both by a fixed point on [`solve_sharp`] at that
+/// height and dwell, to round-off (the drop moves by a small fraction of any change of `H`).
+/// The slopes are unchanged by the fillets (an arc's slope lies between those of its
+/// tangents) and the radii are bounded as above, so every row holds for the filleted law;
+/// `Δd` is the built law's exact duty. The duals are those of the sharp model at the
+/// converged height (the fillets held fixed).
+fn solve_mixed(lp: &JumpLp, laws: &JumpLaws) -> LpOutcome {
+    let target = lp.stroke.0;
+    let crest = lp.min_blend.max(lp.min_crest);
+    let valley = lp.min_blend;
+    let line_rises = laws.rise == camdesign::MotionLaw::Line;
+    // first guess of the dwell: the line at its steepest
+    let steepest = if line_rises {
+        lp.rise_slope_max
+    } else {
+        lp.fall_ratio.first().copied().unwrap_or(1.0).min(1.0) * lp.fall_slope_max
+    };
+    let dwell_for = |angle: f64| {
+        if valley > 0.0 {
+            lp.min_dwell + valley * (0.5 * angle).tan() + DWELL_FLAT_MM
+        } else {
+            lp.min_dwell
+        }
+    };
+    let mut h = target;
+    let mut lw = dwell_for(steepest.atan());
+    let mut last = None;
+    for _ in 0..MIXED_ROUNDS {
+        let mut at = lp.clone();
+        at.stroke = (h, lp.stroke.1 + (h - target));
+        at.min_dwell = lw;
+        let mut sol = match solve_sharp(&at, laws) {
+            LpOutcome::Solved(s) => s,
+            LpOutcome::Infeasible(mut rows) => {
+                rows.push(if lp.min_crest > lp.min_blend {
+                    RowKind::TipRadius
+                } else {
+                    RowKind::MinBlend
+                });
+                return LpOutcome::Infeasible(rows);
+            }
+            other => return other,
+        };
+        let line_angle = if line_rises {
+            sol.angles.rise
+        } else {
+            sol.angles.falls[0]
+        };
+        sol.rho = if line_rises {
+            vec![valley, crest, 0.0]
+        } else {
+            vec![0.0, crest, valley]
+        };
+        let Some((stroke, asymmetry)) = one_jump(&sol, laws) else {
+            return LpOutcome::Failed(
+                "the filleted jump of a line and a smooth piece does not build".into(),
+            );
+        };
+        sol.asymmetry = asymmetry;
+        let lw_next = dwell_for(line_angle);
+        let miss = target - stroke;
+        let settled = miss.abs() <= 1e-12 * target && (lw_next - lw).abs() <= 1e-15 * lp.period;
+        if settled {
+            return LpOutcome::Solved(sol);
+        }
+        last = Some(sol);
+        h += miss;
+        lw = lw_next;
+    }
+    // not settled to round-off: the last round, which the verification judges
+    match last {
+        Some(sol) => LpOutcome::Solved(sol),
+        None => LpOutcome::Failed("the filleted jump did not settle".into()),
+    }
+}
+
+/// The stroke (mm) and exact duty asymmetry of one jump of `s` built as the search builds
+/// it (corners `(0, 0)`, `(Lr, H)`, `(Lr + Lf, 0)`, a dwell to the period), on the pitch
+/// radius whose revolution is one jump (the developed plane is the same).
+fn one_jump(s: &JumpSolution, laws: &JumpLaws) -> Option<(f64, f64)> {
+    let period = s.lw + s.lr + s.l[0];
+    let r = period / std::f64::consts::TAU / 1e3;
+    let to = |x: f64| x / 1e3 / r;
+    let (corners, fillets) = if s.lw < 1e-9 {
+        (
+            vec![(0.0, 0.0), (to(s.lr), s.h / 1e3)],
+            vec![s.rho[0].max(s.rho[2]) / 1e3, s.rho[1] / 1e3],
+        )
+    } else {
+        (
+            vec![(0.0, 0.0), (to(s.lr), s.h / 1e3), (to(s.lr + s.l[0]), 0.0)],
+            s.rho.iter().map(|x| x / 1e3).collect(),
+        )
+    };
+    let pieces = laws.for_pieces(&corners);
+    let law = camdesign::polyline_with_laws(r, &corners, &fillets, &pieces).ok()?;
+    let d = law.duty();
+    Some((law.stroke() * 1e3, d.retract - d.advance))
+}
+
+/// [`solve`] with every corner sharp (no fillet anywhere): the closed form of the module
+/// docs.
+fn solve_sharp(lp: &JumpLp, laws: &JumpLaws) -> LpOutcome {
     let p = lp.period;
     let (h_min, h_max) = lp.stroke;
     let exact = (h_max - h_min).abs() <= 1e-12 * h_min.max(1.0);

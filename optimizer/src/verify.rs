@@ -132,6 +132,17 @@ pub fn verify(
             0.0,
             followed && crest >= mm(c.tip_radius),
         );
+        if l.min_radius_margin > 0.0 {
+            // the cam surface's sharpest crest: the pitch crest less the tip radius
+            let margin = crest - mm(c.tip_radius);
+            push(
+                "min_radius_margin_mm",
+                margin,
+                mm(l.min_radius_margin),
+                0.0,
+                crest >= mm(problem.min_crest_radius()),
+            );
+        }
     }
     let dwell = law.duty().dwell;
     push(

@@ -53,6 +53,7 @@ fn problem(laws: JumpLaws, jumps: u32, min_blend: f64) -> Problem {
             max_fall_angle: 80f64.to_radians(),
             max_rise_angle: 45f64.to_radians(),
             min_blend,
+            min_radius_margin: 0.0,
             min_dwell_fraction: 0.0,
             preload_min: 0.5,
             preload_max: 10.0,

@@ -168,6 +168,10 @@ pub struct LimitsSection {
     /// Smallest fillet radius, mm (default 0).
     #[serde(default)]
     pub min_blend_mm: f64,
+    /// Margin of every crest above the follower tip radius, mm (default
+    /// [`optimizer::DEFAULT_RADIUS_MARGIN`], 0.01 mm; unused without a tip).
+    #[serde(default = "default_radius_margin")]
+    pub min_radius_margin_mm: f64,
     /// Smallest dwell fraction (default 0).
     #[serde(default)]
     pub min_dwell_fraction: f64,
@@ -192,6 +196,10 @@ pub struct LimitsSection {
 
 fn default_rise() -> f64 {
     45.0
+}
+
+fn default_radius_margin() -> f64 {
+    optimizer::DEFAULT_RADIUS_MARGIN * 1e3
 }
 
 /// `[capsule]`.

@@ -467,30 +467,12 @@ impl SpecFile {
             0.0,
             "mm",
         )?);
-        if !laws.is_lines() && !laws.is_smooth() {
-            let why = format!(
-                "a {} rise meets a {} fall at slope corners, which the optimiser leaves sharp (it does not model their fillets yet), so the law's smallest radius is 0",
-                laws.rise, laws.fall
-            );
-            if min_blend > 0.0 {
-                return Err(invalid(
-                    "limits.min_blend_mm",
-                    format!(
-                        "{} mm: {why}; set it to 0 or make both law.rise_law and law.fall_law smooth",
-                        show(l.min_blend_mm)
-                    ),
-                ));
-            }
-            if d.tip_radius > 0.0 {
-                return Err(invalid(
-                    "follower.tip_radius_mm",
-                    format!(
-                        "{} mm: {why}, which no round tip follows; make both law.rise_law and law.fall_law smooth",
-                        show(self.follower.tip_radius_mm)
-                    ),
-                ));
-            }
-        }
+        let radius_margin = m(finite_at_least(
+            "limits.min_radius_margin_mm",
+            l.min_radius_margin_mm,
+            0.0,
+            "mm",
+        )?);
         let w = finite_at_least("limits.min_dwell_fraction", l.min_dwell_fraction, 0.0, "")?;
         if w >= 1.0 {
             return Err(invalid(
@@ -610,6 +592,7 @@ impl SpecFile {
                 max_fall_angle: max_fall,
                 max_rise_angle: max_rise,
                 min_blend,
+                min_radius_margin: radius_margin,
                 min_dwell_fraction: w,
                 preload_min: pmin,
                 preload_max: pmax,

@@ -34,6 +34,7 @@ fn limits() -> Limits {
         max_fall_angle: 80f64.to_radians(),
         max_rise_angle: 45f64.to_radians(),
         min_blend: 0.0,
+        min_radius_margin: 0.0,
         min_dwell_fraction: 0.0,
         preload_min: 0.5,
         preload_max: 10.0,

@@ -425,6 +425,68 @@ mod tests {
         );
     }
 
+    /// One jump of `s` built as the search builds it (see [`one_jump`]).
+    fn built(s: &JumpSolution, laws: &JumpLaws) -> camdesign::CamLaw {
+        let r = (s.lw + s.lr + s.l[0]) / std::f64::consts::TAU / 1e3;
+        let to = |x: f64| x / 1e3 / r;
+        let corners = [
+            (0.0, 0.0),
+            (to(s.lr), s.h / 1e3),
+            (to(s.lr + s.l[0]), 0.0),
+        ];
+        let fillets: Vec<f64> = s.rho.iter().map(|x| x / 1e3).collect();
+        camdesign::polyline_with_laws(r, &corners, &fillets, &laws.for_pieces(&corners)).unwrap()
+    }
+
+    #[test]
+    fn mixed_laws_get_exact_fillets_at_the_exact_stroke() {
+        // a line rise with a cycloidal fall, and the reverse; fillets of 0.15 mm, and a crest
+        // of 0.31 mm (a 0.3 mm tip with its margin); a least dwell of 0.5 mm and none
+        for (rise, fall) in [
+            (MotionLaw::Line, MotionLaw::Cycloidal),
+            (MotionLaw::Cycloidal, MotionLaw::Line),
+        ] {
+            let laws = JumpLaws { rise, fall };
+            for (crest, dwell) in [(0.0, 0.0), (0.31, 0.0), (0.31, 0.5)] {
+                let mut lp = lp(0.15);
+                lp.min_crest = crest;
+                lp.min_dwell = dwell;
+                let sharp = solved(solve_sharp(&lp, &laws));
+                let s = solved(solve(&lp, &laws));
+                let law = built(&s, &laws);
+                let what = format!("{rise:?}/{fall:?} crest {crest} dwell {dwell}");
+                // the crest fillet lowers the top: the sharp height is raised to keep it
+                assert!(s.h > 10.0, "{what}: {}", s.h);
+                assert!((law.stroke() * 1e3 - 10.0).abs() <= 1e-9, "{what}");
+                // every corner filleted, no sharp one next to the smooth piece
+                assert!(law.corners().is_empty(), "{what}: {:?}", law.corners());
+                let radii = law.radii();
+                let least = radii.min_convex.unwrap().min(radii.min_concave.unwrap()) * 1e3;
+                assert!(least >= 0.15, "{what}: {least}");
+                assert!(radii.min_convex.unwrap() * 1e3 >= 0.15f64.max(crest), "{what}");
+                // slopes within the lp's (at r_p, to round-off: the paper lp has no slack)
+                let r_p = 0.01;
+                let fall_slope = law.max_fall_angle(r_p).tan();
+                assert!(fall_slope <= lp.fall_slope_max * (1.0 + 1e-12), "{what}");
+                let rise_slope = law.max_rise_angle(r_p).tan();
+                assert!(rise_slope <= lp.rise_slope_max * (1.0 + 1e-12), "{what}");
+                let d = law.duty();
+                assert!(d.dwell * lp.period >= dwell, "{what}: {}", d.dwell * lp.period);
+                // Δd is the built law's, within 0.02 of the sharp corners' (a steep line
+                // fall's two fillets add 0.12 mm (0.15 mm fillets) to 0.19 mm of fall each:
+                // −0.008 to −0.012; a line rise's crest fillet moves the apex into the smooth
+                // fall's flat start: +0.0004)
+                assert_relative_eq!(s.asymmetry, d.retract - d.advance, max_relative = 1e-12);
+                assert!(
+                    (s.asymmetry - sharp.asymmetry).abs() < 2e-2,
+                    "{what}: {} vs {}",
+                    s.asymmetry,
+                    sharp.asymmetry
+                );
+            }
+        }
+    }
+
     #[test]
     fn no_room_is_infeasible_naming_the_rows() {
         let mut lp = lp(0.0);

@@ -205,14 +205,18 @@ pub fn wall_error_key(e: &LawError) -> SpecKey {
 ///
 /// The spec loader checks every setting the exports check (ranges, the base height against
 /// the surface), so what is left is geometry: a tool that does not fit the cam surface
-/// (`export.wire_radius_mm`, with the spark gap it adds) and a mesh beyond the triangle limit
-/// (`export.chordal_tolerance_mm`). The named inputs are backstops.
+/// (`export.wire_radius_mm`, with the spark gap it adds), a mesh beyond the triangle limit
+/// (`export.chordal_tolerance_mm`), and a near-cusp of the cam surface
+/// (`follower.tip_radius_mm`) or of the tool path (`export.wire_radius_mm`). The named inputs
+/// are backstops.
 pub fn export_error_key(e: &ExportError) -> Option<SpecKey> {
     use ExportError as E;
     match e {
         E::BaseTooLow { .. } => Some(SpecKey::BaseHeight),
         E::MeshTooLarge { .. } => Some(SpecKey::ChordalTolerance),
         E::Law(_) | E::Gouge { .. } => Some(SpecKey::WireRadius),
+        E::NearCusp { tool: true, .. } => Some(SpecKey::WireRadius),
+        E::NearCusp { tool: false, .. } => Some(SpecKey::TipRadius),
         E::InvalidInput { name, .. } => Some(input_key(name).unwrap_or(SpecKey::Export)),
         // an arc-spline fit the tolerance could not certify within its budget
         E::SmoothFit(camdesign::smooth::LawFitError::Fit { .. }) => Some(SpecKey::FitTolerance),

@@ -123,6 +123,41 @@ pub enum ExportError {
         /// Distance from the tool centre to the surface there, mm.
         clearance_mm: f64,
     },
+    /// An offset of a smooth piece (the cam surface, or the tool's centre path) comes so
+    /// close to a cusp that its smallest radius of curvature is below the tolerance it is
+    /// drawn to: the exports would need without end more triangles or arcs there
+    /// ([`crate::smooth::check_near_cusp`]).
+    #[error(
+        "near-cusp at θ = {}°: the {} of the {law} piece has a smallest radius of {} mm there (the law's certified {} mm less the offset {} mm), below the {} of {} mm; {}",
+        LawError::format_theta(*theta_deg),
+        if *tool { "tool's centre path" } else { "cam surface" },
+        n(*radius_mm),
+        n(*pitch_radius_mm),
+        n(*offset_mm),
+        if *tool { "path tolerance" } else { "chordal tolerance" },
+        n(*tolerance_mm),
+        if *tool {
+            "use a smaller tool (export.wire_radius_mm, export.spark_gap_mm) or a law with rounder valleys"
+        } else {
+            "keep the law's crests further above the tip (limits.min_radius_margin_mm when optimising, or a smaller follower.tip_radius_mm), or use a finer export.chordal_tolerance_mm"
+        }
+    )]
+    NearCusp {
+        /// Where the offset is sharpest, degrees.
+        theta_deg: f64,
+        /// The motion law of the piece.
+        law: &'static str,
+        /// True for the tool's centre path, false for the cam surface.
+        tool: bool,
+        /// Certified smallest radius of curvature of the pitch piece, mm.
+        pitch_radius_mm: f64,
+        /// The offset's distance from the pitch curve, mm.
+        offset_mm: f64,
+        /// The offset's smallest radius (pitch radius less the offset), mm.
+        radius_mm: f64,
+        /// The tolerance it is below, mm.
+        tolerance_mm: f64,
+    },
     /// The arc-spline fit of a smooth motion-law piece failed (see [`crate::smooth`]).
     #[error("arc-spline fit of the smooth pieces: {0}")]
     SmoothFit(#[from] camdesign::smooth::LawFitError),

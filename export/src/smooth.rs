@@ -109,3 +109,72 @@ pub(crate) fn distance_to_smooth(p: &SmoothSpan, k: f64, x: f64, y: f64) -> f64 
     };
     crate::plane::min_distance(lo, hi, 32, d2)
 }
+
+/// Refuses near-cusps quickly, before any fit or tessellation: every smooth segment of the
+/// exact cam surface `surface` (pitch pieces offset by the tip radius) must keep a smallest
+/// radius of curvature of at least `chordal_tolerance` (m), and its offset by the tool of
+/// radius `tool` (the tool's centre path, `surface.offset_up(tool)`) at least
+/// `path_tolerance`.
+///
+/// The offset by `δ` of a piece whose certified smallest radius is `r`
+/// ([`camdesign::Smooth::min_radius`], the same on its crest and its valley: the laws are
+/// point symmetric) has its smallest radius `r − |δ|` on the side the offset tightens. Below
+/// the tolerance the offset is within the tolerance of a sharp edge — a cusp at that
+/// tolerance — and its curvature bound `h''/(1 − |δ|/r)`, which the STL's triangle count and
+/// the arc fits' grids follow, grows without bound: a 0.3 mm tip on a harmonic fall whose
+/// radius is 0.3 mm to rounding asked for about 8e12 triangles after minutes of fitting.
+/// A crest of the surface `[limits] min_radius_margin_mm` (0.01 mm by default) above the tip
+/// passes at the default chordal tolerance (0.002 mm). The check is one certified radius per
+/// piece (milliseconds). Errors: [`ExportError::NearCusp`] naming the angle and the keys.
+pub fn check_near_cusp(
+    surface: &CamLaw,
+    tool: f64,
+    chordal_tolerance: f64,
+    path_tolerance: f64,
+) -> Result<(), ExportError> {
+    let mut radii: Vec<(camdesign::Smooth, camdesign::smooth::RadiusBound)> = Vec::new();
+    for g in surface.segments() {
+        let Segment::Smooth(span) = g else {
+            continue;
+        };
+        let canonical = span.piece.shifted(-span.piece.s0);
+        let r = match radii.iter().find(|(p, _)| *p == canonical) {
+            Some((_, r)) => *r,
+            None => {
+                let r = span.piece.min_radius(RADIUS_REL_TOLERANCE);
+                radii.push((canonical, r));
+                r
+            }
+        };
+        for (offset, tolerance, is_tool) in [
+            (span.offset, chordal_tolerance, false),
+            (span.offset - tool, path_tolerance, true),
+        ] {
+            if offset == 0.0 || (is_tool && tool == 0.0) {
+                continue;
+            }
+            let radius = r.lower - offset.abs();
+            if radius >= tolerance {
+                continue;
+            }
+            // `r.s` is on the first half, where κ has the sign of Δh: a rise's valley, a
+            // fall's crest; a positive offset tightens the crests
+            let crest_first = span.piece.rise() < 0.0;
+            let s = if (offset > 0.0) == crest_first {
+                r.s
+            } else {
+                span.piece.s0 + span.piece.s1 - r.s
+            };
+            return Err(ExportError::NearCusp {
+                theta_deg: surface.theta_of(s).to_degrees().rem_euclid(360.0),
+                law: span.piece.law.name(),
+                tool: is_tool,
+                pitch_radius_mm: r.lower * 1e3,
+                offset_mm: offset.abs() * 1e3,
+                radius_mm: radius * 1e3,
+                tolerance_mm: tolerance * 1e3,
+            });
+        }
+    }
+    Ok(())
+}

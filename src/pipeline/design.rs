@@ -117,6 +117,9 @@ fn export_files(
         base_height: ex.base_height,
     };
     let tool = ex.wire_radius + ex.spark_gap;
+    // a near-cusp is refused at once, before any fit or tessellation would run for minutes
+    export::smooth::check_near_cusp(&d.surface, tool, ex.chordal_tolerance, ex.path_tolerance)
+        .map_err(|e| export_error(spec, d, &ex, e))?;
     let table = toolpath::machining_table_fitted(
         &d.surface,
         tool,

@@ -10,7 +10,7 @@
 //! exported exactly as before.
 
 use camdesign::smooth::{LawFit, RADIUS_REL_TOLERANCE, SmoothSpan, fit_law};
-use camdesign::{CamLaw, LawError, Segment};
+use camdesign::{CamLaw, LawError, LiftCurve, Segment};
 
 use crate::error::{ExportError, Quantity};
 
@@ -90,6 +90,66 @@ pub(crate) fn second_derivative_bound(p: &SmoothSpan) -> f64 {
     } else {
         f64::INFINITY
     }
+}
+
+/// Below this stretch `1 − |δ|/r_min` of an offset, [`second_derivative_bounds`] splits the
+/// span into [`LOCAL_CELLS`] cells with their own bounds (above it, one cell: the whole-piece
+/// bound is within a factor 2 of the local ones).
+const LOCAL_STRETCH: f64 = 0.5;
+
+/// Cells of [`second_derivative_bounds`] where the offset is tight.
+const LOCAL_CELLS: usize = 256;
+
+/// Proven bounds of `|d²Y/dx²|` over cells covering the clip of a smooth segment, in order:
+/// `(x_a, x_b, M)`. One cell with [`second_derivative_bound`] where that bound is not
+/// inflated by the offset (stretch `1 − |δ|/r_min ≥ ½`); else [`LOCAL_CELLS`] equal cells in
+/// `x`, each with `M = sup|h''| / s_min`, where `s_min` is a lower bound of the stretch
+/// `1 + δκ(σ)` over the cell's pitch abscissae `[σ_a, σ_b]`: `1 + δκ` is Lipschitz in `σ`
+/// with constant `|δ| sup|κ'|`, `κ' = h'''/w³ − 3h'h''²/w⁵` (`w ≥ 1`), so
+/// `|κ'| ≤ sup|h'''| + 3 sup|h'| sup|h''|²`, and its minimum over the cell is at least
+/// `min(1 + δκ(σ_a), 1 + δκ(σ_b)) − |δ| sup|κ'| (σ_b − σ_a)/2`. A cell where that is not
+/// positive keeps the whole-piece bound. Near a tight crest of the cam surface (a tip close
+/// to the crest radius) only the cells at the crest carry the large bound, instead of the
+/// whole piece.
+pub(crate) fn second_derivative_bounds(p: &SmoothSpan) -> Vec<(f64, f64, f64)> {
+    let global = second_derivative_bound(p);
+    let peak = p.piece.peak_d2h();
+    let tight = p.offset != 0.0
+        && peak > 0.0
+        && (!global.is_finite() || global > peak / LOCAL_STRETCH);
+    if !tight {
+        return vec![(p.s0, p.s1, global)];
+    }
+    let piece = &p.piece;
+    let delta = p.offset.abs();
+    let lipschitz =
+        delta * (piece.peak_d3h() + 3.0 * piece.steepest_slope() * peak * peak);
+    let stretch = |sigma: f64| 1.0 + p.offset * piece.curvature(sigma);
+    let n = LOCAL_CELLS;
+    let x = |k: usize| {
+        if k == n {
+            p.s1
+        } else {
+            p.s0 + (p.s1 - p.s0) * k as f64 / n as f64
+        }
+    };
+    let mut out = Vec::with_capacity(n);
+    let mut sigma_a = p.sigma(p.s0);
+    let mut stretch_a = stretch(sigma_a);
+    for k in 0..n {
+        let sigma_b = p.sigma(x(k + 1));
+        let stretch_b = stretch(sigma_b);
+        let low = stretch_a.min(stretch_b) - lipschitz * 0.5 * (sigma_b - sigma_a).abs();
+        let m = if low > 0.0 {
+            (peak / low).min(global)
+        } else {
+            global
+        };
+        out.push((x(k), x(k + 1), m));
+        sigma_a = sigma_b;
+        stretch_a = stretch_b;
+    }
+    out
 }
 
 /// The point of a smooth segment at the pitch abscissa `sigma`, scaled along x by `k`.

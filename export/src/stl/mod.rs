@@ -711,15 +711,17 @@ impl Steps {
             Segment::Smooth(p) => {
                 // The chord of z(θ) over a step of Δs along s is within M Δs²/8 of it
                 // vertically (linear interpolation of a function with |Y''| ≤ M, the proven
-                // bound of `second_derivative_bound`); and the step keeps the twist limit at
-                // the clip's steepest slope (exact).
-                let m = crate::smooth::second_derivative_bound(p);
-                let chord = (8.0 * self.half_tol / m).sqrt() / rp;
-                let step = chord.min(self.limit(rp * p.steepest_slope()));
-                let span = p.length() / rp;
-                let n = (span / step).ceil().clamp(1.0, 1e9) as usize;
-                for j in 0..n {
-                    out.push((p.s0 + p.length() * j as f64 / n as f64) / rp);
+                // bound of `second_derivative_bounds`, per cell where the offset is tight);
+                // and the step keeps the twist limit at the clip's steepest slope (exact).
+                let twist = self.limit(rp * p.steepest_slope());
+                for (xa, xb, m) in crate::smooth::second_derivative_bounds(p) {
+                    let chord = (8.0 * self.half_tol / m).sqrt() / rp;
+                    let step = chord.min(twist);
+                    let span = (xb - xa) / rp;
+                    let n = (span / step).ceil().clamp(1.0, 1e9) as usize;
+                    for j in 0..n {
+                        out.push((xa + (xb - xa) * j as f64 / n as f64) / rp);
+                    }
                 }
             }
             Segment::Arc(a) => {

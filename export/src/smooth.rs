@@ -238,3 +238,100 @@ pub fn check_near_cusp(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use camdesign::{MotionLaw, OscarParams, oscar};
+
+    /// The paper's cam with a cycloidal rise and a harmonic fall, and its fall's certified
+    /// smallest radius, m.
+    fn harmonic_fall() -> (CamLaw, f64) {
+        let law = oscar(
+            0.010,
+            &OscarParams {
+                jumps: 1,
+                stroke: 0.010,
+                advance_fraction: 0.085,
+                dwell_fraction: 0.005714,
+                blend: 0.0,
+                rise_law: MotionLaw::Cycloidal,
+                fall_law: MotionLaw::Harmonic,
+            },
+        )
+        .unwrap();
+        let r = law
+            .segments()
+            .iter()
+            .find_map(|g| match g {
+                Segment::Smooth(p) if p.piece.rise() < 0.0 => {
+                    Some(p.piece.min_radius(RADIUS_REL_TOLERANCE).lower)
+                }
+                _ => None,
+            })
+            .unwrap();
+        (law, r)
+    }
+
+    #[test]
+    fn second_derivative_bounds_cover_the_sampled_curvature_of_a_tight_offset() {
+        let (law, r) = harmonic_fall();
+        // a tip 98 % of the fall's crest radius: the whole-piece bound is 50 times the pitch's
+        let surface = law.surface(0.98 * r).unwrap();
+        let mut tight = 0;
+        for g in surface.segments() {
+            let Segment::Smooth(p) = g else { continue };
+            let cells = second_derivative_bounds(p);
+            assert_eq!(cells.first().unwrap().0, p.s0);
+            assert_eq!(cells.last().unwrap().1, p.s1);
+            let global = second_derivative_bound(p);
+            if cells.len() > 1 {
+                tight += 1;
+                // most cells are far below the whole-piece bound
+                let low = cells.iter().filter(|c| c.2 < 0.1 * global).count();
+                assert!(low > cells.len() / 2, "{low} of {}", cells.len());
+            }
+            for (xa, xb, m) in cells {
+                assert!(m <= global);
+                for i in 0..=50 {
+                    let x = xa + (xb - xa) * i as f64 / 50.0;
+                    let ypp = g.d2h(x).abs();
+                    assert!(ypp <= m * (1.0 + 1e-9), "{ypp} > {m} at {x}");
+                }
+            }
+        }
+        assert!(tight > 0, "the fall's offset is tight");
+    }
+
+    #[test]
+    fn check_near_cusp_refuses_a_crest_at_the_tip_radius_and_passes_a_margin() {
+        let (law, r) = harmonic_fall();
+        let tip = r - 1e-12;
+        let surface = law.surface(tip).unwrap();
+        let e = check_near_cusp(&surface, 0.0, 2e-6, 1e-6).unwrap_err();
+        match &e {
+            ExportError::NearCusp {
+                theta_deg,
+                law,
+                tool,
+                radius_mm,
+                ..
+            } => {
+                assert!(!tool && *law == "harmonic");
+                assert!(*radius_mm < 1e-8, "{radius_mm}");
+                // the harmonic fall's crest is at its start (its curvature is largest at the
+                // ends): the fall starts at 360° (1 − 0.085 − 0.005714)
+                assert!((theta_deg - 327.3430).abs() < 1e-3, "{theta_deg}");
+            }
+            other => panic!("{other}"),
+        }
+        assert!(e.to_string().contains("limits.min_radius_margin_mm"), "{e}");
+        // 0.01 mm above the tip passes at 2 µm, and a tool that tightens the valleys too much
+        // is refused at the path tolerance
+        let surface = law.surface(r - 1e-5).unwrap();
+        check_near_cusp(&surface, 0.0, 2e-6, 1e-6).unwrap();
+        let tool = (r - 1e-5) + (r - 1e-12);
+        let e = check_near_cusp(&surface, tool, 2e-6, 1e-6).unwrap_err();
+        assert!(matches!(e, ExportError::NearCusp { tool: true, .. }), "{e}");
+    }
+}

@@ -48,7 +48,10 @@ fn designs_and_exports(name: &str) {
         .find(|c| c["limit"] == "min_radius_margin_mm")
         .unwrap_or_else(|| panic!("{name}: no margin check"));
     assert_eq!(margin["ok"], true, "{name}: {margin}");
-    assert!(margin["value"].as_f64().unwrap() >= 0.01, "{name}: {margin}");
+    assert!(
+        margin["value"].as_f64().unwrap() >= 0.01,
+        "{name}: {margin}"
+    );
     std::fs::remove_dir_all(&out).ok();
 }
 
@@ -76,9 +79,8 @@ fn a_poly4567_rise_and_harmonic_fall_with_a_large_tip_exports() {
 fn without_the_margin_the_near_cusp_is_refused_naming_the_angle_and_the_keys() {
     // the same case with the margin off: the optimum's crest is the tip radius to rounding,
     // and the export refuses it before fitting or tessellating anything (exit 2)
-    let text =
-        std::fs::read_to_string("tests/specs/hardening/design-tip-cusp-default-export.toml")
-            .unwrap();
+    let text = std::fs::read_to_string("tests/specs/hardening/design-tip-cusp-default-export.toml")
+        .unwrap();
     let text = text.replace(
         "min_blend_mm = 0.15",
         "min_blend_mm = 0.15\nmin_radius_margin_mm = 0.0",
@@ -96,7 +98,10 @@ fn without_the_margin_the_near_cusp_is_refused_naming_the_angle_and_the_keys() {
     ]);
     assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
     let e = stderr(&run);
-    assert!(e.contains("key `follower.tip_radius_mm`: near-cusp at θ = 337."), "{e}");
+    assert!(
+        e.contains("key `follower.tip_radius_mm`: near-cusp at θ = 337."),
+        "{e}"
+    );
     assert!(e.contains("the cam surface of the harmonic piece"), "{e}");
     assert!(e.contains("limits.min_radius_margin_mm"), "{e}");
     assert!(!target.exists(), "nothing is written");

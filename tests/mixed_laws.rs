@@ -67,7 +67,10 @@ fn design_writes_every_file(tip_mm: f64) {
     let opt: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out_dir.join("optimize.json")).unwrap()).unwrap();
     assert_eq!(opt["verified"], true, "{opt}");
-    assert_eq!(opt["law"]["laws"], serde_json::json!(["line", "cycloidal", "line"]));
+    assert_eq!(
+        opt["law"]["laws"],
+        serde_json::json!(["line", "cycloidal", "line"])
+    );
     let checks = opt["checks"].as_array().unwrap();
     let check = |name: &str| {
         checks

@@ -114,16 +114,14 @@ const LOCAL_CELLS: usize = 256;
 pub(crate) fn second_derivative_bounds(p: &SmoothSpan) -> Vec<(f64, f64, f64)> {
     let global = second_derivative_bound(p);
     let peak = p.piece.peak_d2h();
-    let tight = p.offset != 0.0
-        && peak > 0.0
-        && (!global.is_finite() || global > peak / LOCAL_STRETCH);
+    let tight =
+        p.offset != 0.0 && peak > 0.0 && (!global.is_finite() || global > peak / LOCAL_STRETCH);
     if !tight {
         return vec![(p.s0, p.s1, global)];
     }
     let piece = &p.piece;
     let delta = p.offset.abs();
-    let lipschitz =
-        delta * (piece.peak_d3h() + 3.0 * piece.steepest_slope() * peak * peak);
+    let lipschitz = delta * (piece.peak_d3h() + 3.0 * piece.steepest_slope() * peak * peak);
     let stretch = |sigma: f64| 1.0 + p.offset * piece.curvature(sigma);
     let n = LOCAL_CELLS;
     let x = |k: usize| {

@@ -429,11 +429,7 @@ mod tests {
     fn built(s: &JumpSolution, laws: &JumpLaws) -> camdesign::CamLaw {
         let r = (s.lw + s.lr + s.l[0]) / std::f64::consts::TAU / 1e3;
         let to = |x: f64| x / 1e3 / r;
-        let corners = [
-            (0.0, 0.0),
-            (to(s.lr), s.h / 1e3),
-            (to(s.lr + s.l[0]), 0.0),
-        ];
+        let corners = [(0.0, 0.0), (to(s.lr), s.h / 1e3), (to(s.lr + s.l[0]), 0.0)];
         let fillets: Vec<f64> = s.rho.iter().map(|x| x / 1e3).collect();
         camdesign::polyline_with_laws(r, &corners, &fillets, &laws.for_pieces(&corners)).unwrap()
     }
@@ -463,7 +459,10 @@ mod tests {
                 let radii = law.radii();
                 let least = radii.min_convex.unwrap().min(radii.min_concave.unwrap()) * 1e3;
                 assert!(least >= 0.15, "{what}: {least}");
-                assert!(radii.min_convex.unwrap() * 1e3 >= 0.15f64.max(crest), "{what}");
+                assert!(
+                    radii.min_convex.unwrap() * 1e3 >= 0.15f64.max(crest),
+                    "{what}"
+                );
                 // slopes within the lp's (at r_p, to round-off: the paper lp has no slack)
                 let r_p = 0.01;
                 let fall_slope = law.max_fall_angle(r_p).tan();
@@ -471,7 +470,11 @@ mod tests {
                 let rise_slope = law.max_rise_angle(r_p).tan();
                 assert!(rise_slope <= lp.rise_slope_max * (1.0 + 1e-12), "{what}");
                 let d = law.duty();
-                assert!(d.dwell * lp.period >= dwell, "{what}: {}", d.dwell * lp.period);
+                assert!(
+                    d.dwell * lp.period >= dwell,
+                    "{what}: {}",
+                    d.dwell * lp.period
+                );
                 // Δd is the built law's, within 0.02 of the sharp corners' (a steep line
                 // fall's two fillets add 0.12 mm (0.15 mm fillets) to 0.19 mm of fall each:
                 // −0.008 to −0.012; a line rise's crest fillet moves the apex into the smooth

@@ -148,9 +148,7 @@ pub fn fit_law(law: &CamLaw, tolerance: f64) -> Result<LawFit, LawFitError> {
         s1: 0.0,
         offset: span.offset,
     };
-    let same_piece = |g: &Segment, key: &SmoothSpan| {
-        matches!(g, Segment::Smooth(other) if canonical_of(other) == *key)
-    };
+    let same_piece = |g: &Segment, key: &SmoothSpan| matches!(g, Segment::Smooth(other) if canonical_of(other) == *key);
     let mut breaks: Vec<(SmoothSpan, Vec<f64>)> = Vec::new();
     for (index, g) in segs.iter().enumerate() {
         let Segment::Smooth(span) = g else {
@@ -196,20 +194,14 @@ pub fn fit_law(law: &CamLaw, tolerance: f64) -> Result<LawFit, LawFitError> {
                     .iter()
                     .find(|(k, _)| *k == canonical)
                     .map_or(&[][..], |(_, b)| &b[..]);
-                let fit = fit_arc_spline_with_breaks(
-                    &canonical.piece,
-                    span.offset,
-                    tolerance,
-                    forced,
-                )
-                .map_err(|source| {
-                        LawFitError::Fit {
+                let fit =
+                    fit_arc_spline_with_breaks(&canonical.piece, span.offset, tolerance, forced)
+                        .map_err(|source| LawFitError::Fit {
                             index,
                             theta_start_deg: deg(span.s0),
                             theta_end_deg: deg(span.s1),
                             source,
-                        }
-                    })?;
+                        })?;
                 cache.push((
                     canonical,
                     fit.segments,
@@ -403,7 +395,11 @@ mod tests {
     fn fit_law_ends_clips_at_slope_corner_fillets_on_the_exact_curve() {
         // a line rise and a cycloidal fall (and the reverse), filleted at their slope
         // corners: the fitted clips end where the fillets do, C0 within 1e-9 mm
-        let corners = [(0.0, 0.0), (300f64.to_radians(), 0.01), (340f64.to_radians(), 0.0)];
+        let corners = [
+            (0.0, 0.0),
+            (300f64.to_radians(), 0.01),
+            (340f64.to_radians(), 0.0),
+        ];
         let fillets = [0.00015; 3];
         for laws in [
             [MotionLaw::Line, MotionLaw::Cycloidal, MotionLaw::Line],

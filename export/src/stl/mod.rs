@@ -142,7 +142,8 @@ impl Mesh {
     pub fn validate(&self) -> Result<(), ExportError> {
         let bad = |reason: String| Err(ExportError::BadMesh { reason });
         let nv = self.vertices.len() as u32;
-        let mut edges: Vec<(u32, u32, usize)> = Vec::with_capacity(3 * self.triangles.len());
+        // the directed edges as packed keys `a << 32 | b`
+        let mut keys: Vec<u64> = Vec::with_capacity(3 * self.triangles.len());
         for (f, t) in self.triangles.iter().enumerate() {
             if t.iter().any(|&i| i >= nv) {
                 return bad(format!(
@@ -157,23 +158,42 @@ impl Mesh {
                 return bad(format!("face {f} has zero area"));
             }
             for k in 0..3 {
-                edges.push((t[k], t[(k + 1) % 3], f));
+                keys.push((u64::from(t[k]) << 32) | u64::from(t[(k + 1) % 3]));
             }
         }
-        edges.sort_unstable();
-        for w in edges.windows(2) {
-            if (w[0].0, w[0].1) == (w[1].0, w[1].1) {
-                return bad(format!(
-                    "edge {} → {} is used in the same direction by faces {} and {}",
-                    w[0].0, w[0].1, w[0].2, w[1].2
-                ));
+        // A closed, consistently oriented mesh has no repeated directed edge, and its
+        // reversed edges are the same set. Only a mesh that fails takes the slower walk
+        // below, which names the face.
+        keys.sort_unstable();
+        let unique = keys.windows(2).all(|w| w[0] != w[1]);
+        let closed = unique && {
+            let mut reversed: Vec<u64> = keys.iter().map(|k| k.rotate_left(32)).collect();
+            reversed.sort_unstable();
+            reversed == keys
+        };
+        drop(keys);
+        if !closed {
+            let mut edges: Vec<(u32, u32, usize)> = Vec::with_capacity(3 * self.triangles.len());
+            for (f, t) in self.triangles.iter().enumerate() {
+                for k in 0..3 {
+                    edges.push((t[k], t[(k + 1) % 3], f));
+                }
             }
-        }
-        for &(a, b, f) in &edges {
-            if edges.binary_search_by(|e| (e.0, e.1).cmp(&(b, a))).is_err() {
-                return bad(format!(
-                    "edge {a} → {b} of face {f} has no face on its other side"
-                ));
+            edges.sort_unstable();
+            for w in edges.windows(2) {
+                if (w[0].0, w[0].1) == (w[1].0, w[1].1) {
+                    return bad(format!(
+                        "edge {} → {} is used in the same direction by faces {} and {}",
+                        w[0].0, w[0].1, w[0].2, w[1].2
+                    ));
+                }
+            }
+            for &(a, b, f) in &edges {
+                if edges.binary_search_by(|e| (e.0, e.1).cmp(&(b, a))).is_err() {
+                    return bad(format!(
+                        "edge {a} → {b} of face {f} has no face on its other side"
+                    ));
+                }
             }
         }
         let v = self.volume();

@@ -107,3 +107,23 @@ fn without_the_margin_the_near_cusp_is_refused_naming_the_angle_and_the_keys() {
     assert!(!target.exists(), "nothing is written");
     std::fs::remove_dir_all(&out).ok();
 }
+
+#[test]
+#[ignore = "a 16.5 M-triangle STL (800 MB): minutes in a debug build; run with `cargo test --release --test hardening -- --ignored` (13 s, docs/performance.md)"]
+fn a_steep_three_corner_law_exports() {
+    // poly345 and modified-sine pieces of 100 mm over 20°, a 0.01 mm tip: before, killed
+    // after 45 s; a large but valid mesh under the 20 M cap
+    let out = out_dir("steep");
+    let run = camforge(&[
+        "export",
+        "tests/specs/hardening/export-slow-steep-3-corners.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--force",
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    for f in ["cam.stl", "cam.step", "cam.dxf", "machining.nc"] {
+        assert!(std::fs::metadata(out.join(f)).unwrap().len() > 0, "{f}");
+    }
+    std::fs::remove_dir_all(&out).ok();
+}

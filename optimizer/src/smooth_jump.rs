@@ -5,16 +5,17 @@
 //! A smooth piece runs from corner to corner with no fillet (it meets a dwell or another
 //! smooth piece tangentially; a line next to it meets it at a slope corner, whose exact fillet
 //! `solve_mixed` adds, with the line's valley fillet, when `min_blend > 0` or there is a
-//! tip). With the slope factors `c_f`, `c_r` ([`camdesign::MotionLaw::peak_velocity`], 1 for a line) the rows
-//! are those of the lines' LP without fillets:
+//! tip). With the slope factors `c_f`, `c_r` ([`camdesign::MotionLaw::peak_velocity`], 1 for
+//! a line) the rows are those of the lines' LP without fillets:
 //!
 //! - `period`: `Lw + Lr + Lf = P`; `stroke`: `H` exact or in `[H_min, H_max]`;
 //! - `max_fall_angle_deg`: `c_f H ≤ r m_f Lf` (`r ≤ 1` the outer layer's shape);
 //!   `max_rise_angle_deg`: `c_r H ≤ m_r Lr`; `min_dwell_fraction`: `Lw ≥ W`;
 //! - `min_blend_mm` and the follower tip radius: the certified smallest radius of curvature
 //!   ([`Smooth::min_radius`]'s lower bound) of each smooth piece at least `min_blend` and above
-//!   the tip radius plus its margin (`min_crest`) — not linear, but a piece's radius grows with its length at a fixed
-//!   height, so it is a lower bound on `Lf` (and `Lr`) found by bisection.
+//!   the tip radius plus its margin (`min_crest`) — not linear, but a piece's radius grows
+//!   with its length at a fixed height, so it is a lower bound on `Lf` (and `Lr`) found by
+//!   bisection.
 //!
 //! `Δd = (Lr − Lf)/P` grows as `Lf` and `Lw` shrink and `Lr` takes the rest, and every lower
 //! bound on `Lf` grows with `H`: the optimum is `H = H_min`, `Lw = W`, `Lf` its least value,

@@ -159,17 +159,33 @@ fn a_binding_radius_sets_the_fall_and_is_met_exactly() {
 }
 
 #[test]
-fn a_line_next_to_a_smooth_piece_needs_sharp_corners() {
+fn a_line_next_to_a_smooth_piece_gets_its_fillets() {
     let laws = JumpLaws {
         rise: MotionLaw::Line,
         fall: MotionLaw::Cycloidal,
     };
-    assert!(optimize(&problem(laws, 1, 0.0002)).is_err());
+    // sharp corners: a = 2H / (2π r_in tan β_f) still, the rise a line of slope H / L_r
     let j = &optimize(&problem(laws, 1, 0.0)).unwrap().per_jumps[0];
     assert!(j.verified, "{:?}", j.checks);
-    // line rise: a = 2H / (2π r_in tan β_f) still, the rise a line of slope H / L_r
     let a_min = 2.0 * H / (TAU * R_IN * 80f64.to_radians().tan());
-    assert!((j.value.unwrap() - (1.0 - 2.0 * a_min)).abs() < 1e-9);
+    let sharp = 1.0 - 2.0 * a_min;
+    assert!((j.value.unwrap() - sharp).abs() < 1e-9);
+    // 0.2 mm fillets at the slope corner (crest) and the valley: verified, the law filleted
+    // (no sharp corner), within a little of the sharp optimum
+    let j = &optimize(&problem(laws, 1, 0.0002)).unwrap().per_jumps[0];
+    assert!(j.verified, "{:?}", j.checks);
+    let law = j.law.as_ref().unwrap();
+    assert!(law.corners().is_empty(), "{:?}", law.corners());
+    assert!(
+        j.fillets.iter().filter(|&&r| r > 0.0).count() >= 2,
+        "{:?}",
+        j.fillets
+    );
+    assert!(
+        (j.value.unwrap() - sharp).abs() < 2e-3,
+        "{} vs {sharp}",
+        j.value.unwrap()
+    );
 }
 
 /// Rocking amplitude of a k = 1 oscar law with the given shares.

@@ -119,9 +119,9 @@ const DWELL_FLAT_MM: f64 = 1e-5;
 ///   `ρ_B = max(min_blend, min_crest)` is the circle tangent to the line and to the curve;
 /// - the valley between the line and the dwell is a line-line fillet `ρ_V = min_blend`, whose
 ///   tangent length `ρ_V tan(α/2)` (`α` the line's slope angle) the dwell line gets on top of
-///   `min_dwell` (and a flat of [`DWELL_FLAT_MM`]), so the dwell left is at least `min_dwell`
-///   and the smooth piece meets the dwell tangentially at its other end (no slope corner in
-///   the valley, even with `min_dwell = 0`);
+///   `min_dwell` (and a flat of [`DWELL_FLAT_MM`], also with `ρ_V = 0`), so the dwell left is
+///   at least `min_dwell` and the smooth piece meets the dwell tangentially at its other end
+///   (no slope corner in the valley, even with `min_dwell = 0`);
 /// - the smooth piece's certified smallest radius meets `min_blend` and the crest need, as in
 ///   [`solve_sharp`] (which also makes the crest fillet fit on the curve's side).
 ///
@@ -144,13 +144,10 @@ fn solve_mixed(lp: &JumpLp, laws: &JumpLaws) -> LpOutcome {
     } else {
         lp.fall_ratio.first().copied().unwrap_or(1.0).min(1.0) * lp.fall_slope_max
     };
-    let dwell_for = |angle: f64| {
-        if valley > 0.0 {
-            lp.min_dwell + valley * (0.5 * angle).tan() + DWELL_FLAT_MM
-        } else {
-            lp.min_dwell
-        }
-    };
+    // with no valley fillet (a tip but `min_blend = 0`) the flat still keeps a dwell line
+    // between the line and the smooth piece: a sharp corner there would be a slope corner,
+    // which the exports cannot fit; a sharp corner between the line and the dwell they can
+    let dwell_for = |angle: f64| lp.min_dwell + valley * (0.5 * angle).tan() + DWELL_FLAT_MM;
     let mut h = target;
     let mut lw = dwell_for(steepest.atan());
     let mut last = None;
@@ -444,24 +441,43 @@ mod tests {
             (MotionLaw::Cycloidal, MotionLaw::Line),
         ] {
             let laws = JumpLaws { rise, fall };
-            for (crest, dwell) in [(0.0, 0.0), (0.31, 0.0), (0.31, 0.5)] {
-                let mut lp = lp(0.15);
+            for (blend, crest, dwell) in [
+                (0.15, 0.0, 0.0),
+                (0.15, 0.31, 0.0),
+                (0.15, 0.31, 0.5),
+                (0.0, 0.31, 0.0),
+            ] {
+                let mut lp = lp(blend);
                 lp.min_crest = crest;
                 lp.min_dwell = dwell;
                 let sharp = solved(solve_sharp(&lp, &laws));
                 let s = solved(solve(&lp, &laws));
                 let law = built(&s, &laws);
-                let what = format!("{rise:?}/{fall:?} crest {crest} dwell {dwell}");
+                let what = format!("{rise:?}/{fall:?} blend {blend} crest {crest} dwell {dwell}");
                 // the crest fillet lowers the top: the sharp height is raised to keep it
                 assert!(s.h > 10.0, "{what}: {}", s.h);
                 assert!((law.stroke() * 1e3 - 10.0).abs() <= 1e-9, "{what}");
-                // every corner filleted, no sharp one next to the smooth piece
-                assert!(law.corners().is_empty(), "{what}: {:?}", law.corners());
+                // every corner filleted (with no blend, only the one between the line and the
+                // dwell is sharp): none sharp next to the smooth piece
+                if blend > 0.0 {
+                    assert!(law.corners().is_empty(), "{what}: {:?}", law.corners());
+                } else {
+                    assert_eq!(law.corners().len(), 1, "{what}: {:?}", law.corners());
+                }
+                let segs = law.segments();
+                for c in law.corners() {
+                    let n = segs.len();
+                    for g in [&segs[c.joint], &segs[(c.joint + n - 1) % n]] {
+                        assert!(!matches!(g, camdesign::Segment::Smooth(_)), "{what}");
+                    }
+                }
                 let radii = law.radii();
-                let least = radii.min_convex.unwrap().min(radii.min_concave.unwrap()) * 1e3;
-                assert!(least >= 0.15, "{what}: {least}");
+                if blend > 0.0 {
+                    let least = radii.min_convex.unwrap().min(radii.min_concave.unwrap()) * 1e3;
+                    assert!(least >= blend, "{what}: {least}");
+                }
                 assert!(
-                    radii.min_convex.unwrap() * 1e3 >= 0.15f64.max(crest),
+                    radii.min_convex.unwrap() * 1e3 >= blend.max(crest),
                     "{what}"
                 );
                 // slopes within the lp's (at r_p, to round-off: the paper lp has no slack)

@@ -112,6 +112,14 @@ fn cycloidal_rise_and_fall_reach_the_analytic_optimum() {
             "{law} k = {k}: Δd {v}, analytic {expected}"
         );
         assert!((j.asymmetry.unwrap() - expected).abs() < 1e-9);
+        // the proven bound meets the closed form: the optimum is within 1e-6 of the best possible
+        let gap = j.bound.gap(v, false).expect("a bound for smooth laws");
+        assert!((-1e-9..=1e-6).contains(&gap), "{law} k = {k}: gap {gap}");
+        let overall = r.bound.gap(v, false).expect("an overall bound");
+        assert!(
+            (-1e-9..=1e-6).contains(&overall),
+            "{law} k = {k}: gap {overall}"
+        );
         // the verified law: no corner, the steepest fall at the limit, the laws per piece
         let law_out = j.law.as_ref().unwrap();
         assert!(law_out.corners().is_empty());

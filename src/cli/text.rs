@@ -139,16 +139,22 @@ pub fn optimize(r: &OptimizeReport, d: &Design) -> String {
         "camforge optimize: {} — objective {}\n\n",
         d.name, r.objective
     );
-    o += "k    status               value        asymmetry   evaluations  stop\n";
+    o += "k    status               value        asymmetry   bound        evaluations  search\n";
     for j in &r.per_jumps {
+        let bound = j.upper_bound.or(j.lower_bound);
         o += &format!(
-            "{:<4} {:<20} {:<12} {:<11} {:<12} {}\n",
+            "{:<4} {:<20} {:<12} {:<11} {:<12} {:<12} {}\n",
             j.jumps,
             j.status,
             j.value.map_or("—".into(), |v| format!("{v:.6}")),
             j.asymmetry.map_or("—".into(), |v| format!("{v:.6}")),
+            bound.map_or("—".into(), |v| format!("{v:.6}")),
             j.evaluations,
-            j.termination
+            if j.refinements == 0 {
+                "none (proven infeasible)".to_string()
+            } else {
+                format!("{} starts, {} refinements", j.starts, j.refinements)
+            }
         );
         if let Some(m) = &j.message {
             o += &format!("     {m}\n");
@@ -160,6 +166,18 @@ pub fn optimize(r: &OptimizeReport, d: &Design) -> String {
             r.value.unwrap_or(f64::NAN),
             r.preload_n.unwrap_or(0.0)
         );
+        o += &match (r.upper_bound.or(r.lower_bound), r.gap) {
+            (Some(b), Some(g)) => format!(
+                "proven bound: {} {b:.6} over every law of the family (gap {g:.2e}): {}\n",
+                if r.upper_bound.is_some() {
+                    "at most"
+                } else {
+                    "at least"
+                },
+                r.bound_note
+            ),
+            _ => format!("proven bound: none ({})\n", r.bound_note),
+        };
         o += "corners (θ deg, h mm, fillet mm):\n";
         for (p, b) in law.points.iter().zip(&law.blends_mm) {
             o += &format!("  {:>12.6} {:>10.6} {:>9.6}\n", p[0], p[1], b);

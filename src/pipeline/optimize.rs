@@ -152,7 +152,10 @@ pub fn pareto_csv(
     };
     let mut csv = format!("{key},status,value,jumps,asymmetry\n");
     for i in 0..points {
-        let limit = m0 * (1.0 - (1.0 - low) * i as f64 / (points - 1) as f64);
+        // the first point a hair above the free optimum's figure, which the search keeps a
+        // relative 1e-9 inside its limits: so the front starts at the free optimum itself
+        let limit = m0 * (1.0 - (1.0 - low) * i as f64 / (points - 1) as f64)
+            + if i == 0 { m0 * 1e-6 } else { 0.0 };
         let mut q = p.clone();
         match which {
             ParetoLimit::Ripple => q.limits.max_ripple_cv = Some(limit),

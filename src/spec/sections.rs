@@ -138,9 +138,7 @@ pub struct OptimizeSection {
     pub fall_segments: i64,
     /// Jump counts to try (default `[1, 2, 3]`).
     pub jumps: Option<JumpsSpec>,
-    /// Space-filling starts of the global search per jump count (default: 256 where a
-    /// design's figures are closed forms, 64 where they need the exact torque, a rocking
-    /// moment or a simulation).
+    /// Space-filling starts of the global search per jump count (default 256).
     pub starts: Option<i64>,
 }
 

@@ -178,6 +178,7 @@ fn example(family: Family, torque: Option<f64>) -> Problem {
             max_fall_angle: 80f64.to_radians(),
             max_rise_angle: 45f64.to_radians(),
             min_blend: 0.0003,
+            min_radius_margin: 0.0,
             min_dwell_fraction: 0.0,
             preload_min: 0.5,
             preload_max: 10.0,

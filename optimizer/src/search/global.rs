@@ -17,17 +17,13 @@ use crate::outcome::SearchStop;
 
 /// Nelder–Mead iteration budget of one refinement run.
 const MAX_ITERS: u64 = 200;
-/// Refinements started per limit set, from its best distinct starts: more where a design's
-/// figures are closed forms of the law (cheap), fewer where each needs the exact torque, a
-/// rocking moment or a simulation.
-const RUNS_PER_SET: (usize, usize) = (4, 4);
+/// Refinements started per limit set, from its best distinct starts.
+const RUNS_PER_SET: usize = 4;
 /// Weight of the normalised violation (and of a step outside the unit box) in a run's cost.
 const PENALTY: f64 = 10.0;
 
-/// The default number of space-filling starts (`[optimize] starts`) where a design's figures
-/// are closed forms of the law, and where they need the exact torque, a rocking moment or a
-/// simulation.
-pub const DEFAULT_STARTS: (usize, usize) = (256, 64);
+/// The default number of space-filling starts (`[optimize] starts`).
+pub const DEFAULT_STARTS: usize = 256;
 
 /// What the global search did for one jump count.
 #[derive(Debug, Clone)]
@@ -259,8 +255,8 @@ pub(super) enum Reach {
 pub(super) fn run(search: &Search, starts: Option<usize>, reach: Reach) -> GlobalRun {
     let cheap = search.cheap();
     let pick = |(a, b): (usize, usize)| if cheap { a } else { b };
-    let starts = starts.unwrap_or(pick(DEFAULT_STARTS));
-    let runs_per_set = pick(RUNS_PER_SET);
+    let starts = starts.unwrap_or(DEFAULT_STARTS);
+    let runs_per_set = RUNS_PER_SET;
     let space = Space::of(search);
     let d = space.dims();
     let points = if reach == Reach::Global {

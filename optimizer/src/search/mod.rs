@@ -282,8 +282,7 @@ fn jump_period(s: &JumpSolution) -> f64 {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct SearchSettings {
     /// Space-filling starts per jump count (`[optimize] starts`), besides the box's corners
-    /// and centre; `None` for the default ([`DEFAULT_STARTS`]: more where a design's figures
-    /// are cheap closed forms).
+    /// and centre; `None` for the default ([`DEFAULT_STARTS`]).
     pub starts: Option<usize>,
 }
 

@@ -590,6 +590,12 @@ fn verification_section(md: &mut Md, d: &ReportData) {
     if !v.source.is_empty() {
         md.line(&format!("Checked by: {}.", v.source.trim_end_matches('.')));
     }
+    if !v.optimality.is_empty() {
+        md.line(&format!(
+            "Optimality: {}.",
+            v.optimality.trim_end_matches('.')
+        ));
+    }
     if !v.checks.is_empty() {
         let rows: Vec<Vec<String>> = v
             .checks

@@ -153,6 +153,7 @@ fn filled() -> ReportData {
         ..TorqueReport::default()
     });
     d.verification = Some(Verification {
+        optimality: String::new(),
         source: "re-analysed from scratch after optimisation".into(),
         objective: "asymmetry".into(),
         binding: vec![
@@ -298,6 +299,7 @@ fn check_relation_and_unit_from_the_limit_key() {
     assert_eq!(bad.relation, Relation::Condition);
     let mut d = minimal();
     d.verification = Some(Verification {
+        optimality: String::new(),
         checks: vec![bad],
         ..Verification::default()
     });
@@ -350,6 +352,7 @@ fn report_verdicts_and_escaping() {
     d.verification = Some(Verification::default());
     assert_eq!(d.verdict(), "no limits were set: nothing to verify");
     d.verification = Some(Verification {
+        optimality: String::new(),
         checks: vec![Check {
             limit: "stroke".into(),
             value: 10.0,

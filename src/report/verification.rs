@@ -96,6 +96,9 @@ pub struct Verification {
     pub checks: Vec<Check>,
     /// The limits that bind at the optimum (empty = none, or not optimised).
     pub binding: Vec<BindingOut>,
+    /// How far the optimum is from the best possible: its value against the proven bound, in
+    /// words (empty when it was not optimised).
+    pub optimality: String,
 }
 
 impl Verification {
@@ -120,6 +123,32 @@ impl Verification {
                 .map(|c| Check::from_limit_key(&c.limit, c.value, c.bound, c.ok))
                 .collect(),
             binding: r.binding.clone(),
+            optimality: optimality(r),
         }
+    }
+}
+
+/// The optimum against its proven bound, in words.
+fn optimality(r: &OptimizeReport) -> String {
+    let Some(v) = r.value else {
+        return String::new();
+    };
+    let fig = |x: f64| crate::format::fixed(x, 6);
+    match (r.upper_bound.or(r.lower_bound), r.gap) {
+        (Some(b), Some(g)) => format!(
+            "the optimum's {} {} against a proven bound of {} over every law of the family \
+             (gap {}); the bound: {}",
+            r.objective,
+            fig(v),
+            fig(b),
+            crate::format::significant(g.max(0.0)),
+            r.bound_note.trim_end_matches('.')
+        ),
+        _ => format!(
+            "the optimum's {} {}; no proven bound ({})",
+            r.objective,
+            fig(v),
+            r.bound_note.trim_end_matches('.')
+        ),
     }
 }

@@ -10,6 +10,8 @@
 
 use argmin::core::{CostFunction, Error as ArgminError, Executor, State};
 use argmin::solver::neldermead::NelderMead;
+use std::sync::Mutex;
+
 use rayon::prelude::*;
 
 use super::point::{Search, limit};
@@ -160,33 +162,67 @@ fn radical_inverse(mut k: u64, base: u64) -> f64 {
 
 /// A run's cost: minus the score of the point's best design under the run's limits, plus the
 /// penalty of their violation and of a step outside the unit box.
+/// It also keeps the best point it met that meets the problem's own limits (`full`), where a
+/// finishing polish starts.
 struct RunCost<'s, 'a> {
     search: &'s Search<'a>,
     space: &'s Space,
     mask: u8,
+    full: u8,
+    best: Mutex<Option<(f64, Vec<f64>)>>,
 }
 
-impl RunCost<'_, '_> {
+impl<'s, 'a> RunCost<'s, 'a> {
+    fn new(search: &'s Search<'a>, space: &'s Space, mask: u8, full: u8) -> Self {
+        RunCost {
+            search,
+            space,
+            mask,
+            full,
+            best: Mutex::new(None),
+        }
+    }
+
     fn at(&self, p: &[f64]) -> f64 {
         let outside: f64 = p.iter().map(|&x| (x - x.clamp(0.0, 1.0)).abs()).sum();
         let alts = self.search.point(&self.space.full(p));
+        if outside == 0.0
+            && let Some(f) = self.search.assess(&alts, self.full)
+            && f.violation == 0.0
+            && f.score > -1e2
+        {
+            let mut best = self.best.lock().expect("no panic holds the lock");
+            // ties by the point, so the record does not depend on the order of evaluation
+            let better = best
+                .as_ref()
+                .is_none_or(|(s, q)| f.score > *s || (f.score == *s && p < q.as_slice()));
+            if better {
+                *best = Some((f.score, p.to_vec()));
+            }
+        }
         match self.search.assess(&alts, self.mask) {
             None => 1e3 + outside,
             Some(a) => -a.score + PENALTY * a.violation + PENALTY * outside,
         }
     }
-}
 
-impl CostFunction for RunCost<'_, '_> {
-    type Param = Vec<f64>;
-    type Output = f64;
-    fn cost(&self, p: &Vec<f64>) -> Result<f64, ArgminError> {
-        Ok(self.at(p))
+    fn best(self) -> Option<(f64, Vec<f64>)> {
+        self.best.into_inner().expect("no panic holds the lock")
     }
 }
 
-/// One Nelder–Mead refinement from `start` (active coordinates) with initial steps `step`.
-fn refine(search: &Search, space: &Space, mask: u8, start: &[f64], step: f64) -> SearchStop {
+/// The best point a run met that meets the problem's limits: its score and active coordinates.
+type RunBest = Option<(f64, Vec<f64>)>;
+
+/// One Nelder–Mead refinement from `start` (active coordinates) with initial steps `step`,
+/// under the limits `mask`; with the best point it met that meets the limits `full`.
+fn refine(
+    search: &Search,
+    space: &Space,
+    (mask, full): (u8, u8),
+    start: &[f64],
+    step: f64,
+) -> (SearchStop, RunBest) {
     let d = start.len();
     let mut simplex = vec![start.to_vec()];
     for i in 0..d {
@@ -198,13 +234,12 @@ fn refine(search: &Search, space: &Space, mask: u8, start: &[f64], step: f64) ->
         };
         simplex.push(v);
     }
-    let cost = RunCost {
-        search,
-        space,
-        mask,
-    };
-    match NelderMead::new(simplex).with_sd_tolerance(1e-11) {
-        Ok(nm) => match Executor::new(cost, nm)
+    let cost = RunCost::new(search, space, mask, full);
+    // the start itself is a point of the run
+    cost.at(start);
+    let cost = std::sync::Arc::new(cost);
+    let stop = match NelderMead::new(simplex).with_sd_tolerance(1e-11) {
+        Ok(nm) => match Executor::new(Shared(std::sync::Arc::clone(&cost)), nm)
             .configure(|s| s.max_iters(MAX_ITERS))
             .run()
         {
@@ -212,7 +247,49 @@ fn refine(search: &Search, space: &Space, mask: u8, start: &[f64], step: f64) ->
             Err(e) => SearchStop::Error(e.to_string()),
         },
         Err(e) => SearchStop::Error(format!("setup: {e}")),
+    };
+    let best = std::sync::Arc::try_unwrap(cost)
+        .ok()
+        .and_then(RunCost::best);
+    (stop, best)
+}
+
+/// A run's cost shared with the executor (which takes its problem by value).
+struct Shared<'s, 'a>(std::sync::Arc<RunCost<'s, 'a>>);
+
+impl CostFunction for Shared<'_, '_> {
+    type Param = Vec<f64>;
+    type Output = f64;
+    fn cost(&self, p: &Vec<f64>) -> Result<f64, ArgminError> {
+        Ok(self.0.at(p))
     }
+}
+
+/// The finish from one start: a Nelder–Mead polish under the problem's limits, then coordinate
+/// sweeps (a scan of each coordinate with the others fixed, and a golden-section search
+/// between the scan points around its best), which reach the cusps that a piecewise objective
+/// such as the ripple has along the lines where a span is a whole number of slider spacings.
+///
+/// It scores under the limits `mask` of the set whose runs found the start (so that a problem
+/// with one more limit, which repeats that set, repeats this finish exactly), and keeps the
+/// best point that meets the problem's limits `full`.
+fn finish(
+    search: &Search,
+    space: &Space,
+    (mask, full): (u8, u8),
+    start: &[f64],
+    step: f64,
+    scan: usize,
+) -> (Vec<SearchStop>, usize) {
+    let (stop, best) = refine(search, space, (mask, full), start, step);
+    let mut p = best.map_or_else(|| start.to_vec(), |b| b.1);
+    let cost = RunCost::new(search, space, mask, full);
+    for _ in 0..SWEEPS {
+        for i in 0..space.dims() {
+            sweep(&cost, &mut p, i, scan);
+        }
+    }
+    (vec![stop], 1 + SWEEPS)
 }
 
 /// The limit sets the refinements score against: the problem's, none (the free optimum), and
@@ -286,43 +363,52 @@ pub(super) fn run(search: &Search, starts: Option<usize>, reach: Reach) -> Globa
             }
         }
     }
-    let mut stops: Vec<SearchStop> = runs
+    let done: Vec<(SearchStop, RunBest)> = runs
         .par_iter()
-        .map(|(mask, start, step)| refine(search, &space, *mask, start, *step))
+        .map(|(mask, start, step)| refine(search, &space, (*mask, active), start, *step))
         .collect();
-    // a last refinement under the problem's limits from the best design met so far: a
-    // Nelder–Mead polish, then coordinate sweeps (a scan of each coordinate with the others
-    // fixed, and a golden-section search between the scan points around its best), which
-    // reach the cusps that a piecewise objective such as the ripple has along the lines
-    // where a span is a whole number of slider spacings
+    let mut stops: Vec<SearchStop> = done.iter().map(|d| d.0.clone()).collect();
     let mut refinements = runs.len();
-    let best_start = |search: &Search| {
-        search.best_feasible(active, 1).into_iter().next().map(|b| {
+    // the finish from the best point of each limit set's runs that meets the problem's limits
+    // (and, for a re-optimisation, from the best design of the cache): so a problem with one
+    // more limit, which its optimum meets, repeats the finish of the problem without it
+    let mut finishes: Vec<(u8, Vec<f64>)> = Vec::new();
+    for mask in limit_sets(active) {
+        let best = runs
+            .iter()
+            .zip(&done)
+            .filter(|(r, _)| r.0 == mask)
+            .filter_map(|(_, d)| d.1.clone())
+            .fold(None::<(f64, Vec<f64>)>, |acc, b| match acc {
+                Some(a) if a.0 > b.0 || (a.0 == b.0 && a.1 <= b.1) => Some(a),
+                _ => Some(b),
+            });
+        if let Some((_, p)) = best
+            && !finishes.contains(&(mask, p.clone()))
+        {
+            finishes.push((mask, p));
+        }
+    }
+    if finishes.is_empty()
+        && let Some(b) = search.best_feasible(active, 1).into_iter().next()
+    {
+        finishes.push((
+            active,
             space
                 .active
                 .iter()
                 .map(|&k| f64::from_bits(b.key[k]))
-                .collect::<Vec<f64>>()
-        })
-    };
-    if let Some(start) = best_start(search) {
-        stops.push(refine(search, &space, active, &start, 0.25 * step));
-        refinements += 1;
+                .collect(),
+        ));
     }
     let scan = pick(SCAN_POINTS);
-    for _ in 0..SWEEPS {
-        let Some(mut p) = best_start(search) else {
-            break;
-        };
-        let cost = RunCost {
-            search,
-            space: &space,
-            mask: active,
-        };
-        for i in 0..d {
-            sweep(&cost, &mut p, i, scan);
-        }
-        refinements += 1;
+    let finished: Vec<(Vec<SearchStop>, usize)> = finishes
+        .par_iter()
+        .map(|(mask, p)| finish(search, &space, (*mask, active), p, 0.25 * step, scan))
+        .collect();
+    for (s, n) in finished {
+        stops.extend(s);
+        refinements += n;
     }
     GlobalRun {
         stops,

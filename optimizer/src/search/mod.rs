@@ -553,7 +553,6 @@ fn overall_bound(problem: &Problem, per_jumps: &[JumpResult]) -> ObjectiveBound 
 /// Optimises every jump count of the problem. Finite-difference gains of binding nonlinear
 /// limits are filled by re-optimising with the limit relaxed by 2 % (a local polish from the
 /// first search's designs, which the relaxed problem shares).
-
 pub fn optimize(problem: &Problem) -> Result<OptimizeResult, OptimizeError> {
     optimize_with(problem, &SearchSettings::default())
 }

@@ -106,6 +106,20 @@ fn bench(c: &mut Criterion) {
     g.bench_function("fall_chain_k1-3_torque_limited", |b| {
         b.iter(|| optimize(black_box(&chain)).unwrap().best)
     });
+    // tests/cases/optimiser/brake-slack-with.toml: a drive limit that binds and a brake limit
+    // that is slack at the optimum, massless frictionless sliders, one preload, k = 1
+    let mut brake = problem(Family::FallChain { segments: 3 }, Some(0.3));
+    brake.jumps = vec![1];
+    brake.capsule.loads.mass = 0.0;
+    brake.capsule.loads.guide_friction = 0.0;
+    brake.limits.max_fall_angle = 75f64.to_radians();
+    brake.limits.preload_min = 2.0;
+    brake.limits.preload_max = 2.0;
+    brake.limits.min_separation_margin = None;
+    brake.limits.max_brake_torque = Some(0.4);
+    g.bench_function("brake_slack_k1", |b| {
+        b.iter(|| optimize(black_box(&brake)).unwrap().best)
+    });
     g.finish();
     // the proven bound on Δd for one jump count (`examples/oscar-optimize.toml` and
     // `examples/oscar-torque-limited.toml`'s geometric limits)

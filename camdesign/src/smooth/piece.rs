@@ -30,12 +30,16 @@ pub struct Smooth {
     pub law: MotionLaw,
 }
 
-/// A node of the branch and bound of [`Smooth::min_radius`]: `g = |κ|` and `g'` at `u`.
+/// A node of the branch and bound of [`Smooth::min_radius`]: `g = |κ|` and `g'` at `u`, and
+/// the law's `f'`, `|f''|`, `|f'''|` there (for the cell's own bound of `|κ_uu|`).
 #[derive(Debug, Clone, Copy)]
 struct Node {
     u: f64,
     g: f64,
     dg: f64,
+    f1: f64,
+    f2: f64,
+    f3: f64,
 }
 
 /// A certified enclosure of the smallest radius of curvature of a piece.
@@ -137,7 +141,7 @@ impl Smooth {
     /// The curvature in the variable `u` and its `u`-derivative: with `a = Δh/Δs²`,
     /// `m = Δh/Δs`, `q = 1 + m² f'²`: `κ = a f'' q^{-3/2}`,
     /// `dκ/du = a (f''' q^{-3/2} − 3 m² f' f''² q^{-5/2})`.
-    fn kappa_u(&self, u: f64) -> (f64, f64) {
+    fn kappa_u(&self, u: f64) -> (f64, f64, LawValue) {
         let l = self.s1 - self.s0;
         let m = self.rise() / l;
         let a = m / l;
@@ -147,22 +151,28 @@ impl Smooth {
         (
             a * v.f2 / q15,
             a * (v.f3 / q15 - 3.0 * m * m * v.f1 * v.f2 * v.f2 / (q15 * q)),
+            v,
         )
     }
 
-    /// Bound of `|d²κ/du²|` (a.e.): differentiating `dκ/du` and using `q ≥ 1` and
-    /// `m |f'| q^{-1/2} ≤ 1`,
-    /// `|κ_uu| ≤ |a| (sup|f''''| + 9 |m| c_a c_j + 18 m² c_a³)`.
-    fn kappa_uu_bound(&self) -> f64 {
+    /// Bound of `|d²κ/du²|` (a.e.) on a cell `[a, b] ⊂ [0, ½]`. Differentiating `dκ/du`,
+    /// `κ_uu = a (f'''' q^{-3/2} − 9 m² f' f'' f''' q^{-5/2} − 3 m² f''³ q^{-5/2}
+    /// + 15 m⁴ f'² f''³ q^{-7/2})`. On `[0, ½]` `f'' ≥ 0`, so `f' ≥ 0` grows: `f' ≤ F1 = f'(b)`
+    /// and `q ≥ Q = 1 + m² f'(a)²`; with `F2`, `F3` bounds of `|f''|`, `|f'''|` on the cell,
+    /// `c₄` = [`MotionLaw::fourth_derivative_bound`] and `m² f'² ≤ q`,
+    /// `|κ_uu| ≤ |a| (c₄ Q^{-3/2} + 9 F2 F3 min(m² F1 Q^{-5/2}, |m| Q^{-2}) + 18 m² F2³ Q^{-5/2})`.
+    /// With `Q = 1` and the law's global constants this is the piece's global bound; the local
+    /// one is far smaller on a steep piece, whose curvature peaks where `f''` is small.
+    fn kappa_uu_bound(&self, f1_min: f64, f1_max: f64, f2_max: f64, f3_max: f64) -> f64 {
         let l = self.s1 - self.s0;
         let m = self.rise() / l;
         let a = m / l;
-        let (ca, cj, c4) = (
-            self.law.peak_acceleration(),
-            self.law.peak_jerk(),
-            self.law.fourth_derivative_bound(),
-        );
-        a.abs() * (c4 + 9.0 * m.abs() * ca * cj + 18.0 * m * m * ca.powi(3))
+        let c4 = self.law.fourth_derivative_bound();
+        let q = 1.0 + m * m * f1_min * f1_min;
+        let q15 = q * q.sqrt();
+        let q25 = q15 * q;
+        let cross = (m * m * f1_max / q25).min(m.abs() / (q * q));
+        a.abs() * (c4 / q15 + 9.0 * f2_max * f3_max * cross + 18.0 * m * m * f2_max.powi(3) / q25)
     }
 
     /// Certified smallest radius of curvature of the piece in the developed plane, with the
@@ -171,8 +181,9 @@ impl Smooth {
     /// Every law is point symmetric, so `κ(s0 + s1 − s) = −κ(s)`: the crest and the valley
     /// have the same smallest radius, and on the first half `κ` has the sign of `Δh`
     /// (`f'' ≥ 0` on `[0, ½]`). The maximum of `g = |κ|` on `u ∈ [0, ½]` is found by branch
-    /// and bound: on a cell `[a, b]` of width `w`, with `M` the bound of
-    /// `|κ_uu|` above, `g ≤ max(g(a) + max(g'(a), 0) w/2, g(b) + max(−g'(b), 0) w/2) + M w²/8`
+    /// and bound: on a cell `[a, b]` of width `w`, with `M` the cell's bound of
+    /// `|κ_uu|` above (from `f'`, `|f''|`, `|f'''|` at its ends and the law's breaks inside),
+    /// `g ≤ max(g(a) + max(g'(a), 0) w/2, g(b) + max(−g'(b), 0) w/2) + M w²/8`
     /// (Taylor from the nearer end), so cells whose bound is below the best value found are
     /// discarded and the rest halved. The result holds up to the rounding of the `f64`
     /// evaluation (relative ~1e-15). Returns an infinite radius for a straight piece.
@@ -192,14 +203,33 @@ impl Smooth {
         };
         let sign = self.rise().signum();
         let node = |u: f64| {
-            let (k, dk) = self.kappa_u(u);
+            let (k, dk, v) = self.kappa_u(u);
             Node {
                 u,
                 g: sign * k,
                 dg: sign * dk,
+                f1: v.f1,
+                f2: v.f2.abs(),
+                f3: v.f3.abs(),
             }
         };
-        let big_m = self.kappa_uu_bound();
+        // the largest |f''| (|f'''|) over a cell is at an end or at one of the law's breaks
+        // inside it, where it stops being monotone (`acceleration_breaks`, `jerk_breaks`)
+        let inner = |u: f64| u > 0.0 && u < 0.5;
+        let f2_breaks: Vec<(f64, f64)> = (self.law.acceleration_breaks().into_iter())
+            .filter(|&u| inner(u))
+            .map(|u| (u, self.law.eval(u).f2.abs()))
+            .collect();
+        let f3_breaks: Vec<(f64, f64)> = (self.law.jerk_breaks().into_iter())
+            .filter(|&u| inner(u))
+            .map(|u| (u, self.law.eval(u).f3.abs()))
+            .collect();
+        let cell_max = |breaks: &[(f64, f64)], a: f64, b: f64, ends: f64| {
+            breaks
+                .iter()
+                .filter(|(u, _)| *u > a && *u < b)
+                .fold(ends, |m, (_, v)| m.max(*v))
+        };
         let n0 = 64usize;
         let mut best = (0.0f64, 0.0f64);
         let mut pts = Vec::with_capacity(n0 + 1);
@@ -213,6 +243,9 @@ impl Smooth {
         let mut stack: Vec<(Node, Node)> = pts.windows(2).map(|w| (w[0], w[1])).collect();
         let bound = |a: &Node, b: &Node| {
             let w = b.u - a.u;
+            let f2 = cell_max(&f2_breaks, a.u, b.u, a.f2.max(b.f2));
+            let f3 = cell_max(&f3_breaks, a.u, b.u, a.f3.max(b.f3));
+            let big_m = self.kappa_uu_bound(a.f1.max(0.0), b.f1.max(a.f1), f2, f3);
             let left = a.g + a.dg.max(0.0) * 0.5 * w;
             let right = b.g + (-b.dg).max(0.0) * 0.5 * w;
             left.max(right) + big_m * w * w / 8.0

@@ -41,9 +41,9 @@
 
 use std::f64::consts::TAU;
 
+use crate::curve::LiftCurve;
 use crate::error::LawError;
 use crate::law::CamLaw;
-use crate::curve::LiftCurve;
 use crate::segment::Segment;
 
 use super::exact::EXTREME_TOLERANCE;
@@ -185,13 +185,15 @@ impl Group {
     }
 
     /// Whether `b` has the shape of `a` (an arc of the same radius and bend, a piece of the
-    /// same law, rise and length within [`SAME_POSITION`] relative), with what its `h''` may
+    /// same law, rise within [`SAME_POSITION`] of itself and length within [`SAME_POSITION`]
+    /// of the revolution's length `period`: a short piece's length is the difference of two
+    /// abscissae of the revolution, so its own round-off is relative to that), with what its `h''` may
     /// differ by: `(shift, scale)` such that `|h''_b − h''_a| ≤ shift sup|h'''| + scale
     /// sup|h''|` at equal positions. A smooth piece's `h'' = Δh f''((s − s₀)/Δs)/Δs²` moves by
     /// `|δΔh/Δh| + 2|δΔs/Δs|` of itself (3 allows for the second order) and its argument by at
     /// most `|δΔs|` along `s`. Arcs must have bitwise the same radius (at a steep end `h''` is
     /// too sensitive to it).
-    fn likeness(a: &Segment, b: &Segment) -> Option<(f64, f64)> {
+    fn likeness(a: &Segment, b: &Segment, period: f64) -> Option<(f64, f64)> {
         match (a, b) {
             (Segment::Arc(x), Segment::Arc(y)) => {
                 (x.radius == y.radius && x.bend == y.bend).then_some((0.0, 0.0))
@@ -200,7 +202,7 @@ impl Group {
                 let (rx, ry) = (x.piece.rise(), y.piece.rise());
                 let (lx, ly) = (x.piece.s1 - x.piece.s0, y.piece.s1 - y.piece.s0);
                 let (dr, dl) = ((rx - ry).abs() / rx.abs(), (lx - ly).abs() / lx);
-                (dr <= SAME_POSITION && dl <= SAME_POSITION)
+                (dr <= SAME_POSITION && (lx - ly).abs() <= SAME_POSITION * period)
                     .then_some(((lx - ly).abs(), dr + 3.0 * dl))
             }
             _ => None,
@@ -287,7 +289,7 @@ impl RockingSweep {
                 let tol = SAME_POSITION * period;
                 let found = groups.iter_mut().find_map(|g| {
                     let p = Group::position(&g.seg, g.off)?;
-                    let (shift, scale) = Group::likeness(&g.seg, &seg)?;
+                    let (shift, scale) = Group::likeness(&g.seg, &seg, period)?;
                     ((p - pos).abs() <= tol).then_some((g, (p - pos).abs() + shift, scale))
                 });
                 match found {
@@ -318,7 +320,10 @@ impl RockingSweep {
         }
     }
 
-    /// `M` at θ on an interval, and the gross moment `Σ |U_g| |h''_g|` scaled.
+    /// `M` at θ on an interval, and the gross moment `Σ_i |h''_i|` over the sliders (each
+    /// group's `|h''_g|` times its members, not times `|U_g|`: a group whose unit vectors
+    /// cancel still moves its sliders, and [`GROSS_FLOOR`] of that is what round-off resolves),
+    /// scaled.
     fn eval(&self, iv: &Interval, theta: f64) -> ((f64, f64), f64) {
         let (mut x, mut y, mut gross) = (0.0, 0.0, 0.0);
         for g in &iv.groups {
@@ -331,7 +336,7 @@ impl RockingSweep {
             };
             x += a * g.u.0;
             y += a * g.u.1;
-            gross += a.abs() * g.u.0.hypot(g.u.1);
+            gross += a.abs() * g.members as f64;
         }
         ((self.scale * x, self.scale * y), self.scale * gross)
     }

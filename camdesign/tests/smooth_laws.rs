@@ -349,6 +349,39 @@ fn harmonic_min_radius_closed_form() {
 }
 
 #[test]
+fn piece_min_radius_of_steep_pieces_is_certified_tight() {
+    // 100 mm over 0.2° at r_p = 10 mm (mean slope 2865) and 10 mm over 1.75 µm (a 360-jump
+    // cam's fall): the curvature peaks near u ~ 1/m, where f'' is small; the enclosure must
+    // still close to its tolerance (a global bound of κ_uu left it open at the evaluation
+    // budget)
+    for (len, dh) in [(0.2f64.to_radians() * 0.01, 0.1), (1.745e-6, -0.01)] {
+        for law in SMOOTH {
+            let p = Smooth::new(0.0, 0.0, len, dh, law).unwrap();
+            let r = p.min_radius(RADIUS_REL_TOLERANCE);
+            assert!(r.upper - r.lower <= 2e-9 * r.upper, "{law}: {r:?}");
+            // a grid dense near both ends, where the steep piece bends most
+            let sampled = (1..=20_000)
+                .flat_map(|i| {
+                    let u = 0.5 * (i as f64 / 20_000.0).powi(4);
+                    [u, 1.0 - u]
+                })
+                .map(|u| 1.0 / p.curvature(u * len).abs())
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                r.lower <= sampled,
+                "{law}: lower {} above {sampled}",
+                r.lower
+            );
+            assert!(
+                r.upper <= sampled * (1.0 + 1e-9),
+                "{law}: {} vs {sampled}",
+                r.upper
+            );
+        }
+    }
+}
+
+#[test]
 fn offset_is_normal_at_signed_distance_and_folds_are_refused() {
     for law in SMOOTH {
         // a fall: its crest is on the first half, its valley on the second

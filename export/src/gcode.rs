@@ -3,7 +3,8 @@
 //! # The program
 //!
 //! - Words: `G21` (mm), `G90` (absolute), `G94`/`G93` (feed per minute / inverse time),
-//!   `G0`, `G1`, `F`, `M30`; `A` in degrees, `Z` in mm, both with [`DECIMALS`] decimals; a
+//!   `G0`, `G1`, `F`, `M30`; `A` in degrees, `Z` in mm, both with [`DECIMALS`] decimals, `F`
+//!   with as many more as keep [`FEED_DIGITS`] significant digits; a
 //!   header of `(…)` comments (printable ASCII, no nested parentheses).
 //! - `A` is the cam angle θ under the tool: the part sits on the rotary axis with its own axis
 //!   on it, and `A+` must turn it so that θ under the fixed tool grows — clockwise seen from
@@ -101,6 +102,21 @@ fn word(v: f64) -> String {
     }
 }
 
+/// Significant digits an `F` word keeps at least: a slow feed or a long move gives an
+/// inverse-time `F` below 1, which [`DECIMALS`] decimals alone would round to `F0.00000`.
+pub const FEED_DIGITS: i32 = 5;
+
+/// An `F` word (or the header's feed): plain decimal, as RS-274 has no exponent, with
+/// [`DECIMALS`] decimals or more, so that it keeps [`FEED_DIGITS`] significant digits.
+fn feed_word(v: f64) -> String {
+    let decimals = if v > 0.0 && v.is_finite() {
+        (FEED_DIGITS - 1 - v.log10().floor() as i32).max(DECIMALS)
+    } else {
+        DECIMALS
+    };
+    format!("{:.*}", decimals as usize, v)
+}
+
 /// The program (see the [module docs](self)) for the rows of `table`, the tool path of the
 /// cam surface whose lowest point is `params.base_height` above the bottom face.
 ///
@@ -181,7 +197,7 @@ pub fn program(table: &Table, params: &GcodeParams) -> Result<String, ExportErro
         ),
         format!(
             "feed {} mm/min along the path at r_p, as G93 inverse time",
-            word(feed).trim_end_matches('0').trim_end_matches('.')
+            feed_word(feed).trim_end_matches('0').trim_end_matches('.')
         ),
         format!(
             "safe Z {}: {} mm above the highest tool centre",
@@ -197,7 +213,7 @@ pub fn program(table: &Table, params: &GcodeParams) -> Result<String, ExportErro
     let _ = writeln!(p, "G0 Z{}", word(safe));
     let _ = writeln!(p, "G0 A{}", word(first.theta.to_degrees()));
     let _ = writeln!(p, "G0 Z{}", word(z(first.axial) + APPROACH * 1e3));
-    let _ = writeln!(p, "G1 Z{} F{}", word(z(first.axial)), word(feed));
+    let _ = writeln!(p, "G1 Z{} F{}", word(z(first.axial)), feed_word(feed));
     let _ = writeln!(p, "G93");
     // the words of each row; a row that rounds to the words of the one before is left out
     let mut last = (word(first.theta.to_degrees()), word(z(first.axial)));
@@ -210,7 +226,7 @@ pub fn program(table: &Table, params: &GcodeParams) -> Result<String, ExportErro
         let next: (f64, f64) = (a.parse().unwrap_or(0.0), zw.parse().unwrap_or(0.0));
         // the move's length in the developed plane at r_p, mm, and its minutes at the feed
         let len = ((next.0 - at.0).to_radians() * rp * 1e3).hypot(next.1 - at.1);
-        let _ = writeln!(p, "G1 A{a} Z{zw} F{}", word(feed / len));
+        let _ = writeln!(p, "G1 A{a} Z{zw} F{}", feed_word(feed / len));
         last = (a, zw);
         at = next;
     }
@@ -224,6 +240,16 @@ pub fn program(table: &Table, params: &GcodeParams) -> Result<String, ExportErro
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn feed_word_keeps_significant_digits() {
+        assert_eq!(feed_word(20.0), "20.00000");
+        assert_eq!(feed_word(0.5), "0.50000");
+        assert_eq!(feed_word(0.012345678), "0.012346");
+        // 1e-7 mm/min over a 0.1 mm move: F = 1e-6 per minute, not F0.00000
+        assert_eq!(feed_word(1e-6), "0.0000010000");
+        assert_eq!(feed_word(1e-7), "0.00000010000");
+    }
 
     #[test]
     fn word_rounds_to_the_decimals_without_negative_zero() {

@@ -71,8 +71,10 @@ pub fn write_dir(out: &Path, files: &[OutputFile], force: bool) -> anyhow::Resul
         .ok_or_else(|| OutputError(format!("--out {}: not a directory name", out.display())))?;
     let name = name.to_string_lossy();
     let tmp = super::cleanup::fresh_temp(&parent, &name, "tmp");
+    // missing parents are made, like `mkdir -p` (the README's `--out out/NAME` needs it), and
+    // removed again if the run fails (a failed run leaves nothing)
+    let made = missing_ancestors(&parent);
     let result = (|| -> std::io::Result<()> {
-        // missing parents are made, like `mkdir -p` (the README's `--out out/NAME` needs it)
         std::fs::create_dir_all(&parent)?;
         if tmp.exists() {
             std::fs::remove_dir_all(&tmp)?;
@@ -95,7 +97,58 @@ pub fn write_dir(out: &Path, files: &[OutputFile], force: bool) -> anyhow::Resul
     super::cleanup::release(&tmp);
     if let Err(e) = result {
         let _ = std::fs::remove_dir_all(&tmp);
-        return Err(OutputError(format!("cannot write {}: {e}", out.display())).into());
+        // deepest first, and only while empty: what another process put there stays
+        for dir in &made {
+            let _ = std::fs::remove_dir(dir);
+        }
+        return Err(OutputError(format!(
+            "cannot write {}: {}",
+            out.display(),
+            crate::error::io_words(&e)
+        ))
+        .into());
     }
     Ok(())
+}
+
+/// The ancestors of `dir` (itself included) that do not exist, deepest first: what
+/// `create_dir_all(dir)` would make.
+fn missing_ancestors(dir: &Path) -> Vec<PathBuf> {
+    dir.ancestors()
+        .filter(|p| !p.as_os_str().is_empty())
+        .take_while(|p| std::fs::symlink_metadata(p).is_err())
+        .map(Path::to_path_buf)
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn write_dir_failure_removes_the_parents_it_made() {
+        let root = std::env::temp_dir().join(format!("camforge-parents-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        std::fs::create_dir_all(&root).unwrap();
+        let out = root.join("a/b/c");
+        // a file in a subdirectory that does not exist: the write fails after the parents
+        // `a` and `a/b` were made
+        let files = [OutputFile {
+            name: "missing/x.txt".into(),
+            bytes: b"x".to_vec(),
+        }];
+        let err = write_dir(&out, &files, false).unwrap_err().to_string();
+        assert!(err.contains("no such file"), "{err}");
+        assert!(!err.contains("os error"), "{err}");
+        assert!(!root.join("a").exists(), "the parent a/ was left behind");
+        assert!(root.exists(), "an existing parent was removed");
+        // the same output with good files: written, parents made
+        let good = [OutputFile {
+            name: "x.txt".into(),
+            bytes: b"x".to_vec(),
+        }];
+        write_dir(&out, &good, false).unwrap();
+        assert!(out.join("x.txt").is_file());
+        std::fs::remove_dir_all(&root).unwrap();
+    }
 }

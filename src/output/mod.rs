@@ -36,7 +36,12 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     cleanup::release(&tmp);
     if let Err(e) = result {
         let _ = std::fs::remove_file(&tmp);
-        return Err(OutputError(format!("cannot write {}: {e}", path.display())).into());
+        return Err(OutputError(format!(
+            "cannot write {}: {}",
+            path.display(),
+            crate::error::io_words(&e)
+        ))
+        .into());
     }
     Ok(())
 }
@@ -58,7 +63,11 @@ pub fn print(text: &str) -> anyhow::Result<()> {
     match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
         Ok(()) => Ok(()),
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-        Err(e) => Err(OutputError(format!("cannot write to standard output: {e}")).into()),
+        Err(e) => Err(OutputError(format!(
+            "cannot write to standard output: {}",
+            crate::error::io_words(&e)
+        ))
+        .into()),
     }
 }
 

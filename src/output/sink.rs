@@ -41,8 +41,13 @@ impl Sink {
                 },
             });
         };
-        let cannot =
-            |e: std::io::Error| OutputError(format!("cannot write {}: {e}", path.display()));
+        let cannot = |e: std::io::Error| {
+            OutputError(format!(
+                "cannot write {}: {}",
+                path.display(),
+                crate::error::io_words(&e)
+            ))
+        };
         let dir = match path.parent() {
             Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
             _ => PathBuf::from("."),
@@ -127,12 +132,21 @@ fn stdout_error(e: std::io::Error, gone: &mut bool) -> anyhow::Result<()> {
         Ok(())
     } else {
         *gone = true;
-        Err(OutputError(format!("cannot write to standard output: {e}")).into())
+        Err(OutputError(format!(
+            "cannot write to standard output: {}",
+            crate::error::io_words(&e)
+        ))
+        .into())
     }
 }
 
 fn file_error(e: std::io::Error, tmp: &Path, path: &Path) -> anyhow::Error {
     let _ = std::fs::remove_file(tmp);
     super::cleanup::release(tmp);
-    OutputError(format!("cannot write {}: {e}", path.display())).into()
+    OutputError(format!(
+        "cannot write {}: {}",
+        path.display(),
+        crate::error::io_words(&e)
+    ))
+    .into()
 }

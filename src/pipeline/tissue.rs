@@ -10,8 +10,12 @@ use crate::spec::SpecError;
 
 /// Reads a recording (CSV with header `time_s,slider_displacement_m,force_n`) and fits it.
 pub fn fit_tissue(recording: &Path, convention: ForceConvention) -> Result<FitReport, SpecError> {
-    let text = std::fs::read_to_string(recording)
-        .map_err(|e| bad(recording, format!("cannot read the recording: {e}")))?;
+    let text = std::fs::read_to_string(recording).map_err(|e| {
+        bad(
+            recording,
+            format!("cannot read the recording: {}", crate::error::io_words(&e)),
+        )
+    })?;
     fit_tissue_text(recording, &text, convention)
 }
 

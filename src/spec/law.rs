@@ -45,11 +45,10 @@ impl LawSection {
                 format!("{jumps} must be an integer from 1 to {MAX_JUMPS}"),
             ));
         }
-        let stroke = positive(
+        let stroke = stroke_mm(
             "law.stroke_mm",
             self.stroke_mm
                 .ok_or_else(|| invalid("law.stroke_mm", "is required for family \"oscar\""))?,
-            "mm",
         )?;
         let per = 1.0 / jumps as f64;
         let a = self

@@ -35,6 +35,25 @@ pub const MAX_FIT_TOLERANCE_MM: f64 = 0.1;
 /// Fastest feed, mm/min.
 pub const MAX_FEED_MM_PER_MIN: f64 = 100_000.0;
 
+/// Smallest stroke, mm (1 µm): no tool cuts less, and a smaller one (down to a subnormal
+/// number) leaves the optimiser's figures without meaning.
+pub const MIN_STROKE_MM: f64 = 0.001;
+
+/// A stroke in mm: from [`MIN_STROKE_MM`] to [`MAX_LENGTH_MM`].
+pub(crate) fn stroke_mm(key: &str, v: f64) -> Result<f64, Invalid> {
+    let v = positive(key, v, "mm")?;
+    if v < MIN_STROKE_MM {
+        return Err(invalid(
+            key,
+            format!(
+                "{} mm is below the smallest stroke camforge takes, {MIN_STROKE_MM} mm",
+                show(v)
+            ),
+        ));
+    }
+    Ok(v)
+}
+
 /// `v` with its unit for a message (`0.5 mm`, or `0` for a number without a unit).
 fn quantity(v: f64, unit: &str) -> String {
     if unit.is_empty() {

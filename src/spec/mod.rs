@@ -14,6 +14,7 @@ pub mod limits;
 pub mod locate;
 pub mod sections;
 pub mod validate;
+pub mod words;
 
 use std::path::{Path, PathBuf};
 
@@ -43,7 +44,7 @@ impl Spec {
             file: path.to_path_buf(),
             at: None,
             key: None,
-            message: format!("cannot read the spec: {e}"),
+            message: format!("cannot read the spec: {}", crate::error::io_words(&e)),
         })?;
         Spec::parse(path, utf8(path, bytes)?)
     }
@@ -104,7 +105,7 @@ pub fn load(path: &Path) -> Result<Design, SpecError> {
         file: path.to_path_buf(),
         at: None,
         key: None,
-        message: format!("cannot read the spec: {e}"),
+        message: format!("cannot read the spec: {}", crate::error::io_words(&e)),
     })?;
     let stem = path.file_stem().map_or_else(
         || "design".to_string(),
@@ -116,12 +117,29 @@ pub fn load(path: &Path) -> Result<Design, SpecError> {
 /// Parses and validates spec text (`path` only names it in messages).
 pub fn parse(path: &Path, src: &str, stem: &str) -> Result<Design, SpecError> {
     let spec: SpecFile = toml::from_str(src).map_err(|e| toml_error(path, src, &e))?;
-    spec.validate(stem).map_err(|inv| SpecError {
-        file: path.to_path_buf(),
-        at: Some(locate(src, &inv.key)),
-        key: Some(inv.key),
-        message: inv.rule,
+    spec.validate(stem).map_err(|inv| {
+        let message = if is_default(src, &inv) {
+            format!("{} (the default: the spec does not set this key)", inv.rule)
+        } else {
+            inv.rule
+        };
+        SpecError {
+            file: path.to_path_buf(),
+            at: Some(locate(src, &inv.key)),
+            key: Some(inv.key),
+            message,
+        }
     })
+}
+
+/// Whether the rule broken is about a key the spec does not set, so that its value is the
+/// default: a key of a section (not a section, not an element of a list), absent from the
+/// text, with a rule about its value (not one asking for the key).
+fn is_default(src: &str, inv: &Invalid) -> bool {
+    inv.key.contains('.')
+        && !inv.key.contains('[')
+        && !inv.rule.starts_with("is required")
+        && locate::span_of(src, &locate::parse_path(&inv.key)).is_none()
 }
 
 /// The spec's bytes as text, or an error at the line and column of the first byte that is not
@@ -202,7 +220,10 @@ fn toml_error(path: &Path, src: &str, e: &toml::de::Error) -> SpecError {
             }
         }
     } else if parent.is_some() {
-        (parent, message.to_string())
+        let plain = words::plain(message, parent.as_deref());
+        (parent, plain)
+    } else if message.starts_with("unknown field `") {
+        (None, words::plain(message, None))
     } else {
         (None, format!("invalid TOML: {message}"))
     };

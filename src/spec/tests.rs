@@ -48,7 +48,12 @@ fn spec_serde_errors_name_key() {
     let e = err(&K1.replace("sliders = 12", "sliders = 12\nslidres = 3"));
     assert_eq!(e.key.as_deref(), Some("capsule.slidres"));
     assert_eq!(e.at.unwrap().0, 5);
-    assert!(e.message.contains("unknown field"), "{}", e.message);
+    assert!(
+        e.message
+            .starts_with("unknown key `slidres`: did you mean `sliders`?"),
+        "{}",
+        e.message
+    );
     let e = err(&K1.replace("stroke_mm = 10.0", "stroke_mm = \"ten\""));
     assert_eq!(e.key.as_deref(), Some("law.stroke_mm"));
     let e = err(&K1.replace("[law]", "[law"));

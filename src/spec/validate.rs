@@ -395,19 +395,18 @@ impl SpecFile {
                 ));
             }
         };
+        // checked whatever the family: a value the oscar family ignores is still a mistake
+        if !(2..=12).contains(&o.fall_segments) {
+            return Err(invalid(
+                "optimize.fall_segments",
+                format!("{} must be an integer from 2 to 12", o.fall_segments),
+            ));
+        }
         let family = match o.family.as_str() {
             "oscar" => optimizer::Family::Oscar,
-            "fall-chain" => {
-                if !(2..=12).contains(&o.fall_segments) {
-                    return Err(invalid(
-                        "optimize.fall_segments",
-                        format!("{} must lie in 2..=12", o.fall_segments),
-                    ));
-                }
-                optimizer::Family::FallChain {
-                    segments: o.fall_segments as usize,
-                }
-            }
+            "fall-chain" => optimizer::Family::FallChain {
+                segments: o.fall_segments as usize,
+            },
             other => {
                 return Err(invalid(
                     "optimize.family",
@@ -446,10 +445,10 @@ impl SpecFile {
             ));
         }
         let (smin, smax) = match (l.stroke_mm, l.stroke_min_mm, l.stroke_max_mm) {
-            (Some(s), None, None) => (positive("limits.stroke_mm", s, "mm")?, s),
+            (Some(s), None, None) => (stroke_mm("limits.stroke_mm", s)?, s),
             (None, Some(a), Some(b)) => {
-                let a = positive("limits.stroke_min_mm", a, "mm")?;
-                let b = positive("limits.stroke_max_mm", b, "mm")?;
+                let a = stroke_mm("limits.stroke_min_mm", a)?;
+                let b = stroke_mm("limits.stroke_max_mm", b)?;
                 if b < a {
                     return Err(invalid(
                         "limits.stroke_max_mm",
@@ -566,13 +565,12 @@ impl SpecFile {
             None => None,
         };
         let margin = match l.min_separation_margin_n {
-            Some(v) if v.is_finite() => Some(v),
-            Some(v) => {
-                return Err(invalid(
-                    "limits.min_separation_margin_n",
-                    format!("{} N must be finite", show(v)),
-                ));
-            }
+            Some(v) => Some(finite_at_least(
+                "limits.min_separation_margin_n",
+                v,
+                0.0,
+                "N",
+            )?),
             None => None,
         };
         let rocking = match l.max_rocking_moment_mnm {

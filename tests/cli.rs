@@ -116,9 +116,10 @@ fn analyze_missing_file_is_bad_input() {
     let out = camforge(&["analyze", "tests/bad/does-not-exist.toml"]);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8(out.stderr).unwrap();
-    assert!(
-        err.starts_with("error: tests/bad/does-not-exist.toml: cannot read the spec"),
-        "{err}"
+    // in plain words, without the system's "(os error 2)"
+    assert_eq!(
+        err,
+        "error: tests/bad/does-not-exist.toml: cannot read the spec: no such file or directory\n"
     );
 }
 

@@ -227,10 +227,13 @@ fn motion_law(key: &str, name: Option<&str>) -> Result<MotionLaw, Invalid> {
             .iter()
             .map(|l| format!("\"{}\"", l.name()))
             .collect();
+        let names: Vec<&str> = MotionLaw::ALL.iter().map(|l| l.name()).collect();
+        let hint = super::words::did_you_mean(name, &names)
+            .map_or(String::new(), |near| format!(" (did you mean \"{near}\"?)"));
         invalid(
             key,
             format!(
-                "unknown motion law \"{name}\": expected one of {}",
+                "unknown motion law \"{name}\"{hint}: expected one of {}",
                 valid.join(", ")
             ),
         )

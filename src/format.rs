@@ -79,3 +79,35 @@ pub fn newtons_or_dash(v: Option<f64>) -> String {
 pub fn plural(n: usize, one: &str, many: &str) -> String {
     format!("{n} {}", if n == 1 { one } else { many })
 }
+
+/// An I/O error in plain words for a message: what the system said, without Rust's or the
+/// system's codes (`No such file or directory (os error 2)` → `no such file or directory`).
+pub fn io_words(e: &std::io::Error) -> String {
+    use std::io::ErrorKind as K;
+    let plain = match e.kind() {
+        K::NotFound => "no such file or directory",
+        K::PermissionDenied => "permission denied",
+        K::AlreadyExists => "it exists already",
+        K::IsADirectory => "it is a directory, not a file",
+        K::NotADirectory => "a part of the path is a file, not a directory",
+        K::StorageFull => "no space left on the device",
+        K::ReadOnlyFilesystem => "the file system is read-only",
+        K::DirectoryNotEmpty => "the directory is not empty",
+        K::InvalidFilename => "the file name is too long or not valid",
+        _ => "",
+    };
+    if !plain.is_empty() {
+        return plain.to_string();
+    }
+    // anything else: the system's own words, without the code
+    let text = e.to_string();
+    let text = match text.rfind(" (os error ") {
+        Some(i) if text.ends_with(')') => text[..i].to_string(),
+        _ => text,
+    };
+    let mut c = text.chars();
+    match c.next() {
+        Some(first) => first.to_lowercase().chain(c).collect(),
+        None => text,
+    }
+}

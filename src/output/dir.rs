@@ -104,7 +104,7 @@ pub fn write_dir(out: &Path, files: &[OutputFile], force: bool) -> anyhow::Resul
         return Err(OutputError(format!(
             "cannot write {}: {}",
             out.display(),
-            crate::error::io_words(&e)
+            crate::format::io_words(&e)
         ))
         .into());
     }

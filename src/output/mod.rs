@@ -39,7 +39,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
         return Err(OutputError(format!(
             "cannot write {}: {}",
             path.display(),
-            crate::error::io_words(&e)
+            crate::format::io_words(&e)
         ))
         .into());
     }
@@ -65,7 +65,7 @@ pub fn print(text: &str) -> anyhow::Result<()> {
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
         Err(e) => Err(OutputError(format!(
             "cannot write to standard output: {}",
-            crate::error::io_words(&e)
+            crate::format::io_words(&e)
         ))
         .into()),
     }

@@ -45,7 +45,7 @@ impl Sink {
             OutputError(format!(
                 "cannot write {}: {}",
                 path.display(),
-                crate::error::io_words(&e)
+                crate::format::io_words(&e)
             ))
         };
         let dir = match path.parent() {
@@ -134,7 +134,7 @@ fn stdout_error(e: std::io::Error, gone: &mut bool) -> anyhow::Result<()> {
         *gone = true;
         Err(OutputError(format!(
             "cannot write to standard output: {}",
-            crate::error::io_words(&e)
+            crate::format::io_words(&e)
         ))
         .into())
     }
@@ -146,7 +146,7 @@ fn file_error(e: std::io::Error, tmp: &Path, path: &Path) -> anyhow::Error {
     OutputError(format!(
         "cannot write {}: {}",
         path.display(),
-        crate::error::io_words(&e)
+        crate::format::io_words(&e)
     ))
     .into()
 }

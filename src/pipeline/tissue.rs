@@ -13,7 +13,7 @@ pub fn fit_tissue(recording: &Path, convention: ForceConvention) -> Result<FitRe
     let text = std::fs::read_to_string(recording).map_err(|e| {
         bad(
             recording,
-            format!("cannot read the recording: {}", crate::error::io_words(&e)),
+            format!("cannot read the recording: {}", crate::format::io_words(&e)),
         )
     })?;
     fit_tissue_text(recording, &text, convention)

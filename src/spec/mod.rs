@@ -44,7 +44,7 @@ impl Spec {
             file: path.to_path_buf(),
             at: None,
             key: None,
-            message: format!("cannot read the spec: {}", crate::error::io_words(&e)),
+            message: format!("cannot read the spec: {}", crate::format::io_words(&e)),
         })?;
         Spec::parse(path, utf8(path, bytes)?)
     }
@@ -105,7 +105,7 @@ pub fn load(path: &Path) -> Result<Design, SpecError> {
         file: path.to_path_buf(),
         at: None,
         key: None,
-        message: format!("cannot read the spec: {}", crate::error::io_words(&e)),
+        message: format!("cannot read the spec: {}", crate::format::io_words(&e)),
     })?;
     let stem = path.file_stem().map_or_else(
         || "design".to_string(),

@@ -1,4 +1,4 @@
-//! Numbers as text: the one place that decides how camforge writes a number, for the
+//! Numbers (and I/O errors) as text: the one place that decides how camforge writes a number, for the
 //! terminal, the Markdown report, the plots' labels and the spec's messages.
 
 /// A number as the spec gives it, for a message: as written (shortest round trip), in

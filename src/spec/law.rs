@@ -45,11 +45,10 @@ impl LawSection {
                 format!("{jumps} must be an integer from 1 to {MAX_JUMPS}"),
             ));
         }
-        let stroke = positive(
+        let stroke = stroke_mm(
             "law.stroke_mm",
             self.stroke_mm
                 .ok_or_else(|| invalid("law.stroke_mm", "is required for family \"oscar\""))?,
-            "mm",
         )?;
         let per = 1.0 / jumps as f64;
         let a = self
@@ -228,10 +227,13 @@ fn motion_law(key: &str, name: Option<&str>) -> Result<MotionLaw, Invalid> {
             .iter()
             .map(|l| format!("\"{}\"", l.name()))
             .collect();
+        let names: Vec<&str> = MotionLaw::ALL.iter().map(|l| l.name()).collect();
+        let hint = super::words::did_you_mean(name, &names)
+            .map_or(String::new(), |near| format!(" (did you mean \"{near}\"?)"));
         invalid(
             key,
             format!(
-                "unknown motion law \"{name}\": expected one of {}",
+                "unknown motion law \"{name}\"{hint}: expected one of {}",
                 valid.join(", ")
             ),
         )

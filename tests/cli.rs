@@ -680,3 +680,36 @@ fn fit_tissue_takes_a_byte_order_mark_and_any_units() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn simulate_steps_per_rev_is_a_start_and_no_refine_runs_it_literally() {
+    // the paper's model on the main example's optimum does not agree with itself at 3600 and
+    // 7200 steps: the steps are doubled (to 115 200, docs/models.md); `--no-refine` runs
+    // exactly the steps asked
+    let dir = std::env::temp_dir().join(format!("camforge-refine-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let best = dir.join("best.toml");
+    let best = best.to_str().unwrap();
+    camforge_ok(&["optimize", "examples/oscar-k1.toml", "--emit-spec", best]);
+    let refined = json(&["simulate", best, "--steps-per-rev", "3600", "--json"]);
+    let used = refined["steps_per_rev"].as_u64().unwrap();
+    assert!(used > 3600 && used % 3600 == 0, "{used}");
+    assert!(refined["step_change_n"].is_f64());
+    for steps in ["3600", "1000"] {
+        let literal = json(&[
+            "simulate",
+            best,
+            "--steps-per-rev",
+            steps,
+            "--no-refine",
+            "--json",
+        ]);
+        assert_eq!(
+            literal["steps_per_rev"].as_u64(),
+            Some(steps.parse().unwrap())
+        );
+        assert!(literal["step_change_n"].is_null(), "no step check ran");
+        assert_eq!(literal["converged"].as_bool(), Some(true));
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -156,9 +156,22 @@ fn pareto_limit(name: &str) -> PyResult<ParetoLimit> {
     match name {
         "ripple" => Ok(ParetoLimit::Ripple),
         "torque" => Ok(ParetoLimit::Torque),
+        "rocking" => Ok(ParetoLimit::Rocking),
         _ => Err(PyValueError::new_err(format!(
-            "limit='{name}': must be 'ripple' or 'torque'"
+            "limit='{name}': must be 'ripple', 'torque' or 'rocking'"
         ))),
+    }
+}
+
+/// `rpm=`: checked here, so that the message names the Python argument (the library's names
+/// the command line's `--rpm`).
+fn rpm_arg(rpm: Option<f64>) -> PyResult<Option<f64>> {
+    match rpm {
+        Some(r) if !camforge::spec::design::rpm_ok(r) => Err(PyValueError::new_err(format!(
+            "rpm={r}: {}",
+            camforge::spec::design::RPM_RULE
+        ))),
+        r => Ok(r),
     }
 }
 
@@ -213,7 +226,7 @@ impl Spec {
         trace: Option<PathBuf>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let options = TorqueOptions {
-            rpm,
+            rpm: rpm_arg(rpm)?,
             samples: count_arg("samples", samples)?,
         };
         run_json(py, || {
@@ -234,9 +247,12 @@ impl Spec {
     /// model: 'paper' or 'kv-coulomb'; rpm: cam speed (None: the spec's); steps_per_rev:
     /// time steps per revolution (12 to 1 000 000, sliders × steps at most 4 000 000);
     /// target_sign: 'slider-velocity', 'previous-wall-velocity' or 'relative-velocity';
-    /// trace: a path to write the last revolution as CSV to (`--trace`).
+    /// trace: a path to write the last revolution as CSV to (`--trace`); refine: False runs
+    /// Algorithm 1 at exactly steps_per_rev, without the step check and its doubling
+    /// (`--no-refine`; with True, steps_per_rev is where the doubling starts).
     #[pyo3(signature = (*, model = "paper", rpm = None, steps_per_rev = 3600,
-                        target_sign = "slider-velocity", trace = None))]
+                        target_sign = "slider-velocity", trace = None, refine = true))]
+    #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
         &self,
         py: Python<'py>,
@@ -245,12 +261,14 @@ impl Spec {
         steps_per_rev: i64,
         target_sign: &str,
         trace: Option<PathBuf>,
+        refine: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         let options = SimulateOptions {
             model: wall_model(model)?,
-            rpm,
+            rpm: rpm_arg(rpm)?,
             steps_per_rev: count_arg("steps_per_rev", steps_per_rev)?,
             target_sign: self::target_sign(target_sign)?,
+            refine,
         };
         run_json(py, || {
             let (report, run) = pipeline::simulate_run(&self.spec, &options)?;
@@ -289,8 +307,8 @@ impl Spec {
 
     /// The Pareto front of one limit as CSV text: `camforge optimize --pareto LIMIT`.
     ///
-    /// limit: 'ripple' (`max_ripple_cv`) or 'torque' (`max_motor_torque_mnm`); points: 2 to
-    /// 200.
+    /// limit: 'ripple' (`max_ripple_cv`), 'torque' (`max_motor_torque_mnm`) or 'rocking'
+    /// (`max_rocking_moment_mnm`, exact); points: 2 to 200.
     #[pyo3(signature = (limit, *, points = 8))]
     fn pareto(&self, py: Python<'_>, limit: &str, points: i64) -> PyResult<String> {
         let which = pareto_limit(limit)?;

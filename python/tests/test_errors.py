@@ -94,13 +94,15 @@ def test_a_missing_file_is_an_os_error(tmp_path):
     [
         ("torque", {"samples": 11}, "samples=11"),
         ("torque", {"samples": -5}, "samples=-5"),
-        ("torque", {"rpm": -3.0}, "--rpm -3"),
-        ("torque", {"rpm": float("nan")}, "--rpm NaN"),
+        ("torque", {"rpm": -3.0}, "rpm=-3: must lie in (0, 100000]"),
+        ("torque", {"rpm": float("nan")}, "rpm=NaN"),
+        ("simulate", {"rpm": -1}, "rpm=-1: must lie in (0, 100000]"),
+        ("simulate", {"rpm": 0.0}, "rpm=0: must lie in (0, 100000]"),
         ("simulate", {"model": "Paper"}, "model='Paper'"),
         ("simulate", {"target_sign": "wall"}, "target_sign='wall'"),
         ("simulate", {"steps_per_rev": 1_000_001}, "steps_per_rev=1000001"),
         ("simulate", {"steps_per_rev": 400_000}, "12 sliders × 400000 steps"),
-        ("pareto", {"limit": "cv"}, "limit='cv'"),
+        ("pareto", {"limit": "cv"}, "limit='cv': must be 'ripple', 'torque' or 'rocking'"),
         ("pareto", {"limit": "ripple", "points": 1}, "points=1"),
     ],
 )
@@ -109,6 +111,8 @@ def test_bad_arguments_are_value_errors(method, kwargs, message):
     with pytest.raises(ValueError, match=re.escape(message)) as info:
         getattr(spec, method)(**kwargs)
     assert not isinstance(info.value, camforge.SpecError)
+    # the message names the Python argument, never the command line's flag
+    assert "--" not in str(info.value)
 
 
 def test_infeasible_limits(cli, tmp_path):

@@ -80,12 +80,24 @@ def test_torque_trace(cli, spec_path, tmp_path):
             {"rpm": 30, "target_sign": "relative-velocity"},
             ["--rpm", 30, "--target-sign", "relative-velocity"],
         ),
+        (
+            {"steps_per_rev": 1800, "refine": False},
+            ["--steps-per-rev", 1800, "--no-refine"],
+        ),
     ],
 )
 def test_simulate(cli, spec_path, kwargs, flags):
     got = camforge.load(spec_path).simulate(**kwargs)
     assert got == cli.json("simulate", spec_path, *flags)
     assert got["model"] == kwargs.get("model", "paper")
+
+
+def test_simulate_without_refinement_runs_the_steps_asked(cli):
+    path = str(EXAMPLES / "oscar-k1.toml")
+    got = camforge.load(path).simulate(steps_per_rev=3600, refine=False)
+    assert got == cli.json("simulate", path, "--no-refine")
+    assert got["steps_per_rev"] == 3600
+    assert got["step_change_n"] is None
 
 
 def test_simulate_trace(cli, tmp_path):
@@ -114,6 +126,16 @@ def test_pareto(cli):
     assert done.returncode == 0, done.stderr
     assert csv == done.stdout
     assert len(csv.splitlines()) == 1 + 3
+
+
+def test_pareto_rocking(cli):
+    path = str(EXAMPLES / "oscar-cycloidal.toml")
+    csv = camforge.load(path).pareto("rocking", points=2)
+    done = cli.run("optimize", path, "--pareto", "rocking", "--points", 2)
+    assert done.returncode == 0, done.stderr
+    assert csv == done.stdout
+    assert csv.splitlines()[0].startswith("max_rocking_moment_mnm,")
+    assert len(csv.splitlines()) == 1 + 2
 
 
 def files_of(directory):

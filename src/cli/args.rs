@@ -50,9 +50,16 @@ pub struct SimulateArgs {
     /// Cam speed, rpm (default: `[drive] speed_rpm`).
     #[arg(long)]
     pub rpm: Option<f64>,
-    /// Time steps per revolution (sliders × steps at most 4 000 000).
+    /// Time steps per revolution to start from (sliders × steps at most 4 000 000): a run
+    /// that settles is checked at twice the steps and, when the two means differ, the steps
+    /// are doubled until two successive runs agree (within the same cap); the JSON's
+    /// `steps_per_rev` is the count used. With `--no-refine`, the one count run.
     #[arg(long, default_value_t = 3600, value_parser = clap::value_parser!(u32).range(12..=1_000_000))]
     pub steps_per_rev: u32,
+    /// Run Algorithm 1 literally at `--steps-per-rev`: no step check and no refinement (the
+    /// result may depend on the step).
+    #[arg(long)]
+    pub no_refine: bool,
     /// Reading of Algorithm 1's `sign(v_wall(i))`: `slider-velocity` (default),
     /// `previous-wall-velocity` or `relative-velocity`.
     #[arg(long, value_enum, default_value_t = Target::SliderVelocity)]

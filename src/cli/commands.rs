@@ -69,6 +69,7 @@ pub fn simulate(a: &SimulateArgs) -> anyhow::Result<()> {
         rpm: a.rpm,
         steps_per_rev: a.steps_per_rev as usize,
         target_sign: a.target_sign.into(),
+        refine: !a.no_refine,
     };
     let spinner = Spinner::start("simulating");
     let (report, run) = pipeline::simulate_run(&spec, &options)?;

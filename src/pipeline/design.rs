@@ -325,6 +325,7 @@ pub fn build(spec: &Spec, optimise: bool, progress: &dyn Fn(&str)) -> anyhow::Re
         rpm,
         3600,
         TargetSign::SliderVelocity,
+        true,
     )?;
     let (paper, paper_run) = simulate::run(
         spec,
@@ -333,6 +334,7 @@ pub fn build(spec: &Spec, optimise: bool, progress: &dyn Fn(&str)) -> anyhow::Re
         rpm,
         3600,
         TargetSign::SliderVelocity,
+        true,
     )?;
     // torque
     match d.loads {

@@ -23,17 +23,23 @@ pub struct SimulateOptions {
     pub steps_per_rev: usize,
     /// Reading of Algorithm 1's `sign(v_wall(i))`.
     pub target_sign: TargetSign,
+    /// Check a settled run at twice its steps and double the steps until two successive
+    /// runs agree (the default; `steps_per_rev` is then a starting point). `false`: the
+    /// literal fixed-step Algorithm 1, one run at exactly `steps_per_rev` and no step check
+    /// (`--no-refine`).
+    pub refine: bool,
 }
 
 impl Default for SimulateOptions {
     /// The command line's defaults: the paper's model at the spec's speed, 3600 steps per
-    /// revolution, the slider velocity's sign.
+    /// revolution as the start of the refinement, the slider velocity's sign.
     fn default() -> Self {
         SimulateOptions {
             model: WallModel::Paper,
             rpm: None,
             steps_per_rev: 3600,
             target_sign: TargetSign::SliderVelocity,
+            refine: true,
         }
     }
 }
@@ -57,6 +63,7 @@ pub fn simulate_run(
         rpm,
         options.steps_per_rev,
         options.target_sign,
+        options.refine,
     )
 }
 
@@ -79,7 +86,9 @@ pub fn check_work(sliders: usize, steps: usize) -> Result<(), BadArgument> {
 }
 
 /// Runs a simulation of a design: the report and the run (with its last-revolution trace).
-/// A bad input error (exit 2) when `sliders × steps` exceeds [`MAX_SLIDER_STEPS`].
+/// `refine` as [`SimulateOptions::refine`]: with it `steps` is where the step check and its
+/// refinement start, without it the one run's steps. A bad input error (exit 2) when
+/// `sliders × steps` exceeds [`MAX_SLIDER_STEPS`].
 pub fn run(
     spec: &Spec,
     d: &Design,
@@ -87,12 +96,17 @@ pub fn run(
     rpm: f64,
     steps: usize,
     target: TargetSign,
+    refine: bool,
 ) -> anyhow::Result<(SimulateReport, StickSlip)> {
     check_work(d.sliders, steps)?;
     let omega = rpm * std::f64::consts::TAU / 60.0;
     let mut settings = StickSlipSettings::new(model, d.sliders, omega);
     settings.steps_per_rev = steps;
     settings.target_sign = target;
+    // without refinement: Algorithm 1 at the steps asked, literally (no step check either,
+    // which would refuse a step-sensitive result instead of reporting it)
+    settings.step_check = refine;
+    settings.refine = refine;
     let wall = d.wall_params();
     let run = simulate_capsule(&d.law, &wall, &settings)
         .map_err(|e| spec.error_at(crate::keys::wall_error_key(&e).as_str(), e.to_string()))?;

@@ -98,8 +98,16 @@ impl Design {
     pub fn speed(&self, rpm: Option<f64>) -> Result<f64, BadArgument> {
         match rpm {
             None => Ok(self.speed_rpm),
-            Some(r) if r.is_finite() && r > 0.0 && r <= 100_000.0 => Ok(r),
-            Some(r) => Err(BadArgument(format!("--rpm {r}: must lie in (0, 100000]"))),
+            Some(r) if rpm_ok(r) => Ok(r),
+            Some(r) => Err(BadArgument(format!("--rpm {r}: {RPM_RULE}"))),
         }
     }
+}
+
+/// The rule of a cam speed given as an argument (`--rpm`, or `rpm=` in Python).
+pub const RPM_RULE: &str = "must lie in (0, 100000]";
+
+/// Whether a cam speed given as an argument meets [`RPM_RULE`].
+pub fn rpm_ok(rpm: f64) -> bool {
+    rpm.is_finite() && rpm > 0.0 && rpm <= 100_000.0
 }

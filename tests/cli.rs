@@ -695,7 +695,7 @@ fn simulate_steps_per_rev_is_a_start_and_no_refine_runs_it_literally() {
     let used = refined["steps_per_rev"].as_u64().unwrap();
     assert!(used > 3600 && used % 3600 == 0, "{used}");
     assert!(refined["step_change_n"].is_f64());
-    for steps in ["3600", "1000"] {
+    for steps in ["3600", "7200"] {
         let literal = json(&[
             "simulate",
             best,

@@ -44,7 +44,11 @@ fn messages(r: &OptimizeResult) -> Vec<(u32, Option<String>)> {
 
 /// `a` at least as good as `b` (within [`TOL`]).
 fn no_worse(minimises: bool, a: f64, b: f64) -> bool {
-    if minimises { a <= b + TOL } else { a >= b - TOL }
+    if minimises {
+        a <= b + TOL
+    } else {
+        a >= b - TOL
+    }
 }
 
 /// Whether the best design of `r` meets every limit of `p` (verified from scratch).
@@ -82,7 +86,10 @@ fn check_pair(stem: &str) {
     for (r, name) in [(&ra, "a"), (&rb, "b")] {
         let v = best(stem, r).value.unwrap();
         if let Some(g) = r.bound.gap(v, min) {
-            assert!(g >= -1e-9, "{stem}-{name}: value {v} beyond its proven bound (gap {g})");
+            assert!(
+                g >= -1e-9,
+                "{stem}-{name}: value {v} beyond its proven bound (gap {g})"
+            );
         }
     }
 }

@@ -41,9 +41,9 @@
 
 use std::f64::consts::TAU;
 
+use crate::curve::LiftCurve;
 use crate::error::LawError;
 use crate::law::CamLaw;
-use crate::curve::LiftCurve;
 use crate::segment::Segment;
 
 use super::exact::EXTREME_TOLERANCE;

@@ -6,8 +6,8 @@ use crate::lp::tests::paper_lp;
 use crate::problem::{Capsule, Limits, Objective};
 use approx::assert_relative_eq;
 use camdesign::smooth::RADIUS_REL_TOLERANCE;
-use capsule::stickslip::WallParams;
 use camdesign::{MotionLaw, SliderLoads, Smooth, polyline};
+use capsule::stickslip::WallParams;
 
 const CYCLOIDAL: JumpLaws = JumpLaws {
     rise: MotionLaw::Cycloidal,

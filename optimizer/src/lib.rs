@@ -44,7 +44,9 @@ mod verify;
 pub use crate::bound::{AsymmetryBound, asymmetry_bound};
 pub use crate::error::OptimizeError;
 pub use crate::outcome::{JumpStatus, SearchStop};
-pub use crate::problem::{Capsule, Family, JumpLaws, Limits, Objective, Problem};
+pub use crate::problem::{
+    Capsule, DEFAULT_RADIUS_MARGIN, Family, JumpLaws, Limits, Objective, Problem,
+};
 pub use crate::rocking::rocking_amplitude;
 pub use crate::search::{
     Binding, Check, DEFAULT_STARTS, JumpResult, ObjectiveBound, OptimizeResult, SearchSettings,

@@ -138,9 +138,7 @@ pub struct OptimizeSection {
     pub fall_segments: i64,
     /// Jump counts to try (default `[1, 2, 3]`).
     pub jumps: Option<JumpsSpec>,
-    /// Space-filling starts of the global search per jump count (default: 256 where a
-    /// design's figures are closed forms, 64 where they need the exact torque, a rocking
-    /// moment or a simulation).
+    /// Space-filling starts of the global search per jump count (default 256).
     pub starts: Option<i64>,
 }
 
@@ -172,6 +170,10 @@ pub struct LimitsSection {
     /// Smallest fillet radius, mm (default 0).
     #[serde(default)]
     pub min_blend_mm: f64,
+    /// Margin of every crest above the follower tip radius, mm (default
+    /// [`optimizer::DEFAULT_RADIUS_MARGIN`], 0.01 mm; unused without a tip).
+    #[serde(default = "default_radius_margin")]
+    pub min_radius_margin_mm: f64,
     /// Smallest dwell fraction (default 0).
     #[serde(default)]
     pub min_dwell_fraction: f64,
@@ -196,6 +198,10 @@ pub struct LimitsSection {
 
 fn default_rise() -> f64 {
     45.0
+}
+
+fn default_radius_margin() -> f64 {
+    optimizer::DEFAULT_RADIUS_MARGIN * 1e3
 }
 
 /// `[capsule]`.

@@ -980,49 +980,72 @@ fn has_command(text: &str) -> bool {
     })
 }
 
+/// Whether the lines of a fenced block run a measuring command (`time …`, `cargo bench`,
+/// camforge).
+fn fence_has_command(block: &str) -> bool {
+    block
+        .lines()
+        .map(str::trim)
+        .any(|t| t.starts_with("time ") || t.starts_with("cargo bench") || t.contains("camforge "))
+}
+
 /// The blocks of a page with a timing that lack a command or a date. A block is a paragraph,
 /// a list item or a table row; a table row's command may be its first cell or that of the last
-/// row above with one, and a date may be in the block or in the nearest heading above.
+/// row above with one; a fenced block of commands serves the blocks after it up to the next
+/// heading; a date may be in the block or in the nearest heading above.
 fn timing_drift(file: &str, text: &str) -> Vec<String> {
+    struct Context {
+        heading: String,
+        table_command: String,
+        fenced_command: bool,
+    }
     let mut drift = Vec::new();
-    let mut heading = String::new();
-    let mut table_command = String::new();
+    let mut cx = Context {
+        heading: String::new(),
+        table_command: String::new(),
+        fenced_command: false,
+    };
     let mut block = String::new();
     let mut block_line = 0;
-    let lines: Vec<&str> = text.lines().collect();
-    let mut fenced = false;
-    let check =
-        |block: &str, line: usize, command_above: &str, heading: &str, drift: &mut Vec<String>| {
-            if !has_timing(block) {
-                return;
-            }
-            if !(has_command(block) || has_command(command_above)) {
-                drift.push(format!(
-                    "{file}:{line}: a timing without the command that measures it"
-                ));
-            }
-            if !(has_date(block) || has_date(heading)) {
-                drift.push(format!("{file}:{line}: a timing without a date"));
-            }
-        };
-    for (i, line) in lines.iter().enumerate() {
+    let mut fence: Option<String> = None;
+    let check = |block: &str, line: usize, cx: &Context, table: bool, drift: &mut Vec<String>| {
+        if !has_timing(block) {
+            return;
+        }
+        let above = table && has_command(&cx.table_command);
+        if !(has_command(block) || above || cx.fenced_command) {
+            drift.push(format!(
+                "{file}:{line}: a timing without the command that measures it"
+            ));
+        }
+        if !(has_date(block) || has_date(&cx.heading)) {
+            drift.push(format!("{file}:{line}: a timing without a date"));
+        }
+    };
+    for (i, line) in text.lines().enumerate() {
         let t = line.trim();
         if t.starts_with("```") {
-            fenced = !fenced;
+            match fence.take() {
+                Some(f) => cx.fenced_command |= fence_has_command(&f),
+                None => fence = Some(String::new()),
+            }
             continue;
         }
-        if fenced {
+        if let Some(f) = &mut fence {
+            f.push_str(t);
+            f.push('\n');
             continue;
         }
         let new_block =
             t.is_empty() || t.starts_with('#') || t.starts_with('|') || t.starts_with("- ");
         if new_block && !block.is_empty() {
-            check(&block, block_line, "", &heading, &mut drift);
+            check(&block, block_line, &cx, false, &mut drift);
             block.clear();
         }
         if t.starts_with('#') {
-            heading = t.to_string();
-            table_command.clear();
+            cx.heading = t.to_string();
+            cx.table_command.clear();
+            cx.fenced_command = false;
         } else if t.starts_with('|') {
             let first = t
                 .trim_start_matches('|')
@@ -1034,9 +1057,9 @@ fn timing_drift(file: &str, text: &str) -> Vec<String> {
                 continue;
             }
             if !first.is_empty() {
-                table_command = first.to_string();
+                cx.table_command = first.to_string();
             }
-            check(t, i + 1, &table_command, &heading, &mut drift);
+            check(t, i + 1, &cx, true, &mut drift);
         } else if !t.is_empty() {
             if block.is_empty() {
                 block_line = i + 1;
@@ -1044,11 +1067,11 @@ fn timing_drift(file: &str, text: &str) -> Vec<String> {
             block.push_str(t);
             block.push('\n');
         } else {
-            table_command.clear();
+            cx.table_command.clear();
         }
     }
     if !block.is_empty() {
-        check(&block, block_line, "", &heading, &mut drift);
+        check(&block, block_line, &cx, false, &mut drift);
     }
     drift
 }
@@ -1089,6 +1112,12 @@ fn checker_timing_finds_a_bare_timing() {
             "p.md:7: a timing without a date",
             "p.md:8: a timing without a date"
         ]
+    );
+    // a fenced block of commands serves its section, not the next one
+    let fenced = "## A (2026-12-22)\n\n```sh\ntime ./target/release/camforge design x --out y\n```\n\n| case | time |\n|---|---|\n| x | 1.3 s |\n\n## B (2026-12-22)\n\n| case | time |\n|---|---|\n| x | 1.3 s |\n";
+    assert_eq!(
+        timing_drift("p.md", fenced),
+        ["p.md:15: a timing without the command that measures it"]
     );
     assert!(!has_timing("9.4 M cells, 12 sliders, 2 cores"));
     assert!(

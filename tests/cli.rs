@@ -693,7 +693,7 @@ fn simulate_steps_per_rev_is_a_start_and_no_refine_runs_it_literally() {
     camforge_ok(&["optimize", "examples/oscar-k1.toml", "--emit-spec", best]);
     let refined = json(&["simulate", best, "--steps-per-rev", "3600", "--json"]);
     let used = refined["steps_per_rev"].as_u64().unwrap();
-    assert!(used > 3600 && used % 3600 == 0, "{used}");
+    assert!(used > 3600 && used.is_multiple_of(3600), "{used}");
     assert!(refined["step_change_n"].is_f64());
     for steps in ["3600", "7200"] {
         let literal = json(&[

@@ -622,15 +622,13 @@ fn struct_spec_keys(source: &str) -> BTreeSet<(String, String)> {
         if let Some(r) = t.strip_prefix("#[serde(rename = \"") {
             rename = r.split('"').next().map(String::from);
         }
-        if let Some(r) = t.strip_prefix("pub ") {
-            if let Some((field, ty)) = r.split_once(':') {
-                let ty = ty.trim().trim_end_matches(',');
-                let ty = ty
-                    .strip_prefix("Option<")
-                    .map_or(ty, |t| t.trim_end_matches('>'));
-                let key = rename.take().unwrap_or_else(|| field.trim().to_string());
-                structs.get_mut(name).unwrap().push((key, ty.to_string()));
-            }
+        if let Some((field, ty)) = t.strip_prefix("pub ").and_then(|r| r.split_once(':')) {
+            let ty = ty.trim().trim_end_matches(',');
+            let ty = ty
+                .strip_prefix("Option<")
+                .map_or(ty, |t| t.trim_end_matches('>'));
+            let key = rename.take().unwrap_or_else(|| field.trim().to_string());
+            structs.get_mut(name).unwrap().push((key, ty.to_string()));
         }
     }
     let mut keys = BTreeSet::new();
@@ -945,10 +943,10 @@ fn has_timing(text: &str) -> bool {
             }
             let rest: String = chars[j..].iter().take(4).collect();
             for unit in ["ns", "µs", "ms", "min", "s"] {
-                if let Some(after) = rest.strip_prefix(unit) {
-                    if !after.starts_with(|c: char| c.is_alphabetic()) {
-                        return true;
-                    }
+                if let Some(after) = rest.strip_prefix(unit)
+                    && !after.starts_with(|c: char| c.is_alphabetic())
+                {
+                    return true;
                 }
             }
         } else {

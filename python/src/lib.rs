@@ -270,6 +270,13 @@ impl Spec {
             target_sign: self::target_sign(target_sign)?,
             refine,
         };
+        let sliders = self.spec.design.sliders;
+        if let Some(why) = pipeline::simulate::work_excess(sliders, options.steps_per_rev) {
+            return Err(PyValueError::new_err(format!(
+                "steps_per_rev={}: {why}",
+                options.steps_per_rev
+            )));
+        }
         run_json(py, || {
             let (report, run) = pipeline::simulate_run(&self.spec, &options)?;
             if let Some(path) = &trace {

@@ -101,7 +101,7 @@ def test_a_missing_file_is_an_os_error(tmp_path):
         ("simulate", {"model": "Paper"}, "model='Paper'"),
         ("simulate", {"target_sign": "wall"}, "target_sign='wall'"),
         ("simulate", {"steps_per_rev": 1_000_001}, "steps_per_rev=1000001"),
-        ("simulate", {"steps_per_rev": 400_000}, "12 sliders × 400000 steps"),
+        ("simulate", {"steps_per_rev": 400_000}, "steps_per_rev=400000: 12 sliders × 400000 steps"),
         ("pareto", {"limit": "cv"}, "limit='cv': must be 'ripple', 'torque' or 'rocking'"),
         ("pareto", {"limit": "ripple", "points": 1}, "points=1"),
     ],

@@ -73,16 +73,24 @@ fn finite(v: f64) -> Option<f64> {
 
 /// Refuses a run beyond [`MAX_SLIDER_STEPS`] slider-steps per revolution, naming the argument.
 pub fn check_work(sliders: usize, steps: usize) -> Result<(), BadArgument> {
-    let work = sliders as u64 * steps as u64;
-    if work > MAX_SLIDER_STEPS as u64 {
-        return Err(BadArgument(format!(
-            "--steps-per-rev {steps}: {sliders} sliders × {steps} steps = {work} slider-steps per \
-             revolution, more than the limit of {MAX_SLIDER_STEPS}; with {sliders} sliders use at \
-             most {} steps per revolution",
-            MAX_SLIDER_STEPS / sliders.max(1)
-        )));
+    match work_excess(sliders, steps) {
+        Some(why) => Err(BadArgument(format!("--steps-per-rev {steps}: {why}"))),
+        None => Ok(()),
     }
-    Ok(())
+}
+
+/// Why a run of `sliders × steps` slider-steps per revolution is refused (beyond
+/// [`MAX_SLIDER_STEPS`]), without the argument's name; `None` when it is not.
+pub fn work_excess(sliders: usize, steps: usize) -> Option<String> {
+    let work = sliders as u64 * steps as u64;
+    (work > MAX_SLIDER_STEPS as u64).then(|| {
+        format!(
+            "{sliders} sliders × {steps} steps = {work} slider-steps per revolution, more than \
+             the limit of {MAX_SLIDER_STEPS}; with {sliders} sliders use at most {} steps per \
+             revolution",
+            MAX_SLIDER_STEPS / sliders.max(1)
+        )
+    })
 }
 
 /// Runs a simulation of a design: the report and the run (with its last-revolution trace).

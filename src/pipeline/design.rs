@@ -328,6 +328,7 @@ pub fn build(spec: &Spec, optimise: bool, progress: &dyn Fn(&str)) -> anyhow::Re
         rpm,
         3600,
         TargetSign::SliderVelocity,
+        true,
     )?;
     let (paper, paper_run) = simulate::run(
         spec,
@@ -336,6 +337,7 @@ pub fn build(spec: &Spec, optimise: bool, progress: &dyn Fn(&str)) -> anyhow::Re
         rpm,
         3600,
         TargetSign::SliderVelocity,
+        true,
     )?;
     // torque
     match d.loads {

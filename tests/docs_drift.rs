@@ -209,7 +209,7 @@ fn cli_tree() -> CliTree {
 /// Programs whose flags are not camforge's.
 const FOREIGN: &[&str] = &[
     "cargo", "pip", "python3", "jq", "sed", "maturin", "git", "rm", "cd", "mkdir", "for", "echo",
-    "cat", "ls", "diff", "cmp", "grep", "head", "tail", "sort", "uniq", "wc",
+    "perf", "cat", "ls", "diff", "cmp", "grep", "head", "tail", "sort", "uniq", "wc",
 ];
 
 /// One command line read from the docs.

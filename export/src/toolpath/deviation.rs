@@ -8,7 +8,7 @@ use crate::plane::distance_to_law;
 use crate::tool::tool_path;
 
 /// How far the surface cut at one radius by the table's tool path departs from the intended
-/// surface, along its normal (see the [module docs](self) for the derivation).
+/// surface, along its normal (see this module's docs for the derivation).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OffsetDeviation {
     /// The radius, m.
@@ -32,7 +32,7 @@ pub fn line_deviation(slope: f64, tool_radius: f64, scale: f64) -> f64 {
 }
 
 /// The deviation left at `radius` (m) by cutting `surface` with the path of a tool of radius
-/// `tool_radius` planned at the pitch radius (see the [module docs](self)).
+/// `tool_radius` planned at the pitch radius (see this module's docs).
 pub fn offset_deviation(
     surface: &CamLaw,
     tool_radius: f64,

@@ -2,9 +2,9 @@
 //! spring preload and, for the objectives the LP's longest rise does not serve, the dwell)
 //! around the convex core, then verification of the winner from scratch.
 //!
-//! - [`point`]: one outer point — its jump LP, its law, the law's exact figures and how far
+//! - `point`: one outer point — its jump LP, its law, the law's exact figures and how far
 //!   they are from each nonlinear limit, cached by the point's bits and shared by every run.
-//! - [`global`]: space-filling starts evaluated in parallel, Nelder–Mead refinements (argmin)
+//! - `global`: space-filling starts evaluated in parallel, Nelder–Mead refinements (argmin)
 //!   from the best of them under the problem's limits, under none and under each set with one
 //!   limit dropped, and a final polish — deterministic for any thread count.
 //! - The result is the best design of everything evaluated that meets every limit and
@@ -286,7 +286,7 @@ pub struct SearchSettings {
     pub starts: Option<usize>,
 }
 
-/// Optimises one jump count by the global search ([`global`]), with the designs evaluated so
+/// Optimises one jump count by the global search (`global`), with the designs evaluated so
 /// far for it (by searches of the same problem up to its torque, ripple and rocking bounds).
 fn optimize_jumps(
     problem: &Problem,

@@ -59,12 +59,21 @@ fn meets(p: &Problem, j: &JumpResult) -> bool {
     law.is_some() && checks.iter().all(|c| c.ok)
 }
 
-fn check_pair(stem: &str) {
-    let (pa, ra) = run(&format!("{stem}-a.toml"));
-    let (pb, rb) = run(&format!("{stem}-b.toml"));
+/// Checks one pair; `first_line_a` is the figure the files' first line gives for `-a`'s
+/// optimum as camforge once returned it (rounded to 6 decimals), whose design the first line
+/// says meets `-b`'s limits too (or, for a relaxation, `-b`'s looser ones): `-b` must be at
+/// least as good.
+fn check_pair(file_a: &str, file_b: &str, first_line_a: f64) {
+    let stem = file_a.trim_end_matches("-a.toml");
+    let (pa, ra) = run(file_a);
+    let (pb, rb) = run(file_b);
     let (ja, jb) = (best(stem, &ra), best(stem, &rb));
     let (va, vb) = (ja.value.unwrap(), jb.value.unwrap());
     let min = pa.objective.minimises();
+    assert!(
+        no_worse(min, vb, first_line_a),
+        "{stem}: -b {vb} is worse than the figure {first_line_a} its first line gives"
+    );
     if stem.starts_with("opt-relax") {
         assert!(
             no_worse(min, vb, va),
@@ -110,25 +119,65 @@ fn brake_limit_that_the_optimum_meets_changes_nothing() {
 }
 
 macro_rules! pairs {
-    ($($name:ident => $stem:literal),* $(,)?) => {
+    ($($name:ident => ($a:literal, $b:literal, $first:expr)),* $(,)?) => {
         $(
             #[test]
             fn $name() {
-                check_pair($stem);
+                check_pair($a, $b, $first);
             }
         )*
     };
 }
 
 pairs! {
-    add_rise_limit_ripple => "opt-add-rise-limit-worse-ripple",
-    add_rocking_limit => "opt-add-rocking-limit-improves",
-    add_satisfied_ripple_limit => "opt-add-satisfied-ripple-limit-infeasible",
-    add_satisfied_rise_limit => "opt-add-satisfied-rise-limit-infeasible",
-    add_separation_zero => "opt-add-separation-zero-infeasible",
-    relax_blend_asymmetry => "opt-relax-blend-worse-asymmetry",
-    relax_blend_zero => "opt-relax-blend-zero-infeasible",
-    relax_fall_angle_ripple => "opt-relax-fall-angle-worse-ripple",
-    relax_fall_angle_torque => "opt-relax-fall-angle-worse-torque",
-    relax_preload => "opt-relax-preload-worse",
+    add_rise_limit_ripple => (
+        "opt-add-rise-limit-worse-ripple-a.toml",
+        "opt-add-rise-limit-worse-ripple-b.toml",
+        0.025407
+    ),
+    add_rocking_limit => (
+        "opt-add-rocking-limit-improves-a.toml",
+        "opt-add-rocking-limit-improves-b.toml",
+        0.504973
+    ),
+    add_satisfied_ripple_limit => (
+        "opt-add-satisfied-ripple-limit-infeasible-a.toml",
+        "opt-add-satisfied-ripple-limit-infeasible-b.toml",
+        0.025407
+    ),
+    add_satisfied_rise_limit => (
+        "opt-add-satisfied-rise-limit-infeasible-a.toml",
+        "opt-add-satisfied-rise-limit-infeasible-b.toml",
+        0.673780
+    ),
+    add_separation_zero => (
+        "opt-add-separation-zero-infeasible-a.toml",
+        "opt-add-separation-zero-infeasible-b.toml",
+        0.862651
+    ),
+    relax_blend_asymmetry => (
+        "opt-relax-blend-worse-asymmetry-a.toml",
+        "opt-relax-blend-worse-asymmetry-b.toml",
+        0.673780
+    ),
+    relax_blend_zero => (
+        "opt-relax-blend-zero-infeasible-a.toml",
+        "opt-relax-blend-zero-infeasible-b.toml",
+        0.887479
+    ),
+    relax_fall_angle_ripple => (
+        "opt-relax-fall-angle-worse-ripple-a.toml",
+        "opt-relax-fall-angle-worse-ripple-b.toml",
+        0.0
+    ),
+    relax_fall_angle_torque => (
+        "opt-relax-fall-angle-worse-torque-a.toml",
+        "opt-relax-fall-angle-worse-torque-b.toml",
+        0.243997
+    ),
+    relax_preload => (
+        "opt-relax-preload-worse-a.toml",
+        "opt-relax-preload-worse-b.toml",
+        0.327510
+    ),
 }

@@ -56,19 +56,14 @@ fn sweep(cost: &RunCost, p: &mut [f64], i: usize, n: usize) {
     let xs: Vec<f64> = (0..=n).map(|j| j as f64 / n as f64).collect();
     let vals: Vec<f64> = xs.par_iter().map(|&x| at(x, p)).collect();
     let (mut best_x, mut best_v) = (p[i], at(p[i], p));
-    let mut j_best = None;
-    for (j, (&x, &v)) in xs.iter().zip(&vals).enumerate() {
+    for (&x, &v) in xs.iter().zip(&vals) {
         if v < best_v {
-            (best_x, best_v, j_best) = (x, v, Some(j));
+            (best_x, best_v) = (x, v);
         }
     }
-    let centre = best_x;
+    // around the best scan point (or the current point, where the scan found nothing better)
     let h = 1.0 / n as f64;
-    let (mut a, mut b) = ((centre - h).max(0.0), (centre + h).min(1.0));
-    if j_best.is_none() {
-        // the scan found nothing better: search around the current point
-        (a, b) = ((centre - h).max(0.0), (centre + h).min(1.0));
-    }
+    let (mut a, mut b) = ((best_x - h).max(0.0), (best_x + h).min(1.0));
     let g = 0.5 * (5f64.sqrt() - 1.0);
     let (mut c, mut e) = (b - g * (b - a), a + g * (b - a));
     let (mut fc, mut fe) = (at(c, p), at(e, p));
@@ -186,8 +181,14 @@ impl<'s, 'a> RunCost<'s, 'a> {
     fn at(&self, p: &[f64]) -> f64 {
         let outside: f64 = p.iter().map(|&x| (x - x.clamp(0.0, 1.0)).abs()).sum();
         let alts = self.search.point(&self.space.full(p));
+        let scored = self.search.assess(&alts, self.mask);
+        let full = if self.full == self.mask {
+            scored
+        } else {
+            self.search.assess(&alts, self.full)
+        };
         if outside == 0.0
-            && let Some(f) = self.search.assess(&alts, self.full)
+            && let Some(f) = full
             && f.violation == 0.0
             && f.score > -1e2
         {
@@ -200,7 +201,7 @@ impl<'s, 'a> RunCost<'s, 'a> {
                 *best = Some((f.score, p.to_vec()));
             }
         }
-        match self.search.assess(&alts, self.mask) {
+        match scored {
             None => 1e3 + outside,
             Some(a) => -a.score + PENALTY * a.violation + PENALTY * outside,
         }

@@ -49,7 +49,7 @@ pub use crate::problem::{
 };
 pub use crate::rocking::rocking_amplitude;
 pub use crate::search::{
-    Binding, Check, DEFAULT_STARTS, JumpResult, ObjectiveBound, OptimizeResult, SearchSettings,
-    optimize, optimize_with,
+    Binding, Check, DEFAULT_STARTS, DEFAULT_STARTS_PEAK_TORQUE, JumpResult, ObjectiveBound,
+    OptimizeResult, SearchSettings, optimize, optimize_with,
 };
 pub use crate::verify::verify;

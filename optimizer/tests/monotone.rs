@@ -4,9 +4,10 @@
 //! asymmetry, min-ripple and min-rocking objectives. Every value also lies within its proven
 //! bound where the objective has one.
 //!
-//! Not yet for `min-peak-torque`: its objective is a maximum over the revolution, and these
-//! tests found relaxations that cost it 0.1 % to 2.5 % (the search is not global enough for
-//! it yet; docs/models.md says so).
+//! Not yet for `min-peak-torque`: its objective is a maximum over the revolution of a law with
+//! searched fillets, a rugged function of the outer point, and these tests still find
+//! relaxations that cost it up to 0.7 % (the search is not global enough for it yet;
+//! docs/models.md says so).
 
 use std::f64::consts::TAU;
 

@@ -27,6 +27,12 @@ const PENALTY: f64 = 10.0;
 /// The default number of space-filling starts (`[optimize] starts`).
 pub const DEFAULT_STARTS: usize = 256;
 
+/// The default for `min-peak-torque`, whose objective (a maximum over the revolution of a law
+/// with searched fillets) has more local minima than the others: with 256 starts a relaxed
+/// limit found a law 2.8 % worse than the tighter one's on random limit sets, with 1024 none
+/// of 24 pairs did (and each start of it is cheap beside the refinements).
+pub const DEFAULT_STARTS_PEAK_TORQUE: usize = 1024;
+
 /// What the global search did for one jump count.
 #[derive(Debug, Clone)]
 pub(super) struct GlobalRun {
@@ -98,15 +104,17 @@ pub(super) struct Space {
 }
 
 impl Space {
-    pub(super) fn of(search: &Search) -> Space {
+    /// The space the problem with only the limits in `mask` searches: so that a limit set
+    /// with a limit dropped repeats that problem's search point for point.
+    pub(super) fn of(search: &Search, mask: u8) -> Space {
         let mut active = vec![0];
-        if search.preload_matters() {
+        if search.preload_matters_under(mask) {
             active.push(1);
         }
         if search.searches_dwell() {
             active.push(2);
         }
-        if search.searches_fillets() {
+        if search.searches_fillets_under(mask) {
             active.push(3);
         }
         Space {
@@ -333,20 +341,47 @@ pub(super) enum Reach {
 pub(super) fn run(search: &Search, starts: Option<usize>, reach: Reach) -> GlobalRun {
     let cheap = search.cheap();
     let pick = |(a, b): (usize, usize)| if cheap { a } else { b };
-    let starts = starts.unwrap_or(DEFAULT_STARTS);
+    let starts = starts.unwrap_or(
+        if search.problem.objective == crate::problem::Objective::MinPeakTorque {
+            DEFAULT_STARTS_PEAK_TORQUE
+        } else {
+            DEFAULT_STARTS
+        },
+    );
     let runs_per_set = RUNS_PER_SET;
-    let space = Space::of(search);
-    let d = space.dims();
-    let points = if reach == Reach::Global {
-        space.starts(starts)
-    } else {
-        Vec::new()
-    };
-    let alts: Vec<_> = points.par_iter().map(|u| search.point(u)).collect();
     let active = search.active_limits();
-    let step = 0.5 / (starts.max(1) as f64).powf(1.0 / d as f64);
-    let mut runs: Vec<(u8, Vec<f64>, f64)> = Vec::new();
-    for mask in limit_sets(active) {
+    // the space of each limit set (that of the problem with only those limits), with its
+    // starts evaluated once per distinct space
+    let sets = limit_sets(active);
+    let spaces: Vec<Space> = sets.iter().map(|&m| Space::of(search, m)).collect();
+    let mut distinct: Vec<&Space> = Vec::new();
+    for sp in &spaces {
+        if !distinct.iter().any(|d| d.active == sp.active) {
+            distinct.push(sp);
+        }
+    }
+    let starts_of: Vec<(Vec<Vec<f64>>, Vec<_>)> = distinct
+        .iter()
+        .map(|sp| {
+            let points = if reach == Reach::Global {
+                sp.starts(starts)
+            } else {
+                Vec::new()
+            };
+            let alts: Vec<_> = points.par_iter().map(|u| search.point(u)).collect();
+            (points, alts)
+        })
+        .collect();
+    let space = &spaces[0];
+    let step_of = |sp: &Space| 0.5 / (starts.max(1) as f64).powf(1.0 / sp.dims() as f64);
+    let step = step_of(space);
+    let mut runs: Vec<(u8, usize, Vec<f64>, f64)> = Vec::new();
+    for (si, (&mask, sp)) in sets.iter().zip(&spaces).enumerate() {
+        let di = distinct
+            .iter()
+            .position(|d| d.active == sp.active)
+            .expect("every space is among the distinct ones");
+        let (points, alts) = &starts_of[di];
         let mut ranked: Vec<(f64, usize)> = alts
             .iter()
             .enumerate()
@@ -358,23 +393,23 @@ pub(super) fn run(search: &Search, starts: Option<usize>, reach: Reach) -> Globa
             .collect();
         ranked.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         for &(_, i) in ranked.iter().take(runs_per_set) {
-            let start: Vec<f64> = space.active.iter().map(|&k| points[i][k]).collect();
-            if !runs.iter().any(|r| r.0 == mask && r.1 == start) {
-                runs.push((mask, start, step));
+            let start: Vec<f64> = sp.active.iter().map(|&k| points[i][k]).collect();
+            if !runs.iter().any(|r| r.0 == mask && r.2 == start) {
+                runs.push((mask, si, start, step_of(sp)));
             }
         }
     }
     let done: Vec<(SearchStop, RunBest)> = runs
         .par_iter()
-        .map(|(mask, start, step)| refine(search, &space, (*mask, active), start, *step))
+        .map(|(mask, si, start, step)| refine(search, &spaces[*si], (*mask, active), start, *step))
         .collect();
     let mut stops: Vec<SearchStop> = done.iter().map(|d| d.0.clone()).collect();
     let mut refinements = runs.len();
     // the finish from the best point of each limit set's runs that meets the problem's limits
     // (and, for a re-optimisation, from the best design of the cache): so a problem with one
     // more limit, which its optimum meets, repeats the finish of the problem without it
-    let mut finishes: Vec<(u8, Vec<f64>)> = Vec::new();
-    for mask in limit_sets(active) {
+    let mut finishes: Vec<(u8, usize, Vec<f64>)> = Vec::new();
+    for (si, &mask) in sets.iter().enumerate() {
         let best = runs
             .iter()
             .zip(&done)
@@ -385,9 +420,9 @@ pub(super) fn run(search: &Search, starts: Option<usize>, reach: Reach) -> Globa
                 _ => Some(b),
             });
         if let Some((_, p)) = best
-            && !finishes.contains(&(mask, p.clone()))
+            && !finishes.iter().any(|f| f.0 == mask && f.2 == p)
         {
-            finishes.push((mask, p));
+            finishes.push((mask, si, p));
         }
     }
     if finishes.is_empty()
@@ -395,6 +430,7 @@ pub(super) fn run(search: &Search, starts: Option<usize>, reach: Reach) -> Globa
     {
         finishes.push((
             active,
+            0,
             space
                 .active
                 .iter()
@@ -405,7 +441,11 @@ pub(super) fn run(search: &Search, starts: Option<usize>, reach: Reach) -> Globa
     let scan = pick(SCAN_POINTS);
     let finished: Vec<(Vec<SearchStop>, usize)> = finishes
         .par_iter()
-        .map(|(mask, p)| finish(search, &space, (*mask, active), p, 0.25 * step, scan))
+        .map(|(mask, si, p)| {
+            let sp = &spaces[*si];
+            let step = if *si == 0 { step } else { step_of(sp) };
+            finish(search, sp, (*mask, active), p, 0.25 * step, scan)
+        })
         .collect();
     for (s, n) in finished {
         stops.extend(s);
@@ -413,7 +453,7 @@ pub(super) fn run(search: &Search, starts: Option<usize>, reach: Reach) -> Globa
     }
     GlobalRun {
         stops,
-        starts: points.len(),
+        starts: starts_of.iter().map(|s| s.0.len()).sum(),
         refinements,
     }
 }

@@ -25,7 +25,7 @@ use crate::lp::{JumpSolution, RowKind};
 use crate::outcome::{JumpStatus, SearchStop, all_converged};
 use crate::problem::{Objective, Problem};
 pub use crate::verify::{Check, verify};
-pub use global::DEFAULT_STARTS;
+pub use global::{DEFAULT_STARTS, DEFAULT_STARTS_PEAK_TORQUE};
 use point::{Designs, Search};
 
 /// Relative slack by which the search keeps the exact torque extremes inside their limits, so
@@ -282,7 +282,8 @@ fn jump_period(s: &JumpSolution) -> f64 {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct SearchSettings {
     /// Space-filling starts per jump count (`[optimize] starts`), besides the box's corners
-    /// and centre; `None` for the default ([`DEFAULT_STARTS`]).
+    /// and centre; `None` for the default ([`DEFAULT_STARTS`], [`DEFAULT_STARTS_PEAK_TORQUE`] for
+    /// `min-peak-torque`).
     pub starts: Option<usize>,
 }
 

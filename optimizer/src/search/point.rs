@@ -165,6 +165,76 @@ impl<'a> Search<'a> {
         l.preload_min + u.clamp(0.0, 1.0) * (l.preload_max - l.preload_min)
     }
 
+    /// Whether the preload is chosen exactly for each law rather than searched: for the
+    /// min-peak-torque objective where nothing else depends on the preload (the oscar family,
+    /// whose LP does not use it, and no brake, separation or rocking limit). The motor torque
+    /// at every angle is affine in the preload (each slider's force is `P + k h` plus terms
+    /// free of `P`, times a factor of the angle), so the peak drive torque is a maximum of
+    /// affine functions of `P`, convex, and a golden-section search over the preload range
+    /// finds its minimum to round-off. Widening the range can then only lower it.
+    pub(super) fn exact_preload(&self) -> bool {
+        let p = self.problem;
+        let l = &p.limits;
+        p.objective == Objective::MinPeakTorque
+            && l.preload_max > l.preload_min
+            && p.family == Family::Oscar
+            && l.max_brake_torque.is_none()
+            && l.min_separation_margin.is_none()
+            && l.max_rocking_moment.is_none()
+    }
+
+    /// The least preload the limits allow, N.
+    fn preload_min_bound(&self) -> f64 {
+        self.problem.limits.preload_min
+    }
+
+    /// The preload in the limits' range with the least exact peak drive torque for `law`
+    /// (see [`Search::exact_preload`]): golden-section search on the convex peak, to
+    /// `1e-12` of the range, the lower preload on ties.
+    fn best_preload(&self, law: &CamLaw) -> f64 {
+        let p = self.problem;
+        let c = &p.capsule;
+        let l = &p.limits;
+        let peak = |preload: f64| {
+            let loads = SliderLoads { preload, ..c.loads };
+            DriveModel::new(law, c.sliders, loads, c.bearing_loss, c.inner_radius)
+                .map_or(f64::INFINITY, |m| m.peak_drive(c.omega).value)
+        };
+        let (mut a, mut b) = (l.preload_min, l.preload_max);
+        let tol = 1e-12 * (b - a);
+        // a convex peak that does not fall from an end falls nowhere beyond it: most laws
+        // are settled by two evaluations at one end
+        let lo = peak(a);
+        if peak(a + tol) >= lo {
+            return a;
+        }
+        let hi = peak(b);
+        if peak(b - tol) >= hi {
+            return b;
+        }
+        let g = 0.5 * (5f64.sqrt() - 1.0);
+        let (mut c1, mut c2) = (b - g * (b - a), a + g * (b - a));
+        let (mut f1, mut f2) = (peak(c1), peak(c2));
+        while b - a > tol {
+            if f1 <= f2 {
+                (b, c2, f2) = (c2, c1, f1);
+                c1 = b - g * (b - a);
+                f1 = peak(c1);
+            } else {
+                (a, c1, f1) = (c1, c2, f2);
+                c2 = a + g * (b - a);
+                f2 = peak(c2);
+            }
+        }
+        let mut best = (if f1 <= f2 { c1 } else { c2 }, f1.min(f2));
+        for (end, f) in [(l.preload_min, lo), (l.preload_max, hi)] {
+            if f <= best.1 {
+                best = (end, f);
+            }
+        }
+        best.0
+    }
+
     /// Whether the outer space has a third coordinate, the dwell: for the objectives that are
     /// not served by the LP's longest rise (min-ripple, min-peak-torque), more dwell than the
     /// least can be better, so the outer search chooses it.
@@ -194,7 +264,18 @@ impl<'a> Search<'a> {
                 // range, so that a fall one limit set allows is in the family of every looser
                 // one, with the same resolution at every steepness
                 let least = (lp.stroke.0 / lp.period).min(lp.fall_slope_max);
-                let slope = least * (lp.fall_slope_max / least).powf(shape);
+                let slope = if self.problem.objective == Objective::MinPeakTorque {
+                    // up to a fixed 89° (the limit's slope beyond it), so that a looser fall
+                    // limit keeps every point of a tighter one: this objective's optimum is
+                    // inside the range, not at the limit
+                    let top = lp.fall_slope_max
+                        * (89f64.to_radians().tan()
+                            / self.problem.limits.max_fall_angle.tan().max(1e-9))
+                        .max(1.0);
+                    (least * (top / least).powf(shape)).min(lp.fall_slope_max)
+                } else {
+                    least * (lp.fall_slope_max / least).powf(shape)
+                };
                 lp.fall_ratio = vec![(slope / lp.fall_slope_max).min(1.0)];
             }
             Family::FallChain { segments } => {
@@ -414,27 +495,33 @@ impl<'a> Search<'a> {
             ))
     }
 
-    /// Whether the search moves a floor under the fillet radii: where the rocking moment is
-    /// limited or minimised on a law with fillets (the LP alone takes the smallest fillets,
-    /// whose accelerations rock the capsule most).
-    pub(super) fn searches_fillets(&self) -> bool {
+    /// Whether the search, for the problem with only the limits in `mask`, moves a floor under
+    /// the fillet radii: where the rocking moment is limited, or the rocking or the peak torque
+    /// minimised, on a law with fillets (the LP alone takes the smallest fillets, whose
+    /// accelerations rock the capsule most and whose corners load the motor most).
+    pub(super) fn searches_fillets_under(&self, mask: u8) -> bool {
         let p = self.problem;
         !p.laws.is_smooth()
-            && (p.limits.max_rocking_moment.is_some() || p.objective == Objective::MinRocking)
+            && (mask & limit::ROCKING != 0
+                || matches!(
+                    p.objective,
+                    Objective::MinRocking | Objective::MinPeakTorque
+                ))
     }
 
-    /// Whether anything the search scores or checks depends on the preload: a torque limit or
-    /// objective, or the separation margin, or the fall chain's shape, over a preload range
-    /// that is not a single value. Elsewhere the least preload is as good as any (the score
-    /// prefers it on ties).
-    pub(super) fn preload_matters(&self) -> bool {
+    /// Whether anything the search scores or checks, for the problem with only the limits in
+    /// `mask`, depends on the preload: a torque limit or objective, or the separation margin,
+    /// or the fall chain's shape, over a preload range that is not a single value (and the
+    /// preload is not chosen exactly, see [`Search::exact_preload`]). Elsewhere the least
+    /// preload is as good as any (the score prefers it on ties). A limit set of the search
+    /// with some limits dropped searches the space that problem would.
+    pub(super) fn preload_matters_under(&self, mask: u8) -> bool {
         let p = self.problem;
         let l = &p.limits;
         l.preload_max > l.preload_min
+            && !self.exact_preload()
             && (matches!(p.family, Family::FallChain { .. })
-                || l.max_motor_torque.is_some()
-                || l.max_brake_torque.is_some()
-                || l.min_separation_margin.is_some()
+                || mask & (limit::DRIVE | limit::BRAKE | limit::SEPARATION) != 0
                 || p.objective == Objective::MinPeakTorque)
     }
 
@@ -692,7 +779,12 @@ impl<'a> Search<'a> {
         let (shape, pu) = (u[0].clamp(0.0, 1.0), u[1].clamp(0.0, 1.0));
         let dwell = u.get(2).copied().unwrap_or(0.0).clamp(0.0, 1.0);
         let fillet = u.get(3).copied().unwrap_or(0.0).clamp(0.0, 1.0);
-        let preload = self.preload_of(pu);
+        let exact = self.exact_preload();
+        let preload = if exact {
+            self.preload_min_bound()
+        } else {
+            self.preload_of(pu)
+        };
         let with_rows = self.problem.limits.min_separation_margin.is_some()
             && self.problem.laws.is_lines()
             && self.problem.capsule.loads.mass > 0.0;
@@ -713,6 +805,11 @@ impl<'a> Search<'a> {
                 law,
             }) = self.design(shape, preload, dwell, fillet, rows)
             {
+                let preload = if exact {
+                    self.best_preload(&law)
+                } else {
+                    preload
+                };
                 out.push(Evaluated {
                     metrics: self.metrics(&law, preload, false),
                     preload,

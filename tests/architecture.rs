@@ -6,7 +6,9 @@
 //! path that is a module file. A re-export is not followed (`use crate::Arc` is an arrow to
 //! `lib.rs`), and a module naming its own submodules (`mod x; pub use x::Y;`) is containment,
 //! not an arrow. With those rules the circles the code had (`error.rs` ↔ `stickslip/mod.rs`,
-//! `thrust.rs` ↔ `torque/`, `lp.rs` ↔ `simplex.rs`) show up, and must not come back.
+//! `thrust.rs` ↔ `torque/`, `lp.rs` ↔ `simplex.rs`; in `export`, `gcode.rs` ↔ `toolpath/`,
+//! `plane.rs` ↔ `smooth.rs` and the ring `error.rs` → `stl/` → `body.rs` → `error.rs`) show
+//! up, and must not come back.
 //!
 //! Run `cargo test --test architecture -- --nocapture` to print each crate's arrows.
 
@@ -21,16 +23,7 @@ type Module = String;
 type Graph = BTreeMap<Module, BTreeMap<Module, Vec<String>>>;
 
 /// The crates checked, by the folder of their `src/` (relative to the workspace root).
-const CHECKED: &[&str] = &["camdesign", "capsule", "optimizer", "."];
-
-/// TODO(issue 18, export part): `export` still has import circles — `gcode.rs` ↔
-/// `toolpath/mod.rs`, `plane.rs` ↔ `smooth.rs`, and the ring `error.rs` / `body.rs` /
-/// `plane.rs` / `smooth.rs` / `stl/mod.rs` — which another change is untangling. Until it lands
-/// the test only holds export to those files: a circle through any other file fails. When they
-/// are gone, move `export` into [`CHECKED`] and delete this list.
-const EXPORT_KNOWN_CIRCLE_FILES: &[&str] = &[
-    "body", "error", "gcode", "plane", "smooth", "stl", "toolpath",
-];
+const CHECKED: &[&str] = &["camdesign", "capsule", "optimizer", "export", "."];
 
 fn workspace() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -122,27 +115,6 @@ fn rooms_only_look_down() {
         failures.is_empty(),
         "arrows up a floor:\n{}",
         failures.join("\n")
-    );
-}
-
-#[test]
-fn export_has_no_new_import_circle() {
-    let graph = crate_graph(&workspace().join("export/src"));
-    print_graph("export", &graph);
-    let known: BTreeSet<&str> = EXPORT_KNOWN_CIRCLE_FILES.iter().copied().collect();
-    let found = circles(&graph);
-    for circle in &found {
-        println!("known (TODO):\n{}", describe("export", &graph, circle));
-    }
-    let new: Vec<String> = found
-        .into_iter()
-        .filter(|c| c.iter().any(|m| !known.contains(m.as_str())))
-        .map(|c| describe("export", &graph, &c))
-        .collect();
-    assert!(
-        new.is_empty(),
-        "new import circles in export:\n{}",
-        new.join("\n")
     );
 }
 

@@ -99,7 +99,7 @@ pub enum ExportError {
         tolerance_mm: f64,
         /// Estimated triangle count.
         triangles: usize,
-        /// The limit, [`crate::stl::MAX_TRIANGLES`].
+        /// The limit (the STL writer's `MAX_TRIANGLES`).
         limit: usize,
     },
     /// A mesh is not a closed, consistently oriented 2-manifold with non-degenerate faces.
@@ -126,7 +126,7 @@ pub enum ExportError {
     /// An offset of a smooth piece (the cam surface, or the tool's centre path) comes so
     /// close to a cusp that its smallest radius of curvature is below the tolerance it is
     /// drawn to: the exports would need without end more triangles or arcs there
-    /// ([`crate::smooth::check_near_cusp`]).
+    /// (refused before any fit or tessellation by the smooth stage's `check_near_cusp`).
     #[error(
         "near-cusp at θ = {}°: the {} of the {law} piece has a smallest radius of {} mm there (the law's certified {} mm less the offset {} mm), below the {} of {} mm; {}",
         LawError::format_theta(*theta_deg),
@@ -158,7 +158,8 @@ pub enum ExportError {
         /// The tolerance it is below, mm.
         tolerance_mm: f64,
     },
-    /// The arc-spline fit of a smooth motion-law piece failed (see [`crate::smooth`]).
+    /// The arc-spline fit of a smooth motion-law piece failed (the fit is
+    /// [`camdesign::smooth::fit_law`]).
     #[error("arc-spline fit of the smooth pieces: {0}")]
     SmoothFit(#[from] camdesign::smooth::LawFitError),
     /// The DXF writer failed.

@@ -30,10 +30,8 @@ use std::fmt::Write as _;
 
 use crate::error::{ExportError, Quantity};
 use crate::frame::{FRAME_LINES, ascii};
+pub use crate::toolpath::DECIMALS;
 use crate::toolpath::{Table, rounding_error};
-
-/// Decimals of the `A` (degree) and `Z` (mm) words.
-pub const DECIMALS: i32 = 5;
 
 /// Default clearance of the safe height above the highest tool centre, m (2 mm).
 pub const DEFAULT_CLEARANCE: f64 = 0.002;

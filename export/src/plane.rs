@@ -8,6 +8,7 @@
 
 use std::f64::consts::TAU;
 
+use camdesign::smooth::SmoothSpan;
 use camdesign::{Arc, Bend, CamLaw, LiftCurve, Segment};
 
 /// Circle angle of the point of `a` at abscissa `s`, rad: in `(0, π)` on a crest, in
@@ -35,7 +36,7 @@ pub(crate) fn distance_to_segment(g: &Segment, x: f64, y: f64) -> f64 {
             (x - l.s0 - t * ds).hypot(y - l.h0 - t * dh)
         }
         // minimised numerically over the clip (to ~1e-13 of its length)
-        Segment::Smooth(p) => crate::smooth::distance_to_smooth(p, 1.0, x, y),
+        Segment::Smooth(p) => distance_to_smooth(p, 1.0, x, y),
         Segment::Arc(a) => {
             let (lo, hi) = arc_span(a);
             let psi = (y - a.ch).atan2(x - a.cs);
@@ -93,9 +94,7 @@ pub(crate) fn distance_to_law(law: &CamLaw, k: f64, x: f64, y: f64) -> f64 {
                     distance_to_segment(&Segment::Line(scaled), x, y)
                 }
                 Segment::Arc(a) => distance_to_ellipse_arc(a, k, x - wrap, y),
-                Segment::Smooth(p) => {
-                    crate::smooth::distance_to_smooth(&p.shifted(wrap / k), k, x, y)
-                }
+                Segment::Smooth(p) => distance_to_smooth(&p.shifted(wrap / k), k, x, y),
             }
         };
         best = best.min(d);
@@ -112,6 +111,24 @@ pub(crate) fn distance_to_law(law: &CamLaw, k: f64, x: f64, y: f64) -> f64 {
         }
     }
     best
+}
+
+/// The point of a smooth segment at the pitch abscissa `sigma`, scaled along x by `k`.
+fn scaled_point(p: &SmoothSpan, k: f64, sigma: f64) -> (f64, f64) {
+    let (x, y) = p.piece.offset_point(sigma, p.offset);
+    (k * x, y)
+}
+
+/// Distance from `(x, y)` to a smooth segment scaled along its abscissa by `k`, by sampling
+/// its pitch parameter σ over the clip and refining the best bracket with a golden-section
+/// search (to about 1e-13 of the clip), as for the elliptical arcs: numerical, not a bound.
+pub(crate) fn distance_to_smooth(p: &SmoothSpan, k: f64, x: f64, y: f64) -> f64 {
+    let (lo, hi) = (p.sigma(p.s0), p.sigma(p.s1));
+    let d2 = |sigma: f64| {
+        let (px, py) = scaled_point(p, k, sigma);
+        (px - x).powi(2) + (py - y).powi(2)
+    };
+    min_distance(lo, hi, 32, d2)
 }
 
 /// Distance from `(x, y)` to the arc `a` scaled along `s` by `k`, by sampling its circle angle

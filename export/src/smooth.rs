@@ -150,24 +150,6 @@ pub(crate) fn second_derivative_bounds(p: &SmoothSpan) -> Vec<(f64, f64, f64)> {
     out
 }
 
-/// The point of a smooth segment at the pitch abscissa `sigma`, scaled along x by `k`.
-fn scaled_point(p: &SmoothSpan, k: f64, sigma: f64) -> (f64, f64) {
-    let (x, y) = p.piece.offset_point(sigma, p.offset);
-    (k * x, y)
-}
-
-/// Distance from `(x, y)` to a smooth segment scaled along its abscissa by `k`, by sampling
-/// its pitch parameter σ over the clip and refining the best bracket with a golden-section
-/// search (to about 1e-13 of the clip), as for the elliptical arcs: numerical, not a bound.
-pub(crate) fn distance_to_smooth(p: &SmoothSpan, k: f64, x: f64, y: f64) -> f64 {
-    let (lo, hi) = (p.sigma(p.s0), p.sigma(p.s1));
-    let d2 = |sigma: f64| {
-        let (px, py) = scaled_point(p, k, sigma);
-        (px - x).powi(2) + (py - y).powi(2)
-    };
-    crate::plane::min_distance(lo, hi, 32, d2)
-}
-
 /// Refuses near-cusps quickly, before any fit or tessellation: every smooth segment of the
 /// exact cam surface `surface` (pitch pieces offset by the tip radius) must keep a smallest
 /// radius of curvature of at least `chordal_tolerance` (m), and its offset by the tool of

@@ -10,7 +10,7 @@
 //! the pitch radius the tool's section is a circle of radius `d`, and its centre must follow
 //! the cam surface offset UP (away from the material) by `d`, normal to the surface:
 //! [`CamLaw::offset_up`]. The table lists `θ` (deg) against `z_c` (mm) of that path, and
-//! [`crate::gcode`] writes the same rows as `G1 A… Z…` moves.
+//! the G-code writer (`export::gcode`) writes the same rows as `G1 A… Z…` moves.
 //!
 //! # Spacing of the rows (a proven bound)
 //!
@@ -98,9 +98,14 @@ pub const MAX_PATH_TOLERANCE: f64 = 1e-4;
 
 /// Share of the tolerance left to the rounding of the written numbers: the chords of the
 /// exact rows keep within `(1 − ROUNDING_BUDGET)` of it, and twice the rounding of the
-/// coarsest file (the G-code, [`crate::gcode::DECIMALS`]; twice, as a row that rounds onto
-/// the one before is left out of the program) must fit in the rest.
+/// coarsest file (the G-code, [`DECIMALS`]; twice, as a row that rounds onto the one before
+/// is left out of the program) must fit in the rest.
 pub const ROUNDING_BUDGET: f64 = 0.25;
+
+/// Decimals of the `A` (degree) and `Z` (mm) words of the G-code written from a table
+/// (`export::gcode::DECIMALS`, re-exported there): the coarsest rounding of a row, which the
+/// table's spacing budgets for ([`ROUNDING_BUDGET`], [`rounding_error`]).
+pub const DECIMALS: i32 = 5;
 
 /// Most rows a table may have.
 pub const MAX_ROWS: usize = 5_000_000;
@@ -262,7 +267,7 @@ pub fn machining_table_fitted(
     }
     crate::smooth::check_fit_tolerance(fit_tolerance)?;
     let rp = surface.pitch_radius();
-    let rounding = rounding_error(rp, crate::gcode::DECIMALS, crate::gcode::DECIMALS);
+    let rounding = rounding_error(rp, DECIMALS, DECIMALS);
     if !(tolerance.is_finite()
         && (MIN_PATH_TOLERANCE..=MAX_PATH_TOLERANCE).contains(&tolerance)
         && 2.0 * rounding <= ROUNDING_BUDGET * tolerance)
@@ -276,7 +281,7 @@ pub fn machining_table_fitted(
                 camdesign::LawError::format_mm(MIN_PATH_TOLERANCE),
                 camdesign::LawError::format_mm(MAX_PATH_TOLERANCE),
                 camdesign::LawError::format_mm(2.0 * rounding / ROUNDING_BUDGET),
-                crate::gcode::DECIMALS,
+                DECIMALS,
                 camdesign::LawError::format_mm(rounding),
             ),
         });

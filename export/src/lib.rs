@@ -50,8 +50,10 @@
 mod body;
 pub mod dxf;
 mod error;
+pub mod files;
 pub mod frame;
 pub mod gcode;
+pub mod geometry;
 mod plane;
 pub mod smooth;
 pub mod step;
@@ -61,6 +63,7 @@ pub mod toolpath;
 
 pub use crate::body::{CamBody, MIN_WALL};
 pub use crate::error::{ExportError, Quantity};
+pub use crate::geometry::{GeometrySettings, ManufacturingGeometry};
 
 /// Default chordal tolerance of the STL tessellation, m (2 µm).
 pub const DEFAULT_TOLERANCE: f64 = 2e-6;

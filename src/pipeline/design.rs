@@ -7,7 +7,8 @@ use std::path::Path;
 use camdesign::{DriveModel, Motion, SliderLoads};
 use capsule::IdealThrust;
 use capsule::stickslip::{TargetSign, WallModel};
-use export::{CamBody, ExportError, dxf, gcode, step, stl, toolpath};
+use export::files::{CamFiles, FileSettings, FilesError};
+use export::{CamBody, ExportError, gcode, step, toolpath};
 
 use crate::json::{DesignSummary, WrittenFile};
 use crate::keys::{self, SpecKey};
@@ -118,39 +119,50 @@ fn export_files(
         base_height: ex.base_height,
     };
     let tool = ex.wire_radius + ex.spark_gap;
-    // a near-cusp is refused at once, before any fit or tessellation would run for minutes
-    export::smooth::check_near_cusp(&d.surface, tool, ex.chordal_tolerance, ex.path_tolerance)
-        .map_err(|e| export_error(spec, d, &ex, e))?;
-    let table = toolpath::machining_table_fitted(
-        &d.surface,
-        tool,
-        ex.path_tolerance,
-        ex.fit_tolerance,
-        ex.table_step,
-    )
-    .map_err(|e| export_error(spec, d, &ex, e))?;
-    files.push(file("machining.csv", table.to_csv().into_bytes()));
-    let mut nc = gcode::GcodeParams::new(&d.name, ex.base_height, ex.wire_radius, ex.spark_gap);
-    nc.feed = ex.feed;
-    let program = gcode::program(&table, &nc).map_err(|e| export_error(spec, d, &ex, e))?;
-    files.push(file("machining.nc", program.into_bytes()));
-    let mut params = dxf::DxfParams::new(d.inner_radius, d.outer_radius, body, d.tip_radius);
-    params.title = d.name.clone();
-    params.fit_tolerance = ex.fit_tolerance;
-    // the jumps as analysis.json states them (`law.jumps`)
-    params.jumps = match &d.law_kind {
-        LawKind::Oscar(p) => Some(p.jumps),
-        LawKind::Polyline { .. } => None,
+    // one geometry stage (a near-cusp refused at once, before any fit or tessellation would
+    // run for minutes; every fit made once), then every file from it
+    let settings = FileSettings {
+        name: d.name.clone(),
+        body,
+        tip_radius: d.tip_radius,
+        inner_contact_radius: d.inner_radius,
+        outer_contact_radius: d.outer_radius,
+        // the jumps as analysis.json states them (`law.jumps`)
+        jumps: match &d.law_kind {
+            LawKind::Oscar(p) => Some(p.jumps),
+            LawKind::Polyline { .. } => None,
+        },
+        wire_radius: ex.wire_radius,
+        spark_gap: ex.spark_gap,
+        feed: ex.feed,
+        path_tolerance: ex.path_tolerance,
+        table_step: ex.table_step,
+        chordal_tolerance: ex.chordal_tolerance,
+        fit_tolerance: ex.fit_tolerance,
+        solid_tolerance: step::DEFAULT_FIT_TOLERANCE,
     };
-    let dxf_bytes =
-        dxf::dxf_bytes(&d.law, &d.surface, &params).map_err(|e| export_error(spec, d, &ex, e))?;
+    let made = CamFiles::new(&d.law, &d.surface, &settings).map_err(|e| match e {
+        FilesError::Export(e) | FilesError::Step(step::StepError::Body(e)) => {
+            export_error(spec, d, &ex, e)
+        }
+        e => anyhow::anyhow!(
+            "internal error: the STEP export of {} failed on input that passed the spec's checks: {e}",
+            spec.path.display()
+        ),
+    })?;
+    let CamFiles {
+        geometry,
+        table,
+        program,
+        dxf: dxf_bytes,
+        mesh,
+        solid,
+        contact,
+    } = made;
+    files.push(file("machining.csv", table.to_csv().into_bytes()));
+    files.push(file("machining.nc", program.into_bytes()));
     files.push(file("cam.dxf", dxf_bytes));
-    let (_, _, dxf_fit) =
-        dxf::drawn_laws(&d.law, &d.surface, &params).map_err(|e| export_error(spec, d, &ex, e))?;
-    data.fit_deviation = export::smooth::max_deviation(dxf_fit, table.fit_deviation());
-    let mesh = stl::tessellate(&d.surface, &body, ex.chordal_tolerance)
-        .map_err(|e| export_error(spec, d, &ex, e))?;
-    mesh.validate().map_err(|e| export_error(spec, d, &ex, e))?;
+    data.fit_deviation = geometry.fit_deviation();
     let exact = body.exact_volume(&d.surface);
     data.notes.push(format!(
         "STL: {} triangles at a chordal tolerance of {} mm; volume {:.6} mm³ against the exact {:.6} mm³ (difference {:.2e} mm³).",
@@ -161,15 +173,6 @@ fn export_files(
         (mesh.volume() - exact).abs() * 1e9
     ));
     files.push(file("cam.stl", mesh.to_binary_named(&d.name)));
-    let solid = step::CamSolid::new(&d.surface, &body, step::DEFAULT_FIT_TOLERANCE).map_err(
-        |e| match e {
-            step::StepError::Body(e) => export_error(spec, d, &ex, e),
-            e => anyhow::anyhow!(
-                "internal error: the STEP export of {} failed on input that passed the spec's checks: {e}",
-                spec.path.display()
-            ),
-        },
-    )?;
     data.notes.push(format!(
         "STEP: one closed B-rep solid, {} faces (plane, cylinders, one ruled B-spline per law piece within {:.1e} mm of the exact face); its volume {:.6} mm³ against the exact {:.6} mm³.",
         3 * solid.top_faces().len() + 1,
@@ -195,10 +198,7 @@ fn export_files(
         ));
     }
     data.frame = Some(export::frame::frame_text());
-    if tool > 0.0 {
-        let [inner, outer] =
-            toolpath::contact_deviation(&d.surface, tool, d.inner_radius, d.outer_radius)
-                .map_err(|e| export_error(spec, d, &ex, e))?;
+    if let Some([inner, outer]) = contact {
         data.notes.push(format!(
             "Machining table: the tool path of a {:.3} mm wire or cutter (radius + spark gap) is planned in the developed plane at r_p; cut on a rotary axis it departs from the intended surface at the other radii: at r_in = {:.3} mm by up to {:.4} mm into the surface (θ = {:.2}°) and {:.4} mm above it, at r_out = {:.3} mm by {:.4} mm into and {:.4} mm above it.",
             tool * 1e3,

@@ -81,6 +81,7 @@ use camdesign::CamLaw;
 
 use crate::body::{CamBody, check_same_pitch};
 use crate::error::{ExportError, Quantity};
+use crate::geometry::ManufacturingGeometry;
 
 mod annotation;
 mod blocks;
@@ -201,11 +202,51 @@ pub fn drawn_laws(
 }
 
 /// Builds the drawing of `law` (the pitch curve) and `surface` (the cam surface,
-/// `law.surface(tip_radius)`), as described in the [module docs](self).
+/// `law.surface(tip_radius)`), as described in the [module docs](self), fitting their smooth
+/// segments itself ([`drawn_laws`]); [`drawing_from`] draws the fits of a
+/// [`ManufacturingGeometry`] instead.
 pub fn drawing(law: &CamLaw, surface: &CamLaw, params: &DxfParams) -> Result<Drawing, ExportError> {
     check_same_pitch(law, surface)?;
     params.validate()?;
     let (drawn_law, drawn_surface, fit) = drawn_laws(law, surface, params)?;
+    Ok(draw(law, surface, &drawn_law, &drawn_surface, fit, params))
+}
+
+/// The drawing of a design's manufacturing geometry: its pitch law and cam surface, drawn
+/// from the stage's arc-spline fits ([`ManufacturingGeometry::pitch_fit`],
+/// [`ManufacturingGeometry::surface_fit`]) — the same file as [`drawing`] of its law and
+/// surface. `params.fit_tolerance` is not read: the stage's fit tolerance is the one drawn
+/// and stated.
+pub fn drawing_from(
+    geometry: &ManufacturingGeometry,
+    params: &DxfParams,
+) -> Result<Drawing, ExportError> {
+    let params = DxfParams {
+        fit_tolerance: geometry.fit_tolerance(),
+        ..params.clone()
+    };
+    params.validate()?;
+    Ok(draw(
+        geometry.law(),
+        geometry.surface(),
+        &geometry.pitch_fit().law,
+        &geometry.surface_fit().law,
+        geometry.drawing_deviation(),
+        &params,
+    ))
+}
+
+/// The drawing of `law` and `surface` (exact, for the end view and the text) whose curves
+/// are `drawn_law` and `drawn_surface` (their fits, certified within `fit`), the inputs
+/// checked.
+fn draw(
+    law: &CamLaw,
+    surface: &CamLaw,
+    drawn_law: &CamLaw,
+    drawn_surface: &CamLaw,
+    fit: Option<f64>,
+    params: &DxfParams,
+) -> Drawing {
     let rp = law.pitch_radius();
     let mut d = Drawing::new();
     d.header.version = AcadVersion::R2000;
@@ -231,17 +272,17 @@ pub fn drawing(law: &CamLaw, surface: &CamLaw, params: &DxfParams) -> Result<Dra
         });
     }
     let right = [
-        developed(&mut d, &drawn_law, 1.0, LAYER_PITCH),
-        developed(&mut d, &drawn_surface, 1.0, LAYER_SURFACE),
+        developed(&mut d, drawn_law, 1.0, LAYER_PITCH),
+        developed(&mut d, drawn_surface, 1.0, LAYER_SURFACE),
         developed(
             &mut d,
-            &drawn_surface,
+            drawn_surface,
             params.inner_contact_radius / rp,
             LAYER_SURFACE_RIN,
         ),
         developed(
             &mut d,
-            &drawn_surface,
+            drawn_surface,
             params.outer_contact_radius / rp,
             LAYER_SURFACE_ROUT,
         ),
@@ -308,7 +349,7 @@ pub fn drawing(law: &CamLaw, surface: &CamLaw, params: &DxfParams) -> Result<Dra
     header::limits(&mut d, &low, &high);
     d.header.minimum_drawing_extents = low;
     d.header.maximum_drawing_extents = high;
-    Ok(d)
+    d
 }
 
 /// Writes the drawing (see [`drawing`]) to `out` as ASCII DXF, with the handles, owners,
@@ -320,7 +361,31 @@ pub fn write_dxf(
     params: &DxfParams,
     out: &mut impl Write,
 ) -> Result<(), ExportError> {
-    let d = drawing(law, surface, params)?;
+    save(&drawing(law, surface, params)?, out)
+}
+
+/// Writes the drawing of a manufacturing geometry ([`drawing_from`]) to `out` as ASCII DXF,
+/// as [`write_dxf`] does.
+pub fn write_dxf_from(
+    geometry: &ManufacturingGeometry,
+    params: &DxfParams,
+    out: &mut impl Write,
+) -> Result<(), ExportError> {
+    save(&drawing_from(geometry, params)?, out)
+}
+
+/// The DXF file of a manufacturing geometry as bytes, see [`write_dxf_from`].
+pub fn dxf_bytes_from(
+    geometry: &ManufacturingGeometry,
+    params: &DxfParams,
+) -> Result<Vec<u8>, ExportError> {
+    let mut v = Vec::new();
+    write_dxf_from(geometry, params, &mut v)?;
+    Ok(v)
+}
+
+/// Writes `d` as ASCII DXF with its handles, owners and tables repaired.
+fn save(d: &Drawing, out: &mut impl Write) -> Result<(), ExportError> {
     let mut ascii = Vec::new();
     d.save(&mut ascii)?;
     out.write_all(&repair(&ascii)?)?;

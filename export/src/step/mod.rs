@@ -40,9 +40,11 @@ mod part21;
 
 use std::f64::consts::TAU;
 
+use camdesign::smooth::LawFit;
 use camdesign::{CamLaw, LiftCurve};
 
 use crate::body::CamBody;
+use crate::geometry::ManufacturingGeometry;
 
 pub use self::error::StepError;
 pub use self::fit::PieceFit;
@@ -98,23 +100,50 @@ impl CamSolid {
     /// a segment that cannot be fitted ([`StepError::FitFailed`]).
     pub fn new(surface: &CamLaw, body: &CamBody, tolerance: f64) -> Result<CamSolid, StepError> {
         body.check_surface(surface)?;
-        if !(MIN_FIT_TOLERANCE..=MAX_FIT_TOLERANCE).contains(&tolerance) {
-            return Err(StepError::BadTolerance {
-                tolerance_mm: tolerance * 1e3,
-                min_mm: MIN_FIT_TOLERANCE * 1e3,
-                max_mm: MAX_FIT_TOLERANCE * 1e3,
-            });
-        }
+        check_tolerance(tolerance)?;
         // Smooth segments: half of the tolerance to their arc-spline fit, half to the
         // B-splines of its lines and arcs (see the module docs).
-        let (fitted, arc_deviation, tolerance_of_faces) = if crate::smooth::has_smooth(surface) {
-            let fit = camdesign::smooth::fit_law(surface, 0.5 * tolerance)
-                .map_err(|e| StepError::Body(e.into()))?;
-            (Some(fit.law), fit.deviation, 0.5 * tolerance)
+        let fit = if crate::smooth::has_smooth(surface) {
+            Some(
+                camdesign::smooth::fit_law(surface, 0.5 * tolerance)
+                    .map_err(|e| StepError::Body(e.into()))?,
+            )
         } else {
-            (None, None, tolerance)
+            None
         };
-        let surface = fitted.as_ref().unwrap_or(surface);
+        CamSolid::on(surface, fit.as_ref(), body, tolerance)
+    }
+
+    /// The solid of `body` whose top face is `base + surface(θ)` for the surface of a
+    /// manufacturing geometry, its top faces following the stage's fit of the surface within
+    /// half the solid tolerance ([`ManufacturingGeometry::solid_fit`]) instead of a fit of
+    /// their own: the same solid as [`CamSolid::new`] of the surface and the stage's
+    /// [`GeometrySettings::solid_tolerance`](crate::geometry::GeometrySettings::solid_tolerance).
+    ///
+    /// Errors: those of [`CamSolid::new`] but the fit's, which the stage has made.
+    pub fn from_geometry(
+        geometry: &ManufacturingGeometry,
+        body: &CamBody,
+    ) -> Result<CamSolid, StepError> {
+        let surface = geometry.surface();
+        let tolerance = geometry.settings().solid_tolerance;
+        body.check_surface(surface)?;
+        check_tolerance(tolerance)?;
+        CamSolid::on(surface, geometry.solid_fit(), body, tolerance)
+    }
+
+    /// The solid of `surface` (exact) whose top faces follow `fit` (its arc-spline fit within
+    /// half of `tolerance`, `None` without smooth segments), the body and the tolerance checked.
+    fn on(
+        surface: &CamLaw,
+        fit: Option<&LawFit>,
+        body: &CamBody,
+        tolerance: f64,
+    ) -> Result<CamSolid, StepError> {
+        let (surface, arc_deviation, tolerance_of_faces) = match fit {
+            Some(fit) => (&fit.law, fit.deviation, 0.5 * tolerance),
+            None => (surface, None, tolerance),
+        };
         let tolerance_asked = tolerance;
         let tolerance = tolerance_of_faces;
         let rp = surface.pitch_radius();
@@ -243,6 +272,18 @@ impl CamSolid {
     pub fn to_step(&self, name: &str) -> String {
         part21::write(self, name)
     }
+}
+
+/// A tolerance of the solid: from [`MIN_FIT_TOLERANCE`] to [`MAX_FIT_TOLERANCE`].
+fn check_tolerance(tolerance: f64) -> Result<(), StepError> {
+    if !(MIN_FIT_TOLERANCE..=MAX_FIT_TOLERANCE).contains(&tolerance) {
+        return Err(StepError::BadTolerance {
+            tolerance_mm: tolerance * 1e3,
+            min_mm: MIN_FIT_TOLERANCE * 1e3,
+            max_mm: MAX_FIT_TOLERANCE * 1e3,
+        });
+    }
+    Ok(())
 }
 
 /// The STEP file (AP214, mm) of the cam `body` whose top face is `base + surface(θ)`, fitted

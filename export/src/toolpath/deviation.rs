@@ -4,6 +4,7 @@
 use camdesign::{CamLaw, LiftCurve};
 
 use crate::error::{ExportError, Quantity};
+use crate::geometry::ManufacturingGeometry;
 use crate::plane::distance_to_law;
 use crate::tool::tool_path;
 
@@ -38,6 +39,13 @@ pub fn offset_deviation(
     tool_radius: f64,
     radius: f64,
 ) -> Result<OffsetDeviation, ExportError> {
+    check_radius(radius)?;
+    let path = tool_path(surface, tool_radius)?;
+    Ok(deviation_on(surface, &path, tool_radius, radius))
+}
+
+/// A radius the deviation is asked at: finite and above 0.
+fn check_radius(radius: f64) -> Result<(), ExportError> {
     if !(radius.is_finite() && radius > 0.0) {
         return Err(ExportError::InvalidInput {
             name: "radius",
@@ -46,7 +54,11 @@ pub fn offset_deviation(
             rule: "must be a finite radius above 0".into(),
         });
     }
-    let path = tool_path(surface, tool_radius)?;
+    Ok(())
+}
+
+/// [`offset_deviation`] of `surface` cut along `path`, its tool path, the radius checked.
+fn deviation_on(surface: &CamLaw, path: &CamLaw, tool_radius: f64, radius: f64) -> OffsetDeviation {
     let mut dev = OffsetDeviation {
         radius,
         gouge: 0.0,
@@ -55,14 +67,14 @@ pub fn offset_deviation(
         excess_theta: 0.0,
     };
     if tool_radius == 0.0 {
-        return Ok(dev);
+        return dev;
     }
     let k = radius / surface.pitch_radius();
     for g in surface.segments() {
         let n = ((g.length() / (tool_radius / 20.0)).ceil() as usize).clamp(16, 4000);
         for j in 0..=n {
             let s = g.start() + g.length() * j as f64 / n as f64;
-            let d = deviation_at(&path, tool_radius, k, s, g.h(s));
+            let d = deviation_at(path, tool_radius, k, s, g.h(s));
             let theta = surface.theta_of(s);
             if -d > dev.gouge {
                 (dev.gouge, dev.gouge_theta) = (-d, theta);
@@ -72,7 +84,7 @@ pub fn offset_deviation(
             }
         }
     }
-    Ok(dev)
+    dev
 }
 
 /// [`offset_deviation`] at the inner and outer contact radii of the follower tip, in that
@@ -87,6 +99,25 @@ pub fn contact_deviation(
         offset_deviation(surface, tool_radius, inner_radius)?,
         offset_deviation(surface, tool_radius, outer_radius)?,
     ])
+}
+
+/// [`contact_deviation`] of a manufacturing geometry: its surface cut along the stage's exact
+/// tool path ([`ManufacturingGeometry::tool_path`]) rather than an offset of its own.
+pub fn contact_deviation_from(
+    geometry: &ManufacturingGeometry,
+    inner_radius: f64,
+    outer_radius: f64,
+) -> Result<[OffsetDeviation; 2], ExportError> {
+    let at = |radius: f64| -> Result<OffsetDeviation, ExportError> {
+        check_radius(radius)?;
+        Ok(deviation_on(
+            geometry.surface(),
+            geometry.tool_path(),
+            geometry.tool_radius(),
+            radius,
+        ))
+    };
+    Ok([at(inner_radius)?, at(outer_radius)?])
 }
 
 /// Signed clearance of the intended surface point `(s, h)` (pitch plane) from the tool at the

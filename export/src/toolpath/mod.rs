@@ -74,15 +74,19 @@
 use std::f64::consts::TAU;
 use std::io::Write;
 
+use camdesign::smooth::LawFit;
 use camdesign::{CamLaw, LiftCurve, Segment};
 
 use crate::error::{ExportError, Quantity};
+use crate::geometry::ManufacturingGeometry;
 use crate::plane::{chord_gap, distance_to_law};
 use crate::tool::tool_path;
 
 mod deviation;
 
-pub use self::deviation::{OffsetDeviation, contact_deviation, line_deviation, offset_deviation};
+pub use self::deviation::{
+    OffsetDeviation, contact_deviation, contact_deviation_from, line_deviation, offset_deviation,
+};
 
 /// Smallest largest-step of a table, rad (0.001°).
 pub const MIN_STEP: f64 = 1e-3 * std::f64::consts::PI / 180.0;
@@ -254,6 +258,41 @@ pub fn machining_table_fitted(
     fit_tolerance: f64,
     max_step: f64,
 ) -> Result<Table, ExportError> {
+    check_table(surface, tolerance, fit_tolerance, max_step)?;
+    let exact_path = tool_path(surface, tool_radius)?;
+    let fit = crate::smooth::fitted(&exact_path, fit_tolerance)?;
+    table_on(surface, tool_radius, tolerance, max_step, &fit)
+}
+
+/// The machining table of a manufacturing geometry: [`machining_table_fitted`] of its
+/// surface, tool radius and fit tolerance, with the rows spaced on the stage's fit of the
+/// tool path ([`ManufacturingGeometry::tool_fit`]) instead of a fit of its own — the same
+/// table.
+///
+/// Errors: those of [`machining_table_fitted`] but the ones the stage has refused already.
+pub fn machining_table_from(
+    geometry: &ManufacturingGeometry,
+    tolerance: f64,
+    max_step: f64,
+) -> Result<Table, ExportError> {
+    let surface = geometry.surface();
+    check_table(surface, tolerance, geometry.fit_tolerance(), max_step)?;
+    table_on(
+        surface,
+        geometry.tool_radius(),
+        tolerance,
+        max_step,
+        geometry.tool_fit(),
+    )
+}
+
+/// The checks of [`machining_table_fitted`] on its settings, in its order.
+fn check_table(
+    surface: &CamLaw,
+    tolerance: f64,
+    fit_tolerance: f64,
+    max_step: f64,
+) -> Result<(), ExportError> {
     if !(max_step.is_finite() && (MIN_STEP..=TAU).contains(&max_step)) {
         return Err(ExportError::InvalidInput {
             name: "table step",
@@ -300,10 +339,22 @@ pub fn machining_table_fitted(
             ),
         });
     }
-    let exact_path = tool_path(surface, tool_radius)?;
-    let fit = crate::smooth::fitted(&exact_path, fit_tolerance)?;
+    Ok(())
+}
+
+/// The table of `surface` for a tool of radius `tool_radius` whose centre path, fitted, is
+/// `fit`, its settings checked ([`check_table`]).
+fn table_on(
+    surface: &CamLaw,
+    tool_radius: f64,
+    tolerance: f64,
+    max_step: f64,
+    fit: &LawFit,
+) -> Result<Table, ExportError> {
+    let rp = surface.pitch_radius();
+    let chord_budget = (1.0 - ROUNDING_BUDGET) * tolerance;
     let fit_deviation = fit.deviation;
-    let path = fit.law;
+    let path = fit.law.clone();
     let sagitta_max = chord_budget - fit_deviation.unwrap_or(0.0);
     let mut theta: Vec<f64> = Vec::new();
     let mut deviation: f64 = 0.0;

@@ -47,7 +47,7 @@ fn crates_have_no_import_circle() {
     );
 }
 
-/// The rooms (top-level modules) of `camdesign` and `capsule` by floor, lowest first: an arrow
+/// The rooms (top-level modules) of `camdesign`, `capsule` and `export` by floor, lowest first: an arrow
 /// runs to its own floor or below, never up (`lib.rs`, the facade, is on no floor). A new room
 /// is given its floor here.
 const FLOORS: &[(&str, &[&[&str]])] = &[
@@ -69,6 +69,25 @@ const FLOORS: &[(&str, &[&[&str]])] = &[
     (
         "capsule",
         &[&["error"], &["thrust", "stickslip"], &["sweep", "tissue"]],
+    ),
+    (
+        "export",
+        &[
+            // the errors, the part frame, the tool-centre path
+            &["error", "frame", "tool"],
+            // the cam ring, the smooth pieces' checks and bounds
+            &["body", "smooth"],
+            // developed-plane distances
+            &["plane"],
+            // the manufacturing geometry: every fit, once
+            &["geometry"],
+            // the writers of the geometry
+            &["dxf", "stl", "step", "toolpath"],
+            // the writer of the table
+            &["gcode"],
+            // every file of a design
+            &["files"],
+        ],
     ),
 ];
 

@@ -10,7 +10,7 @@
 //! the pitch radius the tool's section is a circle of radius `d`, and its centre must follow
 //! the cam surface offset UP (away from the material) by `d`, normal to the surface:
 //! [`CamLaw::offset_up`]. The table lists `θ` (deg) against `z_c` (mm) of that path, and
-//! [`crate::gcode`] writes the same rows as `G1 A… Z…` moves.
+//! the G-code writer (`export::gcode`) writes the same rows as `G1 A… Z…` moves.
 //!
 //! # Spacing of the rows (a proven bound)
 //!
@@ -74,15 +74,19 @@
 use std::f64::consts::TAU;
 use std::io::Write;
 
+use camdesign::smooth::LawFit;
 use camdesign::{CamLaw, LiftCurve, Segment};
 
 use crate::error::{ExportError, Quantity};
+use crate::geometry::ManufacturingGeometry;
 use crate::plane::{chord_gap, distance_to_law};
 use crate::tool::tool_path;
 
 mod deviation;
 
-pub use self::deviation::{OffsetDeviation, contact_deviation, line_deviation, offset_deviation};
+pub use self::deviation::{
+    OffsetDeviation, contact_deviation, contact_deviation_from, line_deviation, offset_deviation,
+};
 
 /// Smallest largest-step of a table, rad (0.001°).
 pub const MIN_STEP: f64 = 1e-3 * std::f64::consts::PI / 180.0;
@@ -98,9 +102,14 @@ pub const MAX_PATH_TOLERANCE: f64 = 1e-4;
 
 /// Share of the tolerance left to the rounding of the written numbers: the chords of the
 /// exact rows keep within `(1 − ROUNDING_BUDGET)` of it, and twice the rounding of the
-/// coarsest file (the G-code, [`crate::gcode::DECIMALS`]; twice, as a row that rounds onto
-/// the one before is left out of the program) must fit in the rest.
+/// coarsest file (the G-code, [`DECIMALS`]; twice, as a row that rounds onto the one before
+/// is left out of the program) must fit in the rest.
 pub const ROUNDING_BUDGET: f64 = 0.25;
+
+/// Decimals of the `A` (degree) and `Z` (mm) words of the G-code written from a table
+/// (`export::gcode::DECIMALS`, re-exported there): the coarsest rounding of a row, which the
+/// table's spacing budgets for ([`ROUNDING_BUDGET`], [`rounding_error`]).
+pub const DECIMALS: i32 = 5;
 
 /// Most rows a table may have.
 pub const MAX_ROWS: usize = 5_000_000;
@@ -249,6 +258,41 @@ pub fn machining_table_fitted(
     fit_tolerance: f64,
     max_step: f64,
 ) -> Result<Table, ExportError> {
+    check_table(surface, tolerance, fit_tolerance, max_step)?;
+    let exact_path = tool_path(surface, tool_radius)?;
+    let fit = crate::smooth::fitted(&exact_path, fit_tolerance)?;
+    table_on(surface, tool_radius, tolerance, max_step, &fit)
+}
+
+/// The machining table of a manufacturing geometry: [`machining_table_fitted`] of its
+/// surface, tool radius and fit tolerance, with the rows spaced on the stage's fit of the
+/// tool path ([`ManufacturingGeometry::tool_fit`]) instead of a fit of its own — the same
+/// table.
+///
+/// Errors: those of [`machining_table_fitted`] but the ones the stage has refused already.
+pub fn machining_table_from(
+    geometry: &ManufacturingGeometry,
+    tolerance: f64,
+    max_step: f64,
+) -> Result<Table, ExportError> {
+    let surface = geometry.surface();
+    check_table(surface, tolerance, geometry.fit_tolerance(), max_step)?;
+    table_on(
+        surface,
+        geometry.tool_radius(),
+        tolerance,
+        max_step,
+        geometry.tool_fit(),
+    )
+}
+
+/// The checks of [`machining_table_fitted`] on its settings, in its order.
+fn check_table(
+    surface: &CamLaw,
+    tolerance: f64,
+    fit_tolerance: f64,
+    max_step: f64,
+) -> Result<(), ExportError> {
     if !(max_step.is_finite() && (MIN_STEP..=TAU).contains(&max_step)) {
         return Err(ExportError::InvalidInput {
             name: "table step",
@@ -262,7 +306,7 @@ pub fn machining_table_fitted(
     }
     crate::smooth::check_fit_tolerance(fit_tolerance)?;
     let rp = surface.pitch_radius();
-    let rounding = rounding_error(rp, crate::gcode::DECIMALS, crate::gcode::DECIMALS);
+    let rounding = rounding_error(rp, DECIMALS, DECIMALS);
     if !(tolerance.is_finite()
         && (MIN_PATH_TOLERANCE..=MAX_PATH_TOLERANCE).contains(&tolerance)
         && 2.0 * rounding <= ROUNDING_BUDGET * tolerance)
@@ -276,7 +320,7 @@ pub fn machining_table_fitted(
                 camdesign::LawError::format_mm(MIN_PATH_TOLERANCE),
                 camdesign::LawError::format_mm(MAX_PATH_TOLERANCE),
                 camdesign::LawError::format_mm(2.0 * rounding / ROUNDING_BUDGET),
-                crate::gcode::DECIMALS,
+                DECIMALS,
                 camdesign::LawError::format_mm(rounding),
             ),
         });
@@ -295,10 +339,22 @@ pub fn machining_table_fitted(
             ),
         });
     }
-    let exact_path = tool_path(surface, tool_radius)?;
-    let fit = crate::smooth::fitted(&exact_path, fit_tolerance)?;
+    Ok(())
+}
+
+/// The table of `surface` for a tool of radius `tool_radius` whose centre path, fitted, is
+/// `fit`, its settings checked ([`check_table`]).
+fn table_on(
+    surface: &CamLaw,
+    tool_radius: f64,
+    tolerance: f64,
+    max_step: f64,
+    fit: &LawFit,
+) -> Result<Table, ExportError> {
+    let rp = surface.pitch_radius();
+    let chord_budget = (1.0 - ROUNDING_BUDGET) * tolerance;
     let fit_deviation = fit.deviation;
-    let path = fit.law;
+    let path = fit.law.clone();
     let sagitta_max = chord_budget - fit_deviation.unwrap_or(0.0);
     let mut theta: Vec<f64> = Vec::new();
     let mut deviation: f64 = 0.0;

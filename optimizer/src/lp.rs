@@ -217,13 +217,23 @@ impl JumpLp {
     /// with a checked optimum (an infeasible LP, whose certificate names the conflicting rows,
     /// or a failed check).
     pub fn solve(&self, a: &Angles) -> LpOutcome {
+        self.solve_hinted(a, &mut None)
+    }
+
+    /// [`Self::solve`], trying the active rows of an earlier optimum first (`hint`, updated
+    /// to this solve's): see [`crate::simplex::solve_hinted`]. A hint changes nothing but the
+    /// work where it is still the optimum's active set.
+    pub fn solve_hinted(&self, a: &Angles, hint: &mut Option<Vec<usize>>) -> LpOutcome {
         let posed = self.pose(a);
         let n = posed.q.len();
         let mut dense = vec![0.0; posed.rows.len() * n];
         for (k, row) in posed.rows.iter().enumerate() {
             dense[k * n..(k + 1) * n].copy_from_slice(row);
         }
-        match crate::simplex::solve(&posed.q, &dense, &posed.b, posed.n_eq) {
+        let (out, active) =
+            crate::simplex::solve_hinted(&posed.q, &dense, &posed.b, posed.n_eq, hint.as_deref());
+        *hint = active;
+        match out {
             SimplexOutcome::Optimal { x, z, .. } => {
                 LpOutcome::Solved(posed.solution(&x, &z, self.period, a))
             }
@@ -501,9 +511,13 @@ pub fn solve_sequential(
 ) -> (LpOutcome, usize) {
     let mut angles = start;
     let mut last: Option<JumpSolution> = None;
+    // the rounds change the coefficients a little: the last optimum's active rows are tried
+    // first (a pure function of this call's rounds, so the answer does not depend on
+    // anything evaluated before)
+    let mut hint = None;
     for round in 1..=60 {
         lp.separation_bounds = bounds(last.as_ref(), &angles);
-        match lp.solve(&angles) {
+        match lp.solve_hinted(&angles, &mut hint) {
             LpOutcome::Solved(s) => {
                 let next = Angles {
                     rise: (s.h / s.lr).atan(),

@@ -157,7 +157,6 @@ pub fn solve(q: &[f64], a: &[f64], b: &[f64], n_eq: usize) -> SimplexOutcome {
     }
     let amax = a.iter().fold(0.0f64, |s, v| s.max(v.abs())).max(1e-300);
     let bmax = b.iter().fold(0.0f64, |s, v| s.max(v.abs()));
-    let qmax = q.iter().fold(0.0f64, |s, v| s.max(v.abs()));
     let piv_tol = PIVOT_TOL * amax;
     // one column per free variable, the artificial and the right-hand side
     let width = n + 2;
@@ -288,19 +287,93 @@ pub fn solve(q: &[f64], a: &[f64], b: &[f64], n_eq: usize) -> SimplexOutcome {
     if active.len() != n {
         return SimplexOutcome::Failed("the final basis is not a vertex");
     }
+    match vertex(q, a, b, n_eq, &active) {
+        Ok(v) => v,
+        Err(why) => SimplexOutcome::Failed(why),
+    }
+}
+
+/// Like [`solve`], and also the active rows of the optimum (equalities and the inequalities at
+/// their bound, ascending), for the next solve of a problem with the same rows; `hint`, the
+/// active rows of such an earlier optimum, is tried first: where its vertex passes the same
+/// KKT check as [`solve`]'s answer it is returned without a pivot (the sequential LP's rounds
+/// change the coefficients a little and keep the active set), otherwise the full method runs.
+pub fn solve_hinted(
+    q: &[f64],
+    a: &[f64],
+    b: &[f64],
+    n_eq: usize,
+    hint: Option<&[usize]>,
+) -> (SimplexOutcome, Option<Vec<usize>>) {
+    let n = q.len();
+    let m = b.len();
+    if let Some(h) = hint
+        && h.len() == n
+        && a.len() == m * n
+        && n_eq <= m
+        && (0..n_eq).all(|i| h.contains(&i))
+        && h.iter().all(|&i| i < m)
+        && h.windows(2).all(|w| w[0] < w[1])
+        && q.iter().chain(a).chain(b).all(|v| v.is_finite())
+        && let Ok(v) = vertex(q, a, b, n_eq, h)
+    {
+        return (v, Some(h.to_vec()));
+    }
+    let out = solve(q, a, b, n_eq);
+    let active = match &out {
+        SimplexOutcome::Optimal { x, z, .. } => Some(active_of(a, b, n_eq, x, z, n)),
+        _ => None,
+    };
+    (out, active)
+}
+
+/// The active rows of a checked optimum: the equalities and the inequalities with a nonzero
+/// dual or, where fewer than `n` are, at their bound; `n` of them (the rows [`vertex`] solved).
+fn active_of(a: &[f64], b: &[f64], n_eq: usize, x: &[f64], z: &[f64], n: usize) -> Vec<usize> {
+    let m = b.len();
+    // rank the inequalities by how tight they are, nonzero duals first
+    let mut ineq: Vec<(bool, f64, usize)> = (n_eq..m)
+        .map(|i| {
+            let row = &a[i * n..(i + 1) * n];
+            let ax: f64 = row.iter().zip(x).map(|(u, v)| u * v).sum();
+            let scale =
+                1.0 + b[i].abs() + row.iter().zip(x).map(|(u, v)| (u * v).abs()).sum::<f64>();
+            (z[i] == 0.0, (b[i] - ax).abs() / scale, i)
+        })
+        .collect();
+    ineq.sort_by(|p, q| p.0.cmp(&q.0).then(p.1.total_cmp(&q.1)).then(p.2.cmp(&q.2)));
+    let mut active: Vec<usize> = (0..n_eq).collect();
+    active.extend(ineq.iter().take(n.saturating_sub(n_eq)).map(|t| t.2));
+    active.sort_unstable();
+    active
+}
+
+/// The vertex of the active rows `active` (`n` of them, ascending, the equalities among them):
+/// `A_W x = b_W`, `A_Wᵀ z_W = −q`, returned only if it meets every row, every inequality dual
+/// is nonnegative and the duality gap is small (each to [`FEAS_TOL`]).
+fn vertex(
+    q: &[f64],
+    a: &[f64],
+    b: &[f64],
+    n_eq: usize,
+    active: &[usize],
+) -> Result<SimplexOutcome, &'static str> {
+    let n = q.len();
+    let m = b.len();
+    let qmax = q.iter().fold(0.0f64, |s, v| s.max(v.abs()));
     let mut sys = vec![0.0; n * n];
     let mut rhs = vec![0.0; n];
     for (k, &i) in active.iter().enumerate() {
         sys[k * n..(k + 1) * n].copy_from_slice(&a[i * n..(i + 1) * n]);
         rhs[k] = b[i];
     }
-    let Some(x) = lu_solve(&sys, &rhs, n, false) else {
-        return SimplexOutcome::Failed("singular active rows");
+    // one factorisation for both solves
+    let Some(lu) = Lu::new(sys, n) else {
+        return Err("singular active rows");
     };
+    let x = lu.solve(&rhs);
     let minus_q: Vec<f64> = q.iter().map(|v| -v).collect();
-    let Some(zw) = lu_solve(&sys, &minus_q, n, true) else {
-        return SimplexOutcome::Failed("singular active rows");
-    };
+    let zw = lu.solve_transposed(&minus_q);
     let mut z = vec![0.0; m];
     for (k, &i) in active.iter().enumerate() {
         z[i] = zw[k];
@@ -318,21 +391,21 @@ pub fn solve(q: &[f64], a: &[f64], b: &[f64], n_eq: usize) -> SimplexOutcome {
             r > FEAS_TOL * scale
         };
         if bad {
-            return SimplexOutcome::Failed("the vertex breaks a row");
+            return Err("the vertex breaks a row");
         }
     }
     let zmax = z.iter().fold(0.0f64, |s, v| s.max(v.abs()));
     let dual_tol = FEAS_TOL * (1.0 + qmax + zmax);
     if z[n_eq..].iter().any(|&v| v < -dual_tol) {
-        return SimplexOutcome::Failed("a negative inequality dual");
+        return Err("a negative inequality dual");
     }
     let value: f64 = q.iter().zip(&x).map(|(u, v)| u * v).sum();
     let dual_value: f64 = -b.iter().zip(&z).map(|(u, v)| u * v).sum::<f64>();
     let gap_scale = 1.0 + value.abs() + b.iter().zip(&z).map(|(u, v)| (u * v).abs()).sum::<f64>();
     if (value - dual_value).abs() > FEAS_TOL * gap_scale {
-        return SimplexOutcome::Failed("a duality gap");
+        return Err("a duality gap");
     }
-    SimplexOutcome::Optimal { x, z, value }
+    Ok(SimplexOutcome::Optimal { x, z, value })
 }
 
 enum Step {
@@ -436,8 +509,86 @@ fn run(
     }
 }
 
+/// `P M = L U` of a dense `n × n` row-major `M` by Gaussian elimination with partial pivoting
+/// (`L` unit lower, its multipliers stored below the diagonal of `lu`).
+struct Lu {
+    lu: Vec<f64>,
+    /// Row `k` of `P M` is row `perm[k]` of `M`.
+    perm: Vec<usize>,
+    n: usize,
+}
+
+impl Lu {
+    /// The factors; `None` when a pivot vanishes (relative to the largest entry).
+    fn new(mut m: Vec<f64>, n: usize) -> Option<Lu> {
+        let scale = m.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+        if scale == 0.0 {
+            return None;
+        }
+        let mut perm: Vec<usize> = (0..n).collect();
+        for k in 0..n {
+            let p = (k..n).max_by(|&x, &z| m[x * n + k].abs().total_cmp(&m[z * n + k].abs()))?;
+            if m[p * n + k].abs() <= 1e-14 * scale {
+                return None;
+            }
+            if p != k {
+                for j in 0..n {
+                    m.swap(k * n + j, p * n + j);
+                }
+                perm.swap(k, p);
+            }
+            let piv = m[k * n + k];
+            for i in k + 1..n {
+                let f = m[i * n + k] / piv;
+                m[i * n + k] = f;
+                if f != 0.0 {
+                    for j in k + 1..n {
+                        m[i * n + j] -= f * m[k * n + j];
+                    }
+                }
+            }
+        }
+        Some(Lu { lu: m, perm, n })
+    }
+
+    /// `y` with `M y = r`.
+    fn solve(&self, r: &[f64]) -> Vec<f64> {
+        let (n, m) = (self.n, &self.lu);
+        let mut y: Vec<f64> = self.perm.iter().map(|&i| r[i]).collect();
+        for i in 0..n {
+            let s: f64 = (0..i).map(|j| m[i * n + j] * y[j]).sum();
+            y[i] -= s;
+        }
+        for k in (0..n).rev() {
+            let s: f64 = (k + 1..n).map(|j| m[k * n + j] * y[j]).sum();
+            y[k] = (y[k] - s) / m[k * n + k];
+        }
+        y
+    }
+
+    /// `y` with `Mᵀ y = r`: `Uᵀ w = r`, `Lᵀ v = w`, `y = Pᵀ v`.
+    fn solve_transposed(&self, r: &[f64]) -> Vec<f64> {
+        let (n, m) = (self.n, &self.lu);
+        let mut w = r.to_vec();
+        for i in 0..n {
+            let s: f64 = (0..i).map(|j| m[j * n + i] * w[j]).sum();
+            w[i] = (w[i] - s) / m[i * n + i];
+        }
+        for i in (0..n).rev() {
+            let s: f64 = (i + 1..n).map(|j| m[j * n + i] * w[j]).sum();
+            w[i] -= s;
+        }
+        let mut y = vec![0.0; n];
+        for (k, &i) in self.perm.iter().enumerate() {
+            y[i] = w[k];
+        }
+        y
+    }
+}
+
 /// Solves `M y = r` (or `Mᵀ y = r`) for a dense `n × n` row-major `M` by Gaussian elimination
-/// with partial pivoting; `None` when a pivot vanishes.
+/// with partial pivoting; `None` when a pivot vanishes. The tests' reference for [`Lu`].
+#[cfg(test)]
 fn lu_solve(mat: &[f64], r: &[f64], n: usize, transpose: bool) -> Option<Vec<f64>> {
     let mut m = vec![0.0; n * n];
     for i in 0..n {
@@ -668,6 +819,58 @@ mod tests {
             prop_assert_eq!(clarabel(&q, &a, &b, n_eq), None);
             prop_assert_eq!(solve(&q, &a, &b, n_eq), SimplexOutcome::Infeasible);
         }
+    }
+
+    #[test]
+    fn lu_factors_solve_both_ways_as_elimination_does() {
+        // a fixed, well-conditioned but unsymmetric system that needs row exchanges
+        let n = 5;
+        let m: Vec<f64> = (0..n * n)
+            .map(|k| {
+                let (i, j) = (k / n, k % n);
+                ((i * 7 + j * 3) % 11) as f64 - 5.0 + if i == (j + 2) % n { 9.0 } else { 0.0 }
+            })
+            .collect();
+        let r: Vec<f64> = (0..n).map(|i| 1.0 + i as f64 * 0.5).collect();
+        let lu = Lu::new(m.clone(), n).expect("nonsingular");
+        for (transpose, y) in [(false, lu.solve(&r)), (true, lu.solve_transposed(&r))] {
+            let reference = lu_solve(&m, &r, n, transpose).expect("nonsingular");
+            for (a, b) in y.iter().zip(&reference) {
+                assert!((a - b).abs() <= 1e-12 * (1.0 + b.abs()), "{a} vs {b}");
+            }
+            // and the residual itself
+            for i in 0..n {
+                let row: f64 = (0..n)
+                    .map(|j| if transpose { m[j * n + i] } else { m[i * n + j] } * y[j])
+                    .sum();
+                assert!((row - r[i]).abs() <= 1e-12, "row {i}: {row} vs {}", r[i]);
+            }
+        }
+        assert!(
+            Lu::new(vec![1.0, 2.0, 2.0, 4.0], 2).is_none(),
+            "a singular matrix is refused"
+        );
+    }
+
+    #[test]
+    fn a_hint_that_is_the_optimum_needs_no_pivot_and_gives_the_same_vertex() {
+        // min −x − y over x + 2y ≤ 4, 3x + y ≤ 6, x, y ≥ 0: the vertex (8/5, 6/5)
+        let q = [-1.0, -1.0];
+        let a = [1.0, 2.0, 3.0, 1.0, -1.0, 0.0, 0.0, -1.0];
+        let b = [4.0, 6.0, 0.0, 0.0];
+        let (cold, active) = solve_hinted(&q, &a, &b, 0, None);
+        assert_eq!(active.as_deref(), Some(&[0, 1][..]));
+        let (warm, again) = solve_hinted(&q, &a, &b, 0, active.as_deref());
+        assert_eq!(cold, warm);
+        assert_eq!(again, active);
+        // a wrong hint (a vertex that is not optimal) falls back to the method
+        let (fallback, fixed) = solve_hinted(&q, &a, &b, 0, Some(&[2, 3]));
+        assert_eq!(fallback, cold);
+        assert_eq!(fixed, active);
+        let SimplexOutcome::Optimal { x, .. } = cold else {
+            panic!("optimal")
+        };
+        assert!((x[0] - 1.6).abs() < 1e-12 && (x[1] - 1.2).abs() < 1e-12);
     }
 
     #[test]

@@ -70,7 +70,7 @@ const FLOORS: &[(&str, &[&[&str]])] = &[
             // what a law is and does: builders, geometry, kinematics and motion, duty
             &["builders", "geometry", "kinematics", "duty"],
             // the forces on the cam
-            &["torque", "motor"],
+            &["torque", "motor", "contact"],
         ],
     ),
     (

@@ -24,6 +24,7 @@
 
 mod arc;
 mod builders;
+mod contact;
 mod curve;
 mod duty;
 mod error;
@@ -39,6 +40,12 @@ mod torque;
 
 pub use crate::arc::{Arc, Bend};
 pub use crate::builders::{MIN_FILLET_RADIUS, OscarParams, oscar, polyline, polyline_with_laws};
+pub use crate::contact::hertz::{self, HertzStress};
+pub use crate::contact::materials::{MATERIALS, Material, MaterialEntry};
+pub use crate::contact::{
+    CONTACT_TOLERANCE, ContactExtreme, ContactMaterials, ContactModel, ContactPoint, ContactReport,
+    FatigueLife, LIFE_CAP_CYCLES, LIFE_EXPONENT, LIFE_REFERENCE_CYCLES, TipGeometry, TipShape,
+};
 pub use crate::curve::{LiftCurve, SlopeSplit};
 pub use crate::duty::DutyFractions;
 pub use crate::error::{LawError, Parameter};

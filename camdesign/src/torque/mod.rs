@@ -40,7 +40,7 @@
 //! [`rocking_moment_amplitude`] (the proof is in its module's docs).
 
 mod exact;
-mod pieces;
+pub(crate) mod pieces;
 
 #[cfg(test)]
 mod regress;
@@ -266,7 +266,7 @@ impl<'a> DriveModel<'a> {
     }
 
     /// The pieces of one slider's law at speed `omega`, with its force coefficients.
-    fn slider_pieces(&self, omega: f64) -> (Vec<SliderPiece>, Forces) {
+    pub(crate) fn slider_pieces(&self, omega: f64) -> (Vec<SliderPiece>, Forces) {
         let f = Forces::new(&self.loads, omega, self.law.pitch_radius());
         (slider_pieces(self.law.segments(), &f), f)
     }
@@ -480,6 +480,11 @@ impl<'a> DriveModel<'a> {
             work_error: n as f64 * work_error,
             square_error,
         }
+    }
+
+    /// The law.
+    pub fn law(&self) -> &'a CamLaw {
+        self.law
     }
 
     /// The loads.

@@ -41,6 +41,10 @@ pub enum SpecKey {
     GuideFriction,
     /// `follower.contact_friction`.
     ContactFriction,
+    /// `follower.crown_radius_mm`.
+    CrownRadius,
+    /// `[materials]`.
+    Materials,
     /// `spring.rate_n_per_mm`.
     SpringRate,
     /// `spring.preload_n`.
@@ -97,6 +101,8 @@ impl SpecKey {
             K::Mass => "follower.mass_g",
             K::GuideFriction => "follower.guide_friction_n",
             K::ContactFriction => "follower.contact_friction",
+            K::CrownRadius => "follower.crown_radius_mm",
+            K::Materials => "materials",
             K::SpringRate => "spring.rate_n_per_mm",
             K::Preload => "spring.preload_n",
             K::WallFriction => "wall.friction_limit_n",
@@ -139,6 +145,11 @@ pub const INPUT_KEYS: &[(&str, SpecKey)] = &[
     // camdesign: the law and its surface
     ("pitch radius", SpecKey::PitchRadius),
     ("tip radius", SpecKey::TipRadius),
+    // camdesign: the contact stress (`ContactModel::new`)
+    ("contact length", SpecKey::ContactOuterRadius),
+    ("crown radius", SpecKey::CrownRadius),
+    ("cam material", SpecKey::Materials),
+    ("tip material", SpecKey::Materials),
     // export: the cam body, the DXF, the STL and the machining table
     ("cam body inner radius", SpecKey::BodyInnerRadius),
     ("cam body outer radius", SpecKey::BodyOuterRadius),

@@ -864,7 +864,19 @@ fn json_docs_name_every_key_the_reports_have() {
             "36",
         ]),
     ];
+    let torques = [
+        torques[0].clone(),
+        torques[1].clone(),
+        json(&[
+            "torque",
+            "examples/oscar-contact.toml",
+            "--json",
+            "--samples",
+            "36",
+        ]),
+    ];
     assert!(torques[0]["motor"].is_object());
+    assert!(torques[2]["contact"].is_object());
     let simulations = [
         json(&[
             "simulate",

@@ -46,6 +46,7 @@ fn problem(family: Family, torque: Option<f64>) -> Problem {
             wall_loss: 0.0,
             omega: 10.0 * TAU / 60.0,
             wall: WallParams::PAPER,
+            contact: None,
         },
         limits: Limits {
             stroke_min: 0.010,
@@ -62,6 +63,8 @@ fn problem(family: Family, torque: Option<f64>) -> Problem {
             max_ripple_cv: None,
             min_separation_margin: Some(0.1),
             max_rocking_moment: None,
+            max_contact_stress: None,
+            min_yield_margin: None,
         },
         objective: Objective::Asymmetry,
         family,

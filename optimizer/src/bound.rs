@@ -260,7 +260,14 @@ fn relaxed_keys(problem: &Problem) -> Vec<&'static str> {
     if l.max_rocking_moment.is_some() {
         keys.push("max_rocking_moment_mnm");
     }
-    if sep || drive || brake {
+    let contact = l.max_contact_stress.is_some() || l.min_yield_margin.is_some();
+    if l.max_contact_stress.is_some() {
+        keys.push("max_contact_stress_mpa");
+    }
+    if l.min_yield_margin.is_some() {
+        keys.push("min_yield_margin");
+    }
+    if sep || drive || brake || contact {
         keys.push("preload_min_n");
         keys.push("preload_max_n");
     }

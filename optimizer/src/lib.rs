@@ -31,6 +31,7 @@
 //!   count comes with a proof.
 
 pub mod bound;
+mod contact;
 mod error;
 pub mod lp;
 mod outcome;
@@ -45,7 +46,7 @@ pub use crate::bound::{AsymmetryBound, asymmetry_bound};
 pub use crate::error::OptimizeError;
 pub use crate::outcome::{JumpStatus, SearchStop};
 pub use crate::problem::{
-    Capsule, DEFAULT_RADIUS_MARGIN, Family, JumpLaws, Limits, Objective, Problem,
+    Capsule, ContactSetup, DEFAULT_RADIUS_MARGIN, Family, JumpLaws, Limits, Objective, Problem,
 };
 pub use crate::rocking::rocking_amplitude;
 pub use crate::search::{

@@ -1,7 +1,7 @@
 //! The optimisation problem as data: fixed data of the capsule, the limits, the objective and
 //! the law family.
 
-use camdesign::{MotionLaw, SliderLoads};
+use camdesign::{ContactMaterials, MotionLaw, SliderLoads, TipGeometry};
 use capsule::stickslip::WallParams;
 
 use crate::error::OptimizeError;
@@ -155,6 +155,13 @@ pub struct Limits {
     /// Largest rocking-moment amplitude ([`crate::rocking_amplitude`], exact), N·m
     /// (`None` = no limit).
     pub max_rocking_moment: Option<f64>,
+    /// Largest Hertz peak contact pressure between tip and cam at the operating speed, Pa
+    /// (`None` = no limit): the exact maximum over a revolution
+    /// ([`camdesign::ContactModel::max_pressure`]); needs [`Capsule::contact`].
+    pub max_contact_stress: Option<f64>,
+    /// Smallest yield margin, the weaker material's yield-onset pressure over the largest
+    /// contact pressure (`None` = no limit); needs [`Capsule::contact`].
+    pub min_yield_margin: Option<f64>,
 }
 
 /// Everything fixed about the capsule (SI).
@@ -178,6 +185,18 @@ pub struct Capsule {
     pub omega: f64,
     /// Wall parameters for the viscoelastic objective.
     pub wall: WallParams,
+    /// The tip's contact shape and the materials, for the contact stress limits (`None`: a
+    /// knife edge, no contact stress).
+    pub contact: Option<ContactSetup>,
+}
+
+/// What the contact stress of a design needs beyond its law and loads.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactSetup {
+    /// The tip's radius (the capsule's `tip_radius`) and shape.
+    pub tip: TipGeometry,
+    /// The cam's and the tip's materials.
+    pub materials: ContactMaterials,
 }
 
 /// A whole problem.
@@ -296,6 +315,23 @@ impl Problem {
                 m * 1e3,
                 "must be a finite number > 0",
             );
+        }
+        for (name, v, unit) in [
+            ("max_contact_stress_mpa", l.max_contact_stress, 1e-6),
+            ("min_yield_margin", l.min_yield_margin, 1.0),
+        ] {
+            if let Some(x) = v {
+                if !(x.is_finite() && x > 0.0) {
+                    return bad(name, x * unit, "must be a finite number > 0");
+                }
+                if self.capsule.contact.is_none() {
+                    return bad(
+                        name,
+                        x * unit,
+                        "a contact stress limit needs the tip's contact shape and materials (a round tip: tip_radius_mm > 0)",
+                    );
+                }
+            }
         }
         let rocking = self.objective == Objective::MinRocking || l.max_rocking_moment.is_some();
         if rocking && !(self.capsule.loads.mass > 0.0) {

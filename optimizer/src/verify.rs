@@ -225,5 +225,26 @@ pub fn verify(
             r + gap <= max,
         );
     }
+    if l.max_contact_stress.is_some() || l.min_yield_margin.is_some() {
+        // exact: the attained largest pressure plus its proven gap must meet the bounds
+        match crate::contact::contact_figure(c, &law, preload) {
+            Ok(f) => {
+                if let Some(max) = l.max_contact_stress {
+                    push(
+                        "max_contact_stress_mpa",
+                        f.pressure * 1e-6,
+                        max * 1e-6,
+                        -f.gap * 1e-6,
+                        f.bound <= max,
+                    );
+                }
+                if let Some(min) = l.min_yield_margin {
+                    let margin = f.yield_margin();
+                    push("min_yield_margin", margin, min, 0.0, margin >= min);
+                }
+            }
+            Err(e) => push(&format!("contact model ({e})"), 0.0, 0.0, 0.0, false),
+        }
+    }
     (Some(law), checks)
 }

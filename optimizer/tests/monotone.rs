@@ -38,6 +38,7 @@ fn problem(objective: Objective, limits: Limits) -> Problem {
             wall_loss: 0.0,
             omega: 10.0 * TAU / 60.0,
             wall: WallParams::PAPER,
+            contact: None,
         },
         limits,
         objective,
@@ -88,6 +89,8 @@ fn limits(
         max_ripple_cv: None,
         min_separation_margin: None,
         max_rocking_moment: None,
+        max_contact_stress: None,
+        min_yield_margin: None,
     }
 }
 

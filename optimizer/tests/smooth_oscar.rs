@@ -46,6 +46,7 @@ fn problem(laws: JumpLaws, jumps: u32, min_blend: f64) -> Problem {
             wall_loss: 0.0,
             omega: 10.0 * TAU / 60.0,
             wall: WallParams::PAPER,
+            contact: None,
         },
         limits: Limits {
             stroke_min: H,
@@ -62,6 +63,8 @@ fn problem(laws: JumpLaws, jumps: u32, min_blend: f64) -> Problem {
             max_ripple_cv: None,
             min_separation_margin: None,
             max_rocking_moment: None,
+            max_contact_stress: None,
+            min_yield_margin: None,
         },
         objective: Objective::Asymmetry,
         family: Family::Oscar,

@@ -26,6 +26,11 @@ pub struct AnalysisReport {
     /// A slider's acceleration and jerk, and the capsule's rocking moment, at the spec's
     /// speed.
     pub kinematics: KinematicsReport,
+    /// The Hertz contact stress at the spec's speed (with a `[spring]` and a round tip);
+    /// null otherwise (see `contact_note`).
+    pub contact: Option<super::ContactJson>,
+    /// Why `contact` is null; null with it.
+    pub contact_note: Option<String>,
 }
 
 /// Peaks of a slider's motion at `[drive] speed_rpm`.

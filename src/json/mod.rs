@@ -2,6 +2,7 @@
 //! Keys are a contract: keep them, add to them. Every pipeline function returns one of these.
 
 pub mod analysis;
+pub mod contact;
 pub mod design;
 pub mod fit;
 pub mod optimize;
@@ -9,6 +10,7 @@ pub mod simulate;
 pub mod torque;
 
 pub use self::analysis::*;
+pub use self::contact::ContactJson;
 pub use self::design::{DesignSummary, WrittenFile};
 pub use self::fit::FitReport;
 pub use self::optimize::*;

@@ -104,4 +104,8 @@ pub struct TorqueReport {
     pub rocking: RockingReport,
     /// Sharp corners of the law, whose impulses the torque leaves out.
     pub sharp_corners: usize,
+    /// The Hertz contact stress at the speed; null without a round tip (see `contact_note`).
+    pub contact: Option<super::ContactJson>,
+    /// Why `contact` is null (a knife edge, a cylinder without a contact band); null with it.
+    pub contact_note: Option<String>,
 }

@@ -5,6 +5,7 @@ use std::path::Path;
 use camdesign::{CamLaw, LiftCurve, Segment};
 use capsule::{IdealThrust, SmoothedThrust};
 
+use crate::json::ContactJson;
 use crate::json::analysis::*;
 use crate::spec::{Design, LawKind, Spec};
 
@@ -75,6 +76,34 @@ pub struct KinematicPeaks {
     pub acceleration_sup: Option<f64>,
 }
 
+/// The contact stress of a design at its speed, or why there is none (no `[spring]`, a knife
+/// edge, a drive or contact model that refuses the design).
+fn contact_of(d: &Design) -> (Option<ContactJson>, Option<String>) {
+    let Some(loads) = d.loads else {
+        return (
+            None,
+            Some(
+                "the contact stress needs a [spring] section: the spring loads the contact".into(),
+            ),
+        );
+    };
+    let drive = match camdesign::DriveModel::new(
+        &d.law,
+        d.sliders,
+        loads,
+        d.bearing_loss,
+        d.inner_radius,
+    ) {
+        Ok(m) => m,
+        Err(e) => return (None, Some(e.to_string())),
+    };
+    match super::contact::contact_report(d, &drive, d.speed_rpm, super::contact::CONTACT_SAMPLES) {
+        Ok(Some(c)) => (Some(c), None),
+        Ok(None) => (None, d.contact.as_ref().err().cloned()),
+        Err(e) => (None, Some(e.to_string())),
+    }
+}
+
 /// Builds the report of a validated design.
 pub fn report(d: &Design, spec_path: &Path) -> AnalysisReport {
     let law = &d.law;
@@ -105,7 +134,10 @@ pub fn report(d: &Design, spec_path: &Path) -> AnalysisReport {
             samples: SMOOTHED_SAMPLES,
         }
     });
+    let (contact, contact_note) = contact_of(d);
     AnalysisReport {
+        contact,
+        contact_note,
         name: d.name.clone(),
         spec: spec_path.display().to_string(),
         sliders: d.sliders,

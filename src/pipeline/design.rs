@@ -425,6 +425,10 @@ pub fn build(spec: &Spec, optimise: bool, progress: &dyn Fn(&str)) -> anyhow::Re
             plots::torque_svg(&mt, Some(&without))?,
             &mut files,
         );
+        if let Some(c) = data.torque.as_ref().and_then(|t| t.contact.as_ref()) {
+            let svg = plots::contact_svg(c)?;
+            plot(PlotKind::ContactStress, svg, &mut files);
+        }
     }
     let k = jumps_of(&d);
     let duty = d.law.duty();

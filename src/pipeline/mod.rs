@@ -2,6 +2,7 @@
 //! prints for `--json` ([`crate::json`]), with an options struct for what its flags set.
 
 pub mod analyze;
+pub mod contact;
 pub mod design;
 pub mod optimize;
 pub mod simulate;

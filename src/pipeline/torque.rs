@@ -145,6 +145,9 @@ pub fn analyse(
             gap_nm: rocking.gap,
         },
         sharp_corners: d.law.corners().len(),
+        contact: super::contact::contact_report(d, &model, rpm, t.theta.len())
+            .map_err(|e| drive_error(spec, &e))?,
+        contact_note: d.contact.as_ref().err().cloned(),
     };
     Ok((report, trace))
 }

@@ -104,6 +104,7 @@ pub fn render(d: &ReportData) -> String {
     geometry_section(&mut md, d);
     thrust_section(&mut md, d);
     torque_section(&mut md, d);
+    contact_section(&mut md, d);
     maps_section(&mut md, d);
     verification_section(&mut md, d);
     files_section(&mut md, d);
@@ -418,6 +419,19 @@ fn thrust_section(md: &mut Md, d: &ReportData) {
         }
     }
     if let Some(p) = d.plot(PlotKind::Thrust) {
+        md.image(p);
+    }
+}
+
+/// The contact stress: its text (from the torque report's `contact`) and the plot.
+fn contact_section(md: &mut Md, d: &ReportData) {
+    let Some((intro, rows)) = d.contact_text() else {
+        return;
+    };
+    md.heading(2, "Contact stress");
+    md.line(&intro);
+    md.table(&["figure", "value"], &rows);
+    if let Some(p) = d.plot(PlotKind::ContactStress) {
         md.image(p);
     }
 }

@@ -11,6 +11,7 @@
 //! separation and failed limits. The output is deterministic (no dates), so it can be a
 //! golden file.
 
+mod contact;
 pub mod markdown;
 pub mod verification;
 
@@ -67,15 +68,18 @@ pub enum PlotKind {
     DutyMap,
     /// Ripple map (`plots::ripple_map_svg`).
     RippleMap,
+    /// Hertz contact pressure (`plots::contact_svg`).
+    ContactStress,
 }
 
 impl PlotKind {
     /// Every kind, in report order (the tests fill a report with all of them).
-    pub const ALL: [PlotKind; 6] = [
+    pub const ALL: [PlotKind; 7] = [
         PlotKind::Kinematics,
         PlotKind::Slope,
         PlotKind::Thrust,
         PlotKind::Torque,
+        PlotKind::ContactStress,
         PlotKind::DutyMap,
         PlotKind::RippleMap,
     ];
@@ -89,6 +93,7 @@ impl PlotKind {
             PlotKind::Torque => "torque.svg",
             PlotKind::DutyMap => "duty-map.svg",
             PlotKind::RippleMap => "ripple-map.svg",
+            PlotKind::ContactStress => "contact-stress.svg",
         }
     }
 
@@ -101,6 +106,7 @@ impl PlotKind {
             PlotKind::Torque => "motor torque",
             PlotKind::DutyMap => "duty map",
             PlotKind::RippleMap => "ripple map",
+            PlotKind::ContactStress => "contact stress",
         }
     }
 }
@@ -162,6 +168,7 @@ impl ReportData {
     /// The caveats the figures call for, followed by `notes`.
     pub fn caveats(&self) -> Vec<String> {
         let mut out = Vec::new();
+        out.extend(self.contact_caveat());
         let l = &self.analysis.law;
         if l.sharp_corners > 0 {
             let mut s = format!(

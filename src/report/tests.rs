@@ -14,6 +14,8 @@ fn minimal() -> ReportData {
         };
     ReportData {
         analysis: AnalysisReport {
+            contact: None,
+            contact_note: None,
             name: "OSCAR single-jump cam".into(),
             spec: "examples/oscar-k1.toml".into(),
             sliders: 12,

@@ -79,6 +79,9 @@ pub struct Design {
     pub export: Option<ExportSettings>,
     /// Cam surface touched by the tip (equal to the law for a knife edge).
     pub surface: CamLaw,
+    /// The contact-stress inputs (tip shape, materials), or why there are none (a knife
+    /// edge, a cylinder without a contact band).
+    pub contact: Result<super::ContactSpec, String>,
 }
 
 impl Design {

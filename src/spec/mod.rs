@@ -7,6 +7,7 @@
 //! A [`Spec`] is a validated design with the text it came from, so errors found later (by a
 //! command or an export) are located in that text, whether it came from a file or a string.
 
+pub mod contact;
 pub mod design;
 pub mod error;
 pub mod law;
@@ -18,6 +19,7 @@ pub mod words;
 
 use std::path::{Path, PathBuf};
 
+pub use self::contact::{ContactSpec, MaterialChoice};
 pub use self::design::{Design, LawKind, Tissue};
 pub use self::error::{Invalid, SpecError};
 pub use self::limits::{MAX_CORNERS, MAX_JUMPS, MAX_SLIDERS};

@@ -18,6 +18,8 @@ pub struct SpecFile {
     /// The follower (slider tip).
     #[serde(default)]
     pub follower: FollowerSection,
+    /// The cam and tip materials of the contact stress (optional: 7075-T6 on steel).
+    pub materials: Option<MaterialsSection>,
     /// The return springs (required by `torque`).
     pub spring: Option<SpringSection>,
     /// The drive motor (optional).
@@ -194,6 +196,10 @@ pub struct LimitsSection {
     pub min_separation_margin_n: Option<f64>,
     /// Largest amplitude of the sliders' rocking moment at the speed (exact), mN·m.
     pub max_rocking_moment_mnm: Option<f64>,
+    /// Largest Hertz peak contact pressure between tip and cam at the speed (exact), MPa.
+    pub max_contact_stress_mpa: Option<f64>,
+    /// Smallest yield margin (yield-onset pressure over the largest contact pressure).
+    pub min_yield_margin: Option<f64>,
 }
 
 fn default_rise() -> f64 {
@@ -308,6 +314,50 @@ pub struct FollowerSection {
     pub contact_friction: f64,
     /// Constant friction in the slider guide, N (default 0).
     pub guide_friction_n: f64,
+    /// Contact shape of the tip for the contact stress: `cylinder` (default: a radial
+    /// cylinder of `tip_radius_mm`, a line contact over the contact band) or `sphere` (a
+    /// point contact).
+    pub tip_shape: TipShapeName,
+    /// Crown radius of a crowned cylinder tip, mm (a point contact; default none).
+    pub crown_radius_mm: Option<f64>,
+}
+
+/// `[follower] tip_shape`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TipShapeName {
+    /// A radial cylinder: a line contact.
+    #[default]
+    Cylinder,
+    /// A sphere: a point contact.
+    Sphere,
+}
+
+/// `[materials]`: the cam and the tip, by name from the built-in table
+/// ([`camdesign::MATERIALS`]) and/or by explicit figures (which override the named ones).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialsSection {
+    /// The cam's material (default `7075-T6`).
+    pub cam: Option<String>,
+    /// The tip's material (default `steel`).
+    pub tip: Option<String>,
+    /// The cam's Young's modulus, GPa.
+    pub cam_youngs_modulus_gpa: Option<f64>,
+    /// The cam's Poisson ratio.
+    pub cam_poisson: Option<f64>,
+    /// The cam's yield strength, MPa.
+    pub cam_yield_mpa: Option<f64>,
+    /// The cam's allowable contact pressure at 5·10⁷ cycles, MPa.
+    pub cam_allowable_contact_mpa: Option<f64>,
+    /// The tip's Young's modulus, GPa.
+    pub tip_youngs_modulus_gpa: Option<f64>,
+    /// The tip's Poisson ratio.
+    pub tip_poisson: Option<f64>,
+    /// The tip's yield strength, MPa.
+    pub tip_yield_mpa: Option<f64>,
+    /// The tip's allowable contact pressure at 5·10⁷ cycles, MPa.
+    pub tip_allowable_contact_mpa: Option<f64>,
 }
 
 /// `[spring]`: one return spring per slider.

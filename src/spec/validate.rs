@@ -142,6 +142,7 @@ impl SpecFile {
                 format!("{} rpm must lie in (0, 100000]", show(speed)),
             ));
         }
+        let contact = self.contact_spec(tip, m(r_out) - m(r_in))?;
         let pitch_radius = m(rp);
         let (law, law_kind) = self.law.build(pitch_radius)?;
         // With [optimize], the starting law is only a start: an undercut there is reported by
@@ -165,6 +166,7 @@ impl SpecFile {
             smoothing,
             tip_radius: tip,
             surface,
+            contact,
             tissue,
             loads,
             mass,
@@ -559,6 +561,20 @@ impl SpecFile {
             Some(v) => Some(positive("limits.max_rocking_moment_mnm", v, "mN·m")? / 1000.0),
             None => None,
         };
+        let max_contact = match l.max_contact_stress_mpa {
+            Some(v) => Some(positive("limits.max_contact_stress_mpa", v, "MPa")? * 1e6),
+            None => None,
+        };
+        let min_yield = match l.min_yield_margin {
+            Some(v) => Some(positive("limits.min_yield_margin", v, "")?),
+            None => None,
+        };
+        if (max_contact.is_some() || min_yield.is_some()) && d.loads.is_none() {
+            return Err(invalid(
+                "limits",
+                "the contact stress limits need a [spring] section: the spring loads the contact",
+            ));
+        }
         let mass = d.mass;
         if (rocking.is_some() || objective == optimizer::Objective::MinRocking) && !(mass > 0.0) {
             return Err(invalid(
@@ -603,6 +619,10 @@ impl SpecFile {
                 wall_loss: d.loss,
                 omega,
                 wall: d.wall_params(),
+                contact: d.contact.as_ref().ok().map(|c| optimizer::ContactSetup {
+                    tip: c.tip,
+                    materials: c.materials(),
+                }),
             },
             limits: optimizer::Limits {
                 stroke_min: m(smin),
@@ -619,6 +639,8 @@ impl SpecFile {
                 max_ripple_cv: ripple,
                 min_separation_margin: margin,
                 max_rocking_moment: rocking,
+                max_contact_stress: max_contact,
+                min_yield_margin: min_yield,
             },
             objective,
             family,

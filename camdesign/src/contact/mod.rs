@@ -39,7 +39,7 @@
 //! An S–N line through the weaker material's allowable contact pressure at
 //! [`LIFE_REFERENCE_CYCLES`] with the exponent [`LIFE_EXPONENT`] (the ISO 6336-2 pitting
 //! life factor of steels, `Z_N = (5·10⁷/N)^{0.0756}`), capped at [`LIFE_CAP_CYCLES`]: an
-//! estimate. The cam surface's most loaded point meets a slider `n` times per revolution, the
+//! estimate; 0 cycles where the pressure reaches the yield onset (it yields on the first pass). The cam surface's most loaded point meets a slider `n` times per revolution, the
 //! tip its peak once per period of the law.
 
 pub mod hertz;
@@ -466,11 +466,16 @@ impl<'a> ContactModel<'a> {
     }
 
     /// The life estimate of a peak pressure `p0` (Pa) at speed `omega` (rad/s): the shorter of
-    /// the cam's (`n` cycles per revolution) and the tip's (`tip_cycles_per_rev`).
+    /// the cam's (`n` cycles per revolution) and the tip's (`tip_cycles_per_rev`); 0 cycles
+    /// where `p0` reaches the yield onset (the surface yields on the first pass: no fatigue
+    /// line holds there).
     pub fn life(&self, p0: f64, omega: f64, tip_cycles_per_rev: usize) -> FatigueLife {
         let revs_per_hour = omega / TAU * 3600.0;
+        let yields = p0 >= self.yield_onset();
         let of = |allow: f64, per_rev: f64, part: &'static str| {
-            let raw = if p0 > 0.0 {
+            let raw = if yields {
+                0.0
+            } else if p0 > 0.0 {
                 LIFE_REFERENCE_CYCLES * (allow / p0).powf(LIFE_EXPONENT)
             } else {
                 f64::INFINITY

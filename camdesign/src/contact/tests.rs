@@ -183,6 +183,8 @@ fn contact_life_follows_the_s_n_line() {
     let double = m.life(612e6, TAU / 6.0, 1);
     assert_relative_eq!(double.cycles, 5e7 / 2f64.powf(13.22), max_relative = 1e-12);
     assert!(m.life(1e6, 1.0, 1).capped);
+    // at the yield onset no fatigue line holds: it yields on the first pass
+    assert_eq!(m.life(m.yield_onset(), 1.0, 1).cycles, 0.0);
 }
 
 proptest! {

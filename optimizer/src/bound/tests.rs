@@ -164,6 +164,7 @@ fn capsule() -> Capsule {
         wall_loss: 0.0,
         omega: 10.0 * TAU / 60.0,
         wall: WallParams::PAPER,
+        contact: None,
     }
 }
 
@@ -187,6 +188,8 @@ fn example(family: Family, torque: Option<f64>) -> Problem {
             max_ripple_cv: None,
             min_separation_margin: Some(0.1),
             max_rocking_moment: None,
+            max_contact_stress: None,
+            min_yield_margin: None,
         },
         objective: Objective::Asymmetry,
         family,

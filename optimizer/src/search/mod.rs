@@ -477,6 +477,26 @@ fn optimize_jumps(
                 source: "finite-difference",
             });
         }
+        if let Some(Some(f)) = m.contact {
+            if let Some(max) = l.max_contact_stress
+                && f.bound > 0.97 * max
+            {
+                binding.push(Binding {
+                    limit: "max_contact_stress_mpa".into(),
+                    gain_per_unit: f64::NAN,
+                    source: "finite-difference",
+                });
+            }
+            if let Some(min) = l.min_yield_margin
+                && f.yield_margin() < min / 0.97
+            {
+                binding.push(Binding {
+                    limit: "min_yield_margin".into(),
+                    gain_per_unit: f64::NAN,
+                    source: "finite-difference",
+                });
+            }
+        }
         if let (Some(max), Some(r)) = (l.max_rocking_moment, m.rocking)
             && r > 0.97 * max
         {
@@ -595,10 +615,13 @@ pub fn optimize_with(
                 "max_brake_torque_mnm" => l.max_brake_torque.as_mut().map(|m| (m, 1e3)),
                 "max_ripple_cv" => l.max_ripple_cv.as_mut().map(|m| (m, 1.0)),
                 "max_rocking_moment_mnm" => l.max_rocking_moment.as_mut().map(|m| (m, 1e3)),
+                "max_contact_stress_mpa" => l.max_contact_stress.as_mut().map(|m| (m, 1e-6)),
+                // a lower bound: relaxing it lowers it
+                "min_yield_margin" => l.min_yield_margin.as_mut().map(|m| (m, -1.0)),
                 _ => None,
             }
-            .map(|(max, unit)| {
-                let step = *max * 0.02;
+            .map(|(max, unit): (&mut f64, f64)| {
+                let step = *max * 0.02 * unit.signum();
                 *max += step;
                 step * unit
             });

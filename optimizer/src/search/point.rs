@@ -11,6 +11,7 @@ use capsule::IdealThrust;
 use capsule::stickslip::{StickSlipSettings, WallModel, simulate_capsule};
 
 use super::{GEOMETRY_SLACK, MARGIN_SLACK, TORQUE_SLACK, mm};
+use crate::contact::{ContactFigure, contact_figure};
 use crate::lp::{Angles, JumpLp, JumpSolution, LpOutcome, solve_sequential};
 use crate::problem::{Family, Objective, Problem};
 
@@ -28,6 +29,9 @@ pub(super) struct Metrics {
     pub(super) visco: Option<f64>,
     /// Rocking-moment amplitude, N·m (when the objective or a limit needs it).
     pub(super) rocking: Option<f64>,
+    /// The exact largest contact pressure and the yield onset (when a contact limit needs
+    /// them); `None` inside where the contact model refuses the design.
+    pub(super) contact: Option<Option<ContactFigure>>,
 }
 
 /// A design of the outer space, analysed. Nothing here depends on the limits that
@@ -65,6 +69,8 @@ pub(super) mod limit {
     pub const ROCKING: u8 = 8;
     /// `min_separation_margin_n`.
     pub const SEPARATION: u8 = 16;
+    /// `max_contact_stress_mpa` and `min_yield_margin` (one figure).
+    pub const CONTACT: u8 = 32;
 }
 
 /// How far a design is from one nonlinear limit.
@@ -364,7 +370,11 @@ impl<'a> Search<'a> {
         let rocking = (p.objective == Objective::MinRocking
             || p.limits.max_rocking_moment.is_some())
         .then(|| crate::rocking::rocking_amplitude(law, c.sliders, c.loads.mass, c.omega));
+        let contact = (p.limits.max_contact_stress.is_some()
+            || p.limits.min_yield_margin.is_some())
+        .then(|| contact_figure(c, law, preload).ok());
         Metrics {
+            contact,
             rocking,
             asymmetry: duty.asymmetry(),
             ideal_mean: ideal.mean,
@@ -408,6 +418,8 @@ impl<'a> Search<'a> {
             || l.max_brake_torque.is_some()
             || l.min_separation_margin.is_some()
             || l.max_rocking_moment.is_some()
+            || l.max_contact_stress.is_some()
+            || l.min_yield_margin.is_some()
             || matches!(
                 p.objective,
                 Objective::MinPeakTorque | Objective::MinRocking | Objective::ViscoelasticThrust
@@ -420,7 +432,10 @@ impl<'a> Search<'a> {
     pub(super) fn searches_fillets(&self) -> bool {
         let p = self.problem;
         !p.laws.is_smooth()
-            && (p.limits.max_rocking_moment.is_some() || p.objective == Objective::MinRocking)
+            && (p.limits.max_rocking_moment.is_some()
+                || p.objective == Objective::MinRocking
+                || p.limits.max_contact_stress.is_some()
+                || p.limits.min_yield_margin.is_some())
     }
 
     /// Whether anything the search scores or checks depends on the preload: a torque limit or
@@ -448,6 +463,10 @@ impl<'a> Search<'a> {
             (limit::RIPPLE, l.max_ripple_cv.is_some()),
             (limit::ROCKING, l.max_rocking_moment.is_some()),
             (limit::SEPARATION, l.min_separation_margin.is_some()),
+            (
+                limit::CONTACT,
+                l.max_contact_stress.is_some() || l.min_yield_margin.is_some(),
+            ),
         ] {
             if on {
                 mask |= bit;
@@ -523,6 +542,36 @@ impl<'a> Search<'a> {
                 bound: min,
                 unit: "N",
             });
+        }
+        if on(limit::CONTACT)
+            && let Some(figure) = m.contact
+        {
+            // a design the contact model refuses (a crest no rounder than the tip) misses
+            // every contact limit by a large margin
+            let (bound, margin) =
+                figure.map_or((f64::INFINITY, 0.0), |f| (f.bound, f.yield_margin()));
+            if let Some(max) = l.max_contact_stress
+                && bound > max * (1.0 - TORQUE_SLACK)
+            {
+                v += ((bound - max * (1.0 - TORQUE_SLACK)) / max).min(1e6);
+                misses.push(Miss {
+                    key: "max_contact_stress_mpa",
+                    value: bound * 1e-6,
+                    bound: max * 1e-6,
+                    unit: "MPa",
+                });
+            }
+            if let Some(min) = l.min_yield_margin
+                && margin < min * (1.0 + TORQUE_SLACK)
+            {
+                v += ((min * (1.0 + TORQUE_SLACK) - margin) / min).min(1e6);
+                misses.push(Miss {
+                    key: "min_yield_margin",
+                    value: margin,
+                    bound: min,
+                    unit: "",
+                });
+            }
         }
         (v, misses)
     }

@@ -26,6 +26,7 @@ fn capsule(spring: f64, mass: f64) -> Capsule {
         wall_loss: 0.0,
         omega: 10.0 * TAU / 60.0,
         wall: WallParams::PAPER,
+        contact: None,
     }
 }
 
@@ -45,6 +46,8 @@ fn limits() -> Limits {
         max_ripple_cv: None,
         min_separation_margin: None,
         max_rocking_moment: None,
+        max_contact_stress: None,
+        min_yield_margin: None,
     }
 }
 

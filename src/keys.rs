@@ -146,10 +146,8 @@ pub const INPUT_KEYS: &[(&str, SpecKey)] = &[
     ("pitch radius", SpecKey::PitchRadius),
     ("tip radius", SpecKey::TipRadius),
     // camdesign: the contact stress (`ContactModel::new`)
-    ("contact length", SpecKey::ContactOuterRadius),
     ("crown radius", SpecKey::CrownRadius),
-    ("cam material", SpecKey::Materials),
-    ("tip material", SpecKey::Materials),
+    ("material", SpecKey::Materials),
     // export: the cam body, the DXF, the STL and the machining table
     ("cam body inner radius", SpecKey::BodyInnerRadius),
     ("cam body outer radius", SpecKey::BodyOuterRadius),

@@ -425,13 +425,17 @@ fn thrust_section(md: &mut Md, d: &ReportData) {
 
 /// The contact stress: its text (from the torque report's `contact`) and the plot.
 fn contact_section(md: &mut Md, d: &ReportData) {
-    let Some((intro, rows)) = d.contact_text() else {
+    let text = d.contact_text();
+    let plot = d.plot(PlotKind::ContactStress);
+    if text.is_none() && plot.is_none() {
         return;
-    };
+    }
     md.heading(2, "Contact stress");
-    md.line(&intro);
-    md.table(&["figure", "value"], &rows);
-    if let Some(p) = d.plot(PlotKind::ContactStress) {
+    if let Some((intro, rows)) = text {
+        md.line(&intro);
+        md.table(&["figure", "value"], &rows);
+    }
+    if let Some(p) = plot {
         md.image(p);
     }
 }

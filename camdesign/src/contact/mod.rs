@@ -203,7 +203,7 @@ impl<'a> ContactModel<'a> {
         match tip.shape {
             TipShape::Cylinder { length } if !(length.is_finite() && length > 0.0) => {
                 return Err(invalid(
-                    "contact length",
+                    "outer contact radius",
                     length,
                     "a cylinder tip needs a contact band: the outer contact radius must exceed the inner one".into(),
                 ));
@@ -219,10 +219,7 @@ impl<'a> ContactModel<'a> {
             }
             _ => {}
         }
-        for (name, m) in [
-            ("cam material", &materials.cam),
-            ("tip material", &materials.tip),
-        ] {
+        for (part, m) in [("cam", &materials.cam), ("tip", &materials.tip)] {
             let ok = m.youngs_modulus.is_finite()
                 && m.youngs_modulus > 0.0
                 && m.poisson.is_finite()
@@ -233,9 +230,11 @@ impl<'a> ContactModel<'a> {
                 && m.allowable_contact > 0.0;
             if !ok {
                 return Err(invalid(
-                    name,
+                    "material",
                     m.youngs_modulus,
-                    "needs E > 0, 0 ≤ ν < 0.5, a yield strength and an allowable contact pressure above 0".into(),
+                    format!(
+                        "the {part}'s material needs E > 0, 0 ≤ ν < 0.5, a yield strength and an allowable contact pressure above 0 (the value is its E, Pa)"
+                    ),
                 ));
             }
         }

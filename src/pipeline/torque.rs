@@ -114,6 +114,14 @@ pub fn analyse(
         }
         s
     });
+    // a contact model that refuses the law (a crest no rounder than the tip) leaves the torque
+    // report whole: its reason goes to `contact_note`
+    let (contact, contact_note) =
+        match super::contact::contact_report(d, &model, rpm, t.theta.len()) {
+            Ok(Some(c)) => (Some(c), None),
+            Ok(None) => (None, d.contact.as_ref().err().cloned()),
+            Err(e) => (None, Some(e.to_string())),
+        };
     let report = TorqueReport {
         name: d.name.clone(),
         rpm,
@@ -145,9 +153,8 @@ pub fn analyse(
             gap_nm: rocking.gap,
         },
         sharp_corners: d.law.corners().len(),
-        contact: super::contact::contact_report(d, &model, rpm, t.theta.len())
-            .map_err(|e| drive_error(spec, &e))?,
-        contact_note: d.contact.as_ref().err().cloned(),
+        contact,
+        contact_note,
     };
     Ok((report, trace))
 }

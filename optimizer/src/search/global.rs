@@ -316,6 +316,7 @@ fn limit_sets(active: u8) -> Vec<u8> {
             limit::RIPPLE,
             limit::ROCKING,
             limit::SEPARATION,
+            limit::CONTACT,
         ] {
             if active & bit != 0 {
                 sets.push(active & !bit);

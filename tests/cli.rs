@@ -541,24 +541,47 @@ fn design_writes_every_file_and_never_a_partial_directory() {
         assert!(out.join(f).is_file(), "{f} missing");
     }
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    // the main example is a design that works: every limit and the drive (issue 19.1)
     assert!(
-        report.contains("✓ all")
-            && report.contains("(cam.dxf)")
-            && report.contains("(kinematics.svg)"),
+        report.contains("**Verification: ✓ all 10 limits hold, and the drive works at 10.00 rpm")
+            && !report.contains("✗"),
         "{report}"
     );
-    // the written design reproduces the optimum
+    // it links every file it writes (issue 19.2)
+    for f in std::fs::read_dir(&out).unwrap() {
+        let name = f.unwrap().file_name().into_string().unwrap();
+        if name == "report.md" || name.starts_with('.') {
+            continue;
+        }
+        assert!(report.contains(&format!("]({name})")), "{name} not linked");
+    }
+    for section in [
+        "## Law",
+        "### Chosen by the optimiser",
+        "## Files",
+        "## Caveats",
+    ] {
+        assert!(report.contains(section), "{section}");
+    }
+    // file statistics sit under the files, not among the caveats
+    let caveats = &report[report.find("## Caveats").unwrap()..];
+    assert!(!caveats.contains("STL:") && report.contains("- STL: "));
+    // the written design is what the report analyses, and it reproduces the optimum to the
+    // rounding of design.toml
     let opt: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("optimize.json")).unwrap()).unwrap();
+    let analysis: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("analysis.json")).unwrap()).unwrap();
     let again = json(&[
         "analyze",
         out.join("design.toml").to_str().unwrap(),
         "--json",
     ]);
-    assert!(
-        (again["duty"]["asymmetry"].as_f64().unwrap() - opt["value"].as_f64().unwrap()).abs()
-            < 1e-9
-    );
+    let asymmetry = again["duty"]["asymmetry"].as_f64().unwrap();
+    assert_eq!(asymmetry, analysis["duty"]["asymmetry"].as_f64().unwrap());
+    assert!((asymmetry - opt["value"].as_f64().unwrap()).abs() < 1e-6);
+    let toml = std::fs::read_to_string(out.join("design.toml")).unwrap();
+    assert!(toml.starts_with("# Written by `camforge design`"), "{toml}");
     // an existing directory is not clobbered without --force
     let again = camforge(&[
         "design",
@@ -684,14 +707,23 @@ fn fit_tissue_takes_a_byte_order_mark_and_any_units() {
 
 #[test]
 fn simulate_steps_per_rev_is_a_start_and_no_refine_runs_it_literally() {
-    // the paper's model on the main example's optimum does not agree with itself at 3600 and
-    // 7200 steps: the steps are doubled (to 115 200, docs/models.md); `--no-refine` runs
-    // exactly the steps asked
+    // the paper's model on the straight-fall optimum of the main example's geometric limits
+    // (its drive limits lifted) does not agree with itself at 3600 and 7200 steps: the steps
+    // are doubled (to 115 200, docs/models.md); `--no-refine` runs exactly the steps asked
     let dir = std::env::temp_dir().join(format!("camforge-refine-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
+    let straight = dir.join("straight.toml");
+    let text = std::fs::read_to_string("examples/oscar-k1.toml")
+        .unwrap()
+        .replace("family = \"fall-chain\"", "family = \"oscar\"")
+        .replace(
+            "min_separation_margin_n = 0.1\n",
+            "min_separation_margin_n = 0.1\nmax_motor_torque_mnm = 1000.0\nmax_brake_torque_mnm = 3000.0\n",
+        );
+    std::fs::write(&straight, text).unwrap();
     let best = dir.join("best.toml");
     let best = best.to_str().unwrap();
-    camforge_ok(&["optimize", "examples/oscar-k1.toml", "--emit-spec", best]);
+    camforge_ok(&["optimize", straight.to_str().unwrap(), "--emit-spec", best]);
     let refined = json(&["simulate", best, "--steps-per-rev", "3600", "--json"]);
     let used = refined["steps_per_rev"].as_u64().unwrap();
     assert!(used > 3600 && used.is_multiple_of(3600), "{used}");

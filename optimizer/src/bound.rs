@@ -543,10 +543,12 @@ fn lines_bound(lp: &JumpLp) -> AsymmetryBound {
     let gap = design.map(|d| value - d);
     let note = match (converged, gap) {
         (true, Some(gap)) => format!(
-            "branch and bound over the slope angles, {boxes} boxes: within {gap:.1e} of a design of the family"
+            "branch and bound over the slope angles, {boxes} boxes: within {} of a design of the family",
+            times_ten(gap)
         ),
         (_, Some(gap)) => format!(
-            "branch and bound over the slope angles stopped at its budget of {MAX_BOXES} boxes, {gap:.1e} above the best design found"
+            "branch and bound over the slope angles stopped at its budget of {MAX_BOXES} boxes, {} above the best design found",
+            times_ten(gap)
         ),
         (_, None) => format!(
             "branch and bound over the slope angles, {boxes} boxes; no design of the family found"
@@ -561,6 +563,41 @@ fn lines_bound(lp: &JumpLp) -> AsymmetryBound {
         converged,
         note,
     }
+}
+
+/// A gap for the bound's note: two significant digits, plain from 10⁻³ up, else as
+/// `9.8 × 10⁻⁸` (never the machine's `9.8e-8`).
+fn times_ten(v: f64) -> String {
+    if !v.is_finite() {
+        return "—".into();
+    }
+    if v == 0.0 {
+        return "0".into();
+    }
+    if v.abs() >= 1e-3 && v.abs() < 1e6 {
+        let mag = v.abs().log10().floor() as i32;
+        return format!("{v:.*}", (1 - mag).max(0) as usize);
+    }
+    let s = format!("{v:.1e}");
+    let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+    let sup: String = e
+        .chars()
+        .map(|c| match c {
+            '-' => '⁻',
+            '0' => '⁰',
+            '1' => '¹',
+            '2' => '²',
+            '3' => '³',
+            '4' => '⁴',
+            '5' => '⁵',
+            '6' => '⁶',
+            '7' => '⁷',
+            '8' => '⁸',
+            '9' => '⁹',
+            c => c,
+        })
+        .collect();
+    format!("{m} × 10{sup}")
 }
 
 #[cfg(test)]

@@ -305,7 +305,9 @@ impl Spec {
                 let Some(i) = result.best else {
                     return Err(pipeline::optimize::infeasible(&self.spec, &result));
                 };
-                let text = pipeline::emitted_spec(&self.spec.source, &result.per_jumps[i])?;
+                let problem = pipeline::optimize::problem(&self.spec)?;
+                let rounded = pipeline::optimize::round_design(&problem, &result.per_jumps[i]);
+                let text = pipeline::emitted_spec(&self.spec.source, &rounded, "optimize")?;
                 camforge::output::write_atomic(path, text.as_bytes())?;
             }
             json_text(&report)

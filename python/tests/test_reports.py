@@ -161,6 +161,8 @@ def test_design_writes_what_the_command_line_writes(cli, spec_path, tmp_path, co
     assert summary["verdict"] in done.stdout
     for caveat in summary["caveats"]:
         assert caveat in done.stdout
+    for note in summary["file_notes"]:
+        assert note in done.stdout
     # a second design into the same place needs force=True, then replaces it
     with pytest.raises(OSError, match="exists"):
         getattr(spec, command)(out)

@@ -110,7 +110,8 @@ pub fn optimize(a: &OptimizeArgs) -> anyhow::Result<()> {
         return Err(opt::infeasible(&spec, &result));
     };
     if let Some(out) = &a.emit_spec {
-        let text = opt::emitted_spec(&spec.source, &result.per_jumps[i])?;
+        let rounded = opt::round_design(&problem, &result.per_jumps[i]);
+        let text = opt::emitted_spec(&spec.source, &rounded, "optimize")?;
         output::write_atomic(out, text.as_bytes())?;
     }
     Ok(())

@@ -1,5 +1,6 @@
 //! The terminal text of each command (the `--json` output is the report itself).
 
+use camforge::format::{clean, to_resolution};
 use camforge::json::*;
 use camforge::spec::Design;
 use capsule::stickslip::{SteadyState, WallModel};
@@ -111,7 +112,7 @@ pub fn analyze(r: &AnalysisReport, d: &Design) -> String {
 
 /// The kinematics lines of `analyze`.
 fn kinematics_text(k: &camforge::json::analysis::KinematicsReport) -> String {
-    let mut o = format!("\nslider kinematics at {} rpm\n", k.speed_rpm);
+    let mut o = format!("\nslider kinematics at {} rpm\n", clean(k.speed_rpm));
     o += &match (k.max_acceleration_m_s2, k.acceleration_sup_m_s2) {
         (Some(a), _) => format!("  peak acceleration {a:.6} m/s² (continuous)\n"),
         (None, Some(s)) => format!(
@@ -168,12 +169,13 @@ pub fn optimize(r: &OptimizeReport, d: &Design) -> String {
         );
         o += &match (r.upper_bound.or(r.lower_bound), r.gap) {
             (Some(b), Some(g)) => format!(
-                "proven bound: {} {b:.6} over every law of the family (gap {g:.2e}): {}\n",
+                "proven bound: {} {b:.6} over every law of the family (gap {}): {}\n",
                 if r.upper_bound.is_some() {
                     "at most"
                 } else {
                     "at least"
                 },
+                camforge::format::sig_digits(g.max(0.0), 2),
                 r.bound_note
             ),
             _ => format!("proven bound: none ({})\n", r.bound_note),
@@ -207,12 +209,12 @@ pub fn optimize(r: &OptimizeReport, d: &Design) -> String {
         );
         for c in &r.checks {
             o += &format!(
-                "  {} {:<26} {:.6} vs {:.6} (tolerance {})\n",
+                "  {} {:<26} {} vs {} (tolerance {})\n",
                 if c.ok { "ok  " } else { "FAIL" },
                 c.limit,
-                c.value,
-                c.bound,
-                c.tolerance
+                camforge::format::fixed(c.value, 6),
+                camforge::format::fixed(c.bound, 6),
+                camforge::format::sig_digits(c.tolerance, 2)
             );
         }
     }
@@ -225,7 +227,9 @@ pub fn torque(r: &TorqueReport) -> String {
     let t = &r.torque;
     let mut o = format!(
         "camforge torque: {} at {} rpm ({} samples)\n\n",
-        r.name, r.rpm, r.samples
+        r.name,
+        clean(r.rpm),
+        r.samples
     );
     o += &format!(
         "motor torque at the cam    mean {} (exact: work per revolution / 2π)\n",
@@ -261,8 +265,10 @@ pub fn torque(r: &TorqueReport) -> String {
     );
     o += &format!(
         "                           highest safe speed {} ({})\n",
-        s.max_safe_rpm
-            .map_or("unlimited".to_string(), |v| format!("{v:.1} rpm")),
+        s.max_safe_rpm.map_or("unlimited".to_string(), |v| format!(
+            "{} rpm",
+            to_resolution(v, 0.1)
+        )),
         s.reason
     );
     if let Some(m) = &r.motor {
@@ -292,7 +298,7 @@ pub fn torque(r: &TorqueReport) -> String {
         }
         o += &format!(
             "  available at {} rpm: {} against a peak drive of {}\n",
-            r.rpm,
+            clean(r.rpm),
             mn(m.available_at_speed_nm),
             mn(r.torque.max_nm)
         );
@@ -335,8 +341,10 @@ fn why_not_converged(r: &SimulateReport) -> String {
         ),
         SteadyState::MaxRevolutions => format!(
             "The cycle mean still changed by {} in the last revolution.",
-            r.last_change_n
-                .map_or("—".to_string(), |v| format!("{v:.2e} N"))
+            r.last_change_n.map_or("—".to_string(), |v| format!(
+                "{} N",
+                camforge::format::sig_digits(v, 2)
+            ))
         ),
         SteadyState::NonFinite => "A force became NaN or infinite.".to_string(),
         SteadyState::StepSensitive => {
@@ -348,8 +356,10 @@ fn why_not_converged(r: &SimulateReport) -> String {
             "Refinement doubled the steps per revolution up to {} (the cap on sliders × \
              steps) and the last two runs still disagreed by {}: the result depends on the step.",
             r.steps_per_rev,
-            r.step_change_n
-                .map_or("—".to_string(), |v| format!("{v:.2e} N"))
+            r.step_change_n.map_or("—".to_string(), |v| format!(
+                "{} N",
+                camforge::format::sig_digits(v, 2)
+            ))
         ),
         SteadyState::Converged => String::new(),
     };
@@ -365,7 +375,10 @@ pub fn simulate(r: &SimulateReport) -> String {
     let n = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{v:.4} N"));
     let mut o = format!(
         "camforge simulate: {} — model {}, {} rpm, {} steps per revolution\n\n",
-        r.name, r.model, r.rpm, r.steps_per_rev
+        r.name,
+        r.model,
+        clean(r.rpm),
+        r.steps_per_rev
     );
     if r.converged {
         o += &format!("steady state after {} revolutions\n", r.revolutions);
@@ -431,7 +444,16 @@ pub fn design(s: &DesignSummary) -> String {
     for f in &s.files {
         text += &format!("  {:<16} {:>9} bytes\n", f.name, f.bytes);
     }
-    text += &format!("\n{}\n{}\n", s.verdict, s.caveats.join("\n"));
+    text += &format!("\n{}\n", s.verdict);
+    for c in &s.caveats {
+        text += &format!("{c}\n");
+    }
+    if !s.file_notes.is_empty() {
+        text += "\nFiles:\n";
+        for n in &s.file_notes {
+            text += &format!("  {n}\n");
+        }
+    }
     text
 }
 

@@ -22,8 +22,11 @@ pub struct DesignSummary {
     pub files: Vec<WrittenFile>,
     /// One line: the verdict of the verification, or that none was run.
     pub verdict: String,
-    /// The caveats of the report, one line each.
+    /// The caveats of the report (real warnings), one line each.
     pub caveats: Vec<String>,
+    /// Statistics of the written files (triangles, volumes, path deviations), one line each,
+    /// as the report's files section states them.
+    pub file_notes: Vec<String>,
     /// The largest certified deviation, mm, of the arc splines fitted to the smooth
     /// motion-law pieces (and their offsets) in the DXF and the machining path from the exact
     /// curves; `null` when the law has no smooth piece (or nothing was exported).

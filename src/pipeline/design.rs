@@ -9,6 +9,7 @@ use capsule::IdealThrust;
 use capsule::stickslip::{TargetSign, WallModel};
 use export::{CamBody, ExportError, dxf, gcode, step, stl, toolpath};
 
+use crate::format::{length_mm, to_resolution};
 use crate::json::{DesignSummary, WrittenFile};
 use crate::keys::{self, SpecKey};
 use crate::output::{self, OutputFile};
@@ -73,6 +74,7 @@ pub fn summary(built: &DesignOutput, out: &Path, optimise: bool) -> DesignSummar
             .collect(),
         verdict: built.verdict.clone(),
         caveats: built.caveats.clone(),
+        file_notes: built.report.file_notes.clone(),
         fit_deviation_mm: built.report.fit_deviation.map(|d| d * 1e3),
     }
 }
@@ -152,13 +154,13 @@ fn export_files(
         .map_err(|e| export_error(spec, d, &ex, e))?;
     mesh.validate().map_err(|e| export_error(spec, d, &ex, e))?;
     let exact = body.exact_volume(&d.surface);
-    data.notes.push(format!(
-        "STL: {} triangles at a chordal tolerance of {} mm; volume {:.6} mm³ against the exact {:.6} mm³ (difference {:.2e} mm³).",
+    data.file_notes.push(format!(
+        "STL: {} triangles at a chordal tolerance of {} mm; volume {} mm³ against the exact {} mm³ (difference {} mm³).",
         mesh.triangles().len(),
         crate::format::mm(ex.chordal_tolerance),
-        mesh.volume() * 1e9,
-        exact * 1e9,
-        (mesh.volume() - exact).abs() * 1e9
+        to_resolution(mesh.volume() * 1e9, 1e-3),
+        to_resolution(exact * 1e9, 1e-3),
+        to_resolution((mesh.volume() - exact).abs() * 1e9, 1e-3)
     ));
     files.push(file("cam.stl", mesh.to_binary_named(&d.name)));
     let solid = step::CamSolid::new(&d.surface, &body, step::DEFAULT_FIT_TOLERANCE).map_err(
@@ -170,28 +172,28 @@ fn export_files(
             ),
         },
     )?;
-    data.notes.push(format!(
-        "STEP: one closed B-rep solid, {} faces (plane, cylinders, one ruled B-spline per law piece within {:.1e} mm of the exact face); its volume {:.6} mm³ against the exact {:.6} mm³.",
+    data.file_notes.push(format!(
+        "STEP: one closed B-rep solid, {} faces (plane, cylinders, one ruled B-spline per law piece within {} of the exact face); its volume {} mm³ against the exact {} mm³.",
         3 * solid.top_faces().len() + 1,
-        solid.fit_error() * 1e3,
-        solid.volume() * 1e9,
-        exact * 1e9
+        length_mm(solid.fit_error() * 1e3),
+        to_resolution(solid.volume() * 1e9, 1e-3),
+        to_resolution(exact * 1e9, 1e-3)
     ));
     files.push(file("cam.step", solid.to_step(&d.name).into_bytes()));
-    data.notes.push(format!(
-        "G-code: {} straight A–Z moves within {} mm of the exact offset path at r_p (chords {:.2e} mm, rounding of the words {:.2e} mm), at {} mm/min along the path (G93 inverse time); machining.csv holds the same points.",
+    data.file_notes.push(format!(
+        "G-code: {} straight A–Z moves within {} mm of the exact offset path at r_p (chords {}, rounding of the words {}), at {} mm/min along the path (G93 inverse time); machining.csv holds the same points.",
         table.rows().len() - 1,
         crate::format::mm(ex.path_tolerance),
-        table.deviation() * 1e3,
-        toolpath::rounding_error(d.pitch_radius, gcode::DECIMALS, gcode::DECIMALS) * 1e3,
+        length_mm(table.deviation() * 1e3),
+        length_mm(toolpath::rounding_error(d.pitch_radius, gcode::DECIMALS, gcode::DECIMALS) * 1e3),
         crate::format::mm(ex.feed * 60.0)
     ));
     if let Some(fit) = table.fit_deviation() {
-        data.notes.push(format!(
-            "Machining path: the smooth pieces' exact tool path is fitted with arcs within {:.2e} mm (certified; [export] fit_tolerance_mm = {} mm), and the chords through the rows keep within the rest of the path tolerance (chords {:.2e} mm from the fitted path).",
-            fit * 1e3,
+        data.file_notes.push(format!(
+            "Machining path: the smooth pieces' exact tool path is fitted with arcs within {} (certified; [export] fit_tolerance_mm = {} mm), and the chords through the rows keep within the rest of the path tolerance (chords {} from the fitted path).",
+            length_mm(fit * 1e3),
             crate::format::mm(ex.fit_tolerance),
-            table.chord_deviation() * 1e3
+            length_mm(table.chord_deviation() * 1e3)
         ));
     }
     data.frame = Some(export::frame::frame_text());
@@ -200,15 +202,15 @@ fn export_files(
             toolpath::contact_deviation(&d.surface, tool, d.inner_radius, d.outer_radius)
                 .map_err(|e| export_error(spec, d, &ex, e))?;
         data.notes.push(format!(
-            "Machining table: the tool path of a {:.3} mm wire or cutter (radius + spark gap) is planned in the developed plane at r_p; cut on a rotary axis it departs from the intended surface at the other radii: at r_in = {:.3} mm by up to {:.4} mm into the surface (θ = {:.2}°) and {:.4} mm above it, at r_out = {:.3} mm by {:.4} mm into and {:.4} mm above it.",
-            tool * 1e3,
-            inner.radius * 1e3,
-            inner.gouge * 1e3,
-            inner.gouge_theta.to_degrees(),
-            inner.excess * 1e3,
-            outer.radius * 1e3,
-            outer.gouge * 1e3,
-            outer.excess * 1e3,
+            "Machining table: the tool path of a {} mm wire or cutter (radius + spark gap) is planned in the developed plane at r_p; cut on a rotary axis it departs from the intended surface at the other radii: at r_in = {} mm by up to {} mm into the surface (θ = {}°) and {} mm above it, at r_out = {} mm by {} mm into and {} mm above it.",
+            to_resolution(tool * 1e3, 1e-3),
+            to_resolution(inner.radius * 1e3, 1e-3),
+            to_resolution(inner.gouge * 1e3, 1e-4),
+            to_resolution(inner.gouge_theta.to_degrees(), 1e-2),
+            to_resolution(inner.excess * 1e3, 1e-4),
+            to_resolution(outer.radius * 1e3, 1e-3),
+            to_resolution(outer.gouge * 1e3, 1e-4),
+            to_resolution(outer.excess * 1e3, 1e-4),
         ));
     }
     data.files.push(FileLink { label: "DXF: developed pitch curve and cam surface (exact lines and arcs), end view, parameters".into(), path: "cam.dxf".into() });
@@ -268,11 +270,157 @@ fn export_error(spec: &Spec, d: &Design, ex: &ExportSettings, e: ExportError) ->
     spec.error_at(key.as_str(), message).into()
 }
 
+/// The links to the design and data files written so far (`design.toml`, the JSON reports).
+fn data_file_links(files: &[OutputFile], optimise: bool, data: &mut ReportData) {
+    for f in files {
+        let label = match f.name.as_str() {
+            "design.toml" if optimise => {
+                "The design as a spec: the optimum's polyline law and preload (`camforge analyze` or `export` it)"
+            }
+            "design.toml" => "The design as a spec: the input, as read",
+            "optimize.json" => "The optimiser's report (`camforge optimize --json`)",
+            "analysis.json" => "The analysis (`camforge analyze --json`)",
+            "torque.json" => "The torque, separation and motor analysis (`camforge torque --json`)",
+            "simulate.json" => {
+                "The viscoelastic runs (`camforge simulate --json`, one per wall model)"
+            }
+            _ => continue,
+        };
+        data.files.push(FileLink {
+            label: label.into(),
+            path: f.name.clone(),
+        });
+    }
+}
+
+/// What the optimiser chose beyond the law: the jump count and the preload, against the spec.
+fn chosen_values(
+    problem: &optimizer::Problem,
+    best: &optimizer::JumpResult,
+    rounded: &optimize::RoundedDesign,
+    spec_preload: Option<f64>,
+) -> Vec<crate::report::Chosen> {
+    use crate::format::{sig_digits, to_resolution};
+    let mut out = Vec::new();
+    let l = &problem.limits;
+    let preload_spec = if l.preload_min < l.preload_max {
+        format!(
+            "range {} … {} N (start {} N)",
+            to_resolution(l.preload_min, 1e-4),
+            to_resolution(l.preload_max, 1e-4),
+            spec_preload.map_or("—".into(), |p| to_resolution(p, 1e-4))
+        )
+    } else {
+        format!("fixed {} N", to_resolution(l.preload_min, 1e-4))
+    };
+    out.push(crate::report::Chosen {
+        quantity: "spring preload F0".into(),
+        value: format!("{} N", to_resolution(rounded.preload_n, 1e-4)),
+        spec: preload_spec,
+    });
+    out.push(crate::report::Chosen {
+        quantity: "jumps per revolution k".into(),
+        value: best.jumps.to_string(),
+        spec: format!(
+            "tried {}",
+            problem
+                .jumps
+                .iter()
+                .map(|k| k.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    });
+    if let Some(v) = best.value {
+        out.push(crate::report::Chosen {
+            quantity: format!("objective `{}`", problem.objective.as_str()),
+            value: sig_digits(v, 6),
+            spec: "the optimum".into(),
+        });
+    }
+    out
+}
+
+/// The law table of a spec's own law (`export`, or `design` without `[optimize]`): its corners
+/// from the OSCAR family's parameters or the polyline's points.
+fn spec_law_table(spec: &Spec, d: &Design) -> Option<crate::report::LawTable> {
+    let tau = std::f64::consts::TAU;
+    let (corners, fillets, laws) = match &d.law_kind {
+        LawKind::Oscar(p) => {
+            let k = p.jumps.max(1) as usize;
+            let per = 1.0 / k as f64;
+            let rise = per - p.advance_fraction - p.dwell_fraction;
+            let mut c = Vec::new();
+            let mut laws = Vec::new();
+            for j in 0..k {
+                let base = j as f64 * per;
+                c.push((base * tau, 0.0));
+                laws.push(p.rise_law);
+                c.push(((base + rise) * tau, p.stroke));
+                laws.push(p.fall_law);
+                if p.dwell_fraction > 0.0 {
+                    c.push(((base + rise + p.advance_fraction) * tau, 0.0));
+                    laws.push(camdesign::MotionLaw::Line);
+                }
+            }
+            let fillets = vec![p.blend; c.len()];
+            (c, fillets, laws)
+        }
+        LawKind::Polyline { .. } => {
+            let doc: toml::Table = spec.source.parse().ok()?;
+            let law = doc.get("law")?.as_table()?;
+            let num = |v: &toml::Value| v.as_float().or_else(|| v.as_integer().map(|i| i as f64));
+            let points: Vec<(f64, f64)> = law
+                .get("points")?
+                .as_array()?
+                .iter()
+                .filter_map(|p| {
+                    let p = p.as_array()?;
+                    Some((num(p.first()?)?.to_radians(), num(p.get(1)?)? / 1000.0))
+                })
+                .collect();
+            let fillets: Vec<f64> = match (law.get("blends_mm"), law.get("blend_mm")) {
+                (Some(b), _) => b
+                    .as_array()?
+                    .iter()
+                    .filter_map(num)
+                    .map(|b| b / 1000.0)
+                    .collect(),
+                (None, Some(b)) => vec![num(b)? / 1000.0; points.len()],
+                _ => vec![0.0; points.len()],
+            };
+            let laws: Vec<camdesign::MotionLaw> = law
+                .get("laws")
+                .and_then(|l| l.as_array())
+                .map(|l| {
+                    l.iter()
+                        .map(|n| {
+                            n.as_str()
+                                .and_then(|s| s.parse().ok())
+                                .unwrap_or(camdesign::MotionLaw::Line)
+                        })
+                        .collect()
+                })
+                .unwrap_or_default();
+            (points, fillets, laws)
+        }
+    };
+    Some(crate::report::LawTable::new(
+        &corners,
+        &fillets,
+        &laws,
+        &d.law,
+        d.inner_radius,
+    ))
+}
+
 /// Everything `design` (`optimise`) or `export` writes, in memory.
 pub fn build(spec: &Spec, optimise: bool, progress: &dyn Fn(&str)) -> anyhow::Result<DesignOutput> {
     let mut d = spec.design.clone();
     let mut verification: Option<Verification> = None;
     let mut files: Vec<OutputFile> = Vec::new();
+    let law_table: Option<crate::report::LawTable>;
+    let mut chosen = Vec::new();
     if let (true, Some(problem)) = (optimise, d.problem.clone()) {
         progress("optimising");
         let result = optimize::solve(spec, &problem)?;
@@ -281,7 +429,13 @@ pub fn build(spec: &Spec, optimise: bool, progress: &dyn Fn(&str)) -> anyhow::Re
             return Err(optimize::infeasible(spec, &result));
         };
         let best = &result.per_jumps[i];
-        d.law = best.law.clone().expect("a verified optimum has its law");
+        // design.toml holds the optimum rounded (and verified again): the report is of it
+        let rounded = optimize::round_design(&problem, best);
+        d.law = rounded
+            .law
+            .clone()
+            .or_else(|| best.law.clone())
+            .expect("a verified optimum has its law");
         d.law_kind = LawKind::Polyline {
             corners: best.corners.len(),
         };
@@ -291,13 +445,35 @@ pub fn build(spec: &Spec, optimise: bool, progress: &dyn Fn(&str)) -> anyhow::Re
                 format!("the optimum cannot be followed by the tip: {e}"),
             )
         })?;
+        let spec_preload = d.loads.map(|l| l.preload);
         if let Some(l) = d.loads.as_mut() {
-            l.preload = best.preload;
+            l.preload = rounded.preload_n;
         }
-        verification = Some(Verification::from_optimize(&rep));
+        let mut v = Verification::from_optimize(&rep);
+        v.checks = rounded
+            .checks
+            .iter()
+            .map(|c| crate::report::Check::from_limit_key(&c.limit, c.value, c.bound, c.ok))
+            .collect();
+        v.source = format!(
+            "the optimiser (status `{}`), then again from scratch on the design as design.toml \
+             writes it",
+            rep.status.as_str()
+        );
+        verification = Some(v);
+        chosen = chosen_values(&problem, best, &rounded, spec_preload);
+        let mut table = crate::report::LawTable::new(
+            &rounded.corners(),
+            &rounded.fillets(),
+            &rounded.laws,
+            &d.law,
+            d.inner_radius,
+        );
+        table.rounding = rounded.resolution_text();
+        law_table = Some(table);
         files.push(file(
             "design.toml",
-            optimize::emitted_spec(&spec.source, best)?.into_bytes(),
+            optimize::emitted_spec(&spec.source, &rounded, "design")?.into_bytes(),
         ));
         files.push(file(
             "optimize.json",
@@ -306,6 +482,7 @@ pub fn build(spec: &Spec, optimise: bool, progress: &dyn Fn(&str)) -> anyhow::Re
     } else {
         spec.require_starting_surface()?;
         files.push(file("design.toml", spec.source.as_bytes().to_vec()));
+        law_table = spec_law_table(spec, &d);
     }
     progress("analysing");
     let analysis = analyze::report(&d, &spec.path);
@@ -316,6 +493,8 @@ pub fn build(spec: &Spec, optimise: bool, progress: &dyn Fn(&str)) -> anyhow::Re
     let mut data = ReportData {
         analysis,
         verification,
+        law_table,
+        chosen,
         ..ReportData::default()
     };
     // viscoelastic runs at the operating speed
@@ -451,6 +630,7 @@ pub fn build(spec: &Spec, optimise: bool, progress: &dyn Fn(&str)) -> anyhow::Re
     ));
     data.viscoelastic = vec![kv, paper];
     progress("exporting DXF, STL, STEP, the machining table and G-code");
+    data_file_links(&files, optimise, &mut data);
     export_files(spec, &d, &mut files, &mut data)?;
     let report = crate::report::render(&data);
     files.push(file("report.md", report.into_bytes()));

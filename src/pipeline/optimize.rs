@@ -301,34 +301,157 @@ pub fn status(r: &OptimizeResult) -> OptimizeStatus {
     }
 }
 
-/// The optimum as a complete spec: the original with `[law]` replaced by the polyline, the
-/// chosen preload, and `[optimize]` removed (so `analyze` and `design` take the law as given).
-pub fn emitted_spec(src: &str, best: &JumpResult) -> anyhow::Result<String> {
+/// The decimals `design.toml` tries for the optimum's corners (θ in degrees, h in mm), fillets
+/// (mm) and preload (N), coarsest first. Six decimals are a nanometre and a micro-degree (0.17
+/// nm at r_p = 10 mm): far below any machine's resolution, and coarse enough to drop the
+/// optimiser's floating-point digits (`0.15000000015` reads `0.15`). A design at a bound (a
+/// binding slope or torque limit) can cross it when rounded; then the next finer resolution is
+/// tried, and the full precision kept only when none verifies.
+pub const DESIGN_DECIMALS: [u32; 4] = [6, 7, 8, 9];
+
+/// The optimum as `design.toml` writes it: rounded to the coarsest of [`DESIGN_DECIMALS`] at
+/// which it still meets every limit, and verified again from scratch at that rounding.
+#[derive(Debug, Clone)]
+pub struct RoundedDesign {
+    /// Corners `[θ deg, h mm]`, as written.
+    pub points: Vec<[f64; 2]>,
+    /// Fillet radius at each corner, mm, as written.
+    pub blends_mm: Vec<f64>,
+    /// The motion law of each piece (corner i to i + 1).
+    pub laws: Vec<camdesign::MotionLaw>,
+    /// Spring preload, N, as written.
+    pub preload_n: f64,
+    /// The decimals of the rounding (of degrees, mm and N); `None`: full precision (no rounding
+    /// verified).
+    pub decimals: Option<u32>,
+    /// The law rebuilt from the written figures (`None` only when even the full-precision law
+    /// fails to build, which a verified optimum never does).
+    pub law: Option<camdesign::CamLaw>,
+    /// The verification of the written figures against every limit.
+    pub checks: Vec<optimizer::Check>,
+}
+
+impl RoundedDesign {
+    /// Every limit holds for the written figures.
+    pub fn verified(&self) -> bool {
+        self.law.is_some() && self.checks.iter().all(|c| c.ok)
+    }
+
+    /// The corners in SI (θ rad, h m), as a spec reading `design.toml` gets them.
+    pub fn corners(&self) -> Vec<(f64, f64)> {
+        self.points
+            .iter()
+            .map(|p| (p[0].to_radians(), p[1] / 1000.0))
+            .collect()
+    }
+
+    /// The fillets in m, as a spec reading `design.toml` gets them.
+    pub fn fillets(&self) -> Vec<f64> {
+        self.blends_mm.iter().map(|b| b / 1000.0).collect()
+    }
+
+    /// The rounding in words, for the report.
+    pub fn resolution_text(&self) -> String {
+        match self.decimals {
+            Some(d) => format!(
+                "design.toml gives the corners to {d} decimals of a degree and a millimetre, the \
+                 fillets to {d} decimals of a millimetre and the preload to {d} of a newton (the \
+                 coarsest of 6 to 9 decimals at which every limit still holds); this report \
+                 analyses that rounded design"
+            ),
+            None => "design.toml gives the optimiser's figures in full precision: no rounding \
+                     to 9 decimals or coarser met every limit"
+                .into(),
+        }
+    }
+}
+
+fn round_to(v: f64, decimals: u32) -> f64 {
+    let s = 10f64.powi(decimals as i32);
+    let r = (v * s).round() / s;
+    // shortest decimal text of the rounded value: `format!` then parse, so the TOML shows
+    // the digits asked for and no binary tail
+    format!("{r:.*}", decimals as usize).parse().unwrap_or(r) + 0.0
+}
+
+/// Rounds a verified optimum for `design.toml` and verifies it again (see [`RoundedDesign`]).
+pub fn round_design(problem: &Problem, best: &JumpResult) -> RoundedDesign {
+    let laws = piece_laws(best);
+    let exact_points: Vec<[f64; 2]> = best
+        .corners
+        .iter()
+        .map(|&(t, h)| [t.to_degrees(), h * 1e3])
+        .collect();
+    let exact_blends: Vec<f64> = best.fillets.iter().map(|r| r * 1e3).collect();
+    let candidate = |decimals: Option<u32>| {
+        let r = |v: f64| decimals.map_or(v, |d| round_to(v, d));
+        let mut out = RoundedDesign {
+            points: exact_points.iter().map(|p| [r(p[0]), r(p[1])]).collect(),
+            blends_mm: exact_blends.iter().map(|&b| r(b)).collect(),
+            laws: laws.clone(),
+            preload_n: r(best.preload),
+            decimals,
+            law: None,
+            checks: Vec::new(),
+        };
+        let (corners, fillets) = match decimals {
+            Some(_) => (out.corners(), out.fillets()),
+            None => (best.corners.clone(), best.fillets.clone()),
+        };
+        let (law, checks) = optimizer::verify(problem, &corners, &fillets, out.preload_n);
+        out.law = law;
+        out.checks = checks;
+        out
+    };
+    for d in DESIGN_DECIMALS {
+        let c = candidate(Some(d));
+        if c.verified() {
+            return c;
+        }
+    }
+    let mut full = candidate(None);
+    if full.law.is_none() {
+        full.law = best.law.clone();
+    }
+    full
+}
+
+/// The optimum as a complete spec: the original with `[law]` replaced by the polyline of the
+/// rounded design, its preload, and `[optimize]` removed (so `analyze` and `design` take the
+/// law as given). `command` names the command that wrote it (`design`, `optimize`).
+pub fn emitted_spec(src: &str, best: &RoundedDesign, command: &str) -> anyhow::Result<String> {
     let mut doc: toml::Table = src.parse()?;
     let mut law = toml::Table::new();
     law.insert("family".into(), "polyline".into());
     let points: Vec<toml::Value> = best
-        .corners
+        .points
         .iter()
-        .map(|&(t, h)| toml::Value::Array(vec![t.to_degrees().into(), (h * 1e3).into()]))
+        .map(|p| toml::Value::Array(vec![p[0].into(), p[1].into()]))
         .collect();
     law.insert("points".into(), toml::Value::Array(points));
     law.insert(
         "blends_mm".into(),
-        toml::Value::Array(best.fillets.iter().map(|r| (r * 1e3).into()).collect()),
+        toml::Value::Array(best.blends_mm.iter().map(|&r| r.into()).collect()),
     );
-    let laws = piece_laws(best);
-    if laws.iter().any(|l| l.has_flat_ends()) {
+    if best.laws.iter().any(|l| l.has_flat_ends()) {
         law.insert(
             "laws".into(),
-            toml::Value::Array(laws.iter().map(|l| l.name().into()).collect()),
+            toml::Value::Array(best.laws.iter().map(|l| l.name().into()).collect()),
         );
     }
     doc.insert("law".into(), toml::Value::Table(law));
     doc.remove("optimize");
     if let Some(toml::Value::Table(spring)) = doc.get_mut("spring") {
-        spring.insert("preload_n".into(), best.preload.into());
+        spring.insert("preload_n".into(), best.preload_n.into());
     }
-    let head = "# Written by `camforge optimize`: the verified optimum as a polyline law.\n";
+    let rounding = match best.decimals {
+        Some(d) => format!(
+            "# Corners, fillets and preload rounded to {d} decimals (of °, mm and N) and verified again.\n"
+        ),
+        None => "# Corners, fillets and preload in full precision (no coarser rounding met every limit).\n".into(),
+    };
+    let head = format!(
+        "# Written by `camforge {command}`: the verified optimum as a polyline law.\n{rounding}"
+    );
     Ok(format!("{head}{}", toml::to_string(&doc)?))
 }

@@ -78,6 +78,7 @@ fn colour_bar(
         .configure_mesh()
         .disable_mesh()
         .disable_x_axis()
+        .y_label_formatter(&|v| super::tick(*v))
         .label_style((FONT, LABEL_SIZE))
         .draw()?;
     let bands = 64;
@@ -143,6 +144,8 @@ pub fn duty_map_svg(points: &[SweepPoint], design: Option<(f64, f64)>) -> anyhow
             .disable_mesh()
             .x_desc("retract fraction d_ret")
             .y_desc("advance fraction d_adv")
+            .x_label_formatter(&|v| super::tick(*v))
+            .y_label_formatter(&|v| super::tick(*v))
             .label_style((FONT, LABEL_SIZE))
             .axis_desc_style((FONT, LABEL_SIZE))
             .draw()?;
@@ -303,6 +306,7 @@ pub fn ripple_map_svg(
             .y_desc(axis_name)
             .y_labels(20)
             .y_label_formatter(&label)
+            .x_label_formatter(&|v| super::tick(*v))
             .label_style((FONT, LABEL_SIZE))
             .axis_desc_style((FONT, LABEL_SIZE))
             .draw()?;

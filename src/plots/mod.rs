@@ -326,6 +326,11 @@ fn theta_chart<'a, 'b>(
     b.build_cartesian_2d(theta_axis(), y.0..y.1)
 }
 
+/// A tick label: [`crate::format::clean`] (`12`, not `12.0`; `0`, not `-0.0`).
+pub(crate) fn tick(v: f64) -> String {
+    crate::format::clean(v)
+}
+
 fn theta_mesh(chart: &mut ThetaChart<'_, '_>, y_desc: &str) -> Result<(), DrawError> {
     chart
         .configure_mesh()
@@ -337,6 +342,7 @@ fn theta_mesh(chart: &mut ThetaChart<'_, '_>, y_desc: &str) -> Result<(), DrawEr
         .label_style((FONT, LABEL_SIZE))
         .axis_desc_style((FONT, LABEL_SIZE))
         .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| tick(*v))
         .draw()
 }
 

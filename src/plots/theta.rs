@@ -9,7 +9,7 @@ use plotters::prelude::*;
 
 use super::*;
 
-/// Lift (mm), velocity (mm/s), acceleration (m/s²) and jerk (m/s³) of one slider over a
+/// Lift (mm), velocity (mm/s), acceleration (m/s²) and jerk (m/s³, or km/s³ from 10⁴ m/s³) of one slider over a
 /// revolution at constant cam speed `omega` (rad/s), in four stacked panels (one series each,
 /// no legend), sampled (smooth motion-law pieces densely, so their continuous acceleration and
 /// jerk are drawn as curves). Sharp corners show as vertical jumps of the velocity; the
@@ -45,11 +45,23 @@ pub fn kinematics_svg(law: &CamLaw, omega: f64) -> anyhow::Result<String> {
         },
         (!peaks.continuous).then(|| "impulses where the acceleration jumps not drawn".to_string()),
     ];
+    // a jerk of hundreds of thousands of m/s³ reads in km/s³, so its tick labels stay short
+    // and clear of the axis name
+    let jerk = pick(|k| k.jerk);
+    let big = jerk.iter().any(|p| p.1.abs() >= 1e4);
+    let (jerk_desc, jerk) = if big {
+        (
+            "jerk (km/s³)",
+            jerk.into_iter().map(|(t, j)| (t, j * 1e-3)).collect(),
+        )
+    } else {
+        ("jerk (m/s³)", jerk)
+    };
     let panels = [
         ("lift h (mm)", pick(|k| k.displacement * 1e3)),
         ("velocity (mm/s)", pick(|k| k.velocity * 1e3)),
         ("acceleration (m/s²)", pick(|k| k.acceleration)),
-        ("jerk (m/s³)", pick(|k| k.jerk)),
+        (jerk_desc, jerk),
     ];
     let title = format!(
         "Slider kinematics at {} rpm (ω = {} rad/s)",

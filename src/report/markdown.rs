@@ -100,6 +100,8 @@ pub fn render(d: &ReportData) -> String {
     md.line(&format!("**Verification: {}.**", d.verdict()));
     summary(&mut md, d);
     design_section(&mut md, d);
+    chosen_section(&mut md, d);
+    law_section(&mut md, d);
     duty_section(&mut md, d);
     geometry_section(&mut md, d);
     thrust_section(&mut md, d);
@@ -246,6 +248,103 @@ fn design_section(md: &mut Md, d: &ReportData) {
     }
 }
 
+/// What the optimiser chose beyond the law, against what the spec said.
+fn chosen_section(md: &mut Md, d: &ReportData) {
+    if d.chosen.is_empty() {
+        return;
+    }
+    md.heading(3, "Chosen by the optimiser");
+    let rows: Vec<Vec<String>> = d
+        .chosen
+        .iter()
+        .map(|c| vec![c.quantity.clone(), c.value.clone(), c.spec.clone()])
+        .collect();
+    md.table(&["quantity", "chosen", "the spec"], &rows);
+}
+
+/// The law: its corners, fillets and pieces, the spans and the steepest slopes.
+fn law_section(md: &mut Md, d: &ReportData) {
+    let Some(l) = &d.law_table else {
+        return;
+    };
+    md.heading(2, "Law");
+    md.line(&format!(
+        "Corners of the sharp polyline (the fillets round them), and the piece from each corner \
+         to the next (the last closing to 360°); slope angles at the inner contact radius r_in = \
+         {} mm.",
+        fx(l.inner_radius_mm, 3)
+    ));
+    let rows: Vec<Vec<String>> = l
+        .corners
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            vec![
+                i.to_string(),
+                fx(c.theta_deg, 4),
+                fx(c.h_mm, 4),
+                if c.fillet_mm == 0.0 {
+                    "0 (sharp)".into()
+                } else {
+                    fx(c.fillet_mm, 4)
+                },
+                format!("{} {}", c.motion, c.law),
+                fx(c.span_deg, 3),
+                if c.motion == "dwell" {
+                    "0".into()
+                } else {
+                    fx(c.steepest_deg, 3)
+                },
+            ]
+        })
+        .collect();
+    md.table(
+        &[
+            "corner",
+            "θ (°)",
+            "h (mm)",
+            "fillet (mm)",
+            "piece to the next corner",
+            "span (°)",
+            "steepest slope (°)",
+        ],
+        &rows,
+    );
+    md.table(
+        &["quantity", "value", "unit"],
+        &[
+            row(&[
+                "rise span per revolution (exact)",
+                &fx(l.rise_span_deg, 3),
+                "°",
+            ]),
+            row(&[
+                "fall span per revolution (exact)",
+                &fx(l.fall_span_deg, 3),
+                "°",
+            ]),
+            row(&[
+                "dwell per revolution (exact)",
+                &fx(l.dwell_span_deg, 3),
+                "°",
+            ]),
+            row(&[
+                "steepest fall at r_in (exact)",
+                &fx(l.steepest_fall_deg, 3),
+                "°",
+            ]),
+            row(&[
+                "steepest rise at r_in (exact)",
+                &fx(l.steepest_rise_deg, 3),
+                "°",
+            ]),
+        ],
+    );
+    if !l.rounding.is_empty() {
+        md.line(&format!("Rounding: {}.", l.rounding.trim_end_matches('.')));
+    }
+}
+
 fn duty_section(md: &mut Md, d: &ReportData) {
     let u = &d.analysis.duty;
     md.heading(2, "Duty fractions (exact)");
@@ -384,7 +483,8 @@ fn thrust_section(md: &mut Md, d: &ReportData) {
                         format!("did not converge ({})", v.status)
                     },
                     format!("{} × {}", v.revolutions, v.steps_per_rev),
-                    v.step_change_n.map_or("—".into(), |x| format!("{x:.1e}")),
+                    v.step_change_n
+                        .map_or("—".into(), |x| crate::format::sig_digits(x, 2)),
                     n(v.mean_thrust_n),
                     n(v.mean_slider_force_n),
                     n(v.mean_elastic_n),
@@ -582,6 +682,24 @@ fn maps_section(md: &mut Md, d: &ReportData) {
     }
 }
 
+/// A checked figure: four significant digits, and `0` below the resolution its unit is known
+/// to (0.001°, 0.0001 mm, 0.01 mN·m, 0.0001 N, 10⁻⁶ for a fraction), so a vanished dwell of
+/// 1.6 × 10⁻⁸ reads 0.
+pub(crate) fn check_figure(v: f64, unit: &str) -> String {
+    let resolution = match unit {
+        "°" => 1e-3,
+        "mm" => 1e-4,
+        "mN·m" => 1e-2,
+        "N" => 1e-4,
+        _ => 1e-6,
+    };
+    if v.abs() < resolution {
+        "0".into()
+    } else {
+        sig(v)
+    }
+}
+
 fn verification_section(md: &mut Md, d: &ReportData) {
     let Some(v) = &d.verification else {
         return;
@@ -610,8 +728,12 @@ fn verification_section(md: &mut Md, d: &ReportData) {
                     ("—".to_string(), "—".to_string())
                 } else {
                     (
-                        format!("{}{unit}", sig(c.value)),
-                        format!("{} {}{unit}", c.relation.symbol(), sig(c.bound)),
+                        format!("{}{unit}", check_figure(c.value, &c.unit)),
+                        format!(
+                            "{} {}{unit}",
+                            c.relation.symbol(),
+                            check_figure(c.bound, &c.unit)
+                        ),
                     )
                 };
                 vec![
@@ -660,7 +782,7 @@ fn verification_section(md: &mut Md, d: &ReportData) {
 }
 
 fn files_section(md: &mut Md, d: &ReportData) {
-    if d.files.is_empty() && d.plots.is_empty() {
+    if d.files.is_empty() && d.plots.is_empty() && d.file_notes.is_empty() {
         return;
     }
     md.heading(2, "Files");
@@ -677,18 +799,6 @@ fn files_section(md: &mut Md, d: &ReportData) {
             .collect();
         md.table(&["file", "link"], &rows);
     }
-    if let Some(frame) = &d.frame {
-        md.blank();
-        md.line(&format!("Frame of the DXF, STL, STEP and G-code: {frame}"));
-        md.blank();
-    }
-    if let Some(dev) = d.fit_deviation {
-        md.line(&format!(
-            "Smooth motion-law pieces: the DXF and the machining path draw arc splines (tangent-continuous lines and arcs) within {:.2e} mm of the exact curves (`fit_deviation_mm`, certified); the STL and everything else use the exact law.",
-            dev * 1e3
-        ));
-        md.blank();
-    }
     if !d.plots.is_empty() {
         let links: Vec<String> = d
             .plots
@@ -696,6 +806,21 @@ fn files_section(md: &mut Md, d: &ReportData) {
             .map(|p| format!("[{}]({})", link_text(&p.path), dest(&p.path)))
             .collect();
         md.line(&format!("Plots (SVG): {}.", links.join(", ")));
+        md.blank();
+    }
+    if let Some(frame) = &d.frame {
+        md.line(&format!("Frame of the DXF, STL, STEP and G-code: {frame}"));
+        md.blank();
+    }
+    if let Some(dev) = d.fit_deviation {
+        md.line(&format!(
+            "Smooth motion-law pieces: the DXF and the machining path draw arc splines (tangent-continuous lines and arcs) within {} of the exact curves (`fit_deviation_mm`, certified); the STL and everything else use the exact law.",
+            crate::format::length_mm(dev * 1e3)
+        ));
+        md.blank();
+    }
+    for n in &d.file_notes {
+        md.line(&format!("- {}", n.replace('\n', " ")));
     }
 }
 

@@ -11,9 +11,11 @@
 //! separation and failed limits. The output is deterministic (no dates), so it can be a
 //! golden file.
 
+pub mod law;
 pub mod markdown;
 pub mod verification;
 
+pub use self::law::{Chosen, LawCorner, LawTable};
 pub use self::markdown::render;
 pub use self::verification::{Check, Relation, Verification};
 
@@ -41,8 +43,16 @@ pub struct ReportData {
     pub plots: Vec<Plot>,
     /// Exported files (DXF, STL, machining CSV, …), paths relative to the report.
     pub files: Vec<FileLink>,
-    /// Further notes for the caveats section, one sentence or paragraph each.
+    /// Further notes for the caveats section (real warnings), one sentence or paragraph each.
     pub notes: Vec<String>,
+    /// Statistics of the written files (triangle counts, volumes, path deviations), stated in
+    /// the files section, one sentence each.
+    pub file_notes: Vec<String>,
+    /// The law's corners, fillets and pieces; `None` leaves the table out.
+    pub law_table: Option<LawTable>,
+    /// What the optimiser chose beyond the law (the preload, the jump count); empty when the
+    /// design was not optimised.
+    pub chosen: Vec<Chosen>,
     /// The frame the exported files share (origin, z datum, θ and the sense of rotation),
     /// stated under the files; `None` when nothing was exported.
     pub frame: Option<String>,
@@ -135,28 +145,140 @@ impl ReportData {
             .collect()
     }
 
-    /// One line: the overall verdict of the verification, or that none was run.
-    pub fn verdict(&self) -> String {
-        match &self.verification {
-            None => "not verified: no limits were checked for this design".into(),
-            Some(v) if v.checks.is_empty() => "no limits were set: nothing to verify".into(),
-            Some(v) if v.passed() && v.checks.len() == 1 => "✓ the one limit holds".into(),
-            Some(v) if v.passed() => format!("✓ all {} limits hold", v.checks.len()),
-            Some(v) => {
-                let failed: Vec<String> = v
-                    .checks
-                    .iter()
-                    .filter(|c| !c.ok)
-                    .map(|c| c.limit.clone())
-                    .collect();
-                format!(
-                    "✗ {} of {} fail: {}",
-                    failed.len(),
-                    plural(v.checks.len(), "limit", "limits"),
-                    failed.join("; ")
-                )
+    /// What fails in the drive at the spec's speed, one phrase each (empty: it works, or it
+    /// was not analysed): the motor cannot turn the cam at that speed or cannot start it from
+    /// standstill, the springs drive the cam back through the gearhead above its limit, or
+    /// the follower leaves the cam.
+    pub fn drive_failures(&self) -> Vec<String> {
+        let Some(t) = &self.torque else {
+            return Vec::new();
+        };
+        let mnm = |v: f64| format!("{} mN·m", fx(v * 1e3, 2));
+        let mut out = Vec::new();
+        let s = &t.separation;
+        if s.min_margin_n < 0.0 {
+            out.push(format!(
+                "the follower leaves the cam at {} rpm (contact force balance {} N at θ = {}°)",
+                sig(t.rpm),
+                fx(s.min_margin_n, 3),
+                fx(s.at_deg, 2)
+            ));
+        } else if let Some(max) = s.max_safe_rpm
+            && max < t.rpm
+        {
+            out.push(format!(
+                "the follower leaves the cam above {} rpm, below the {} rpm it runs at",
+                sig(max),
+                sig(t.rpm)
+            ));
+        }
+        if let Some(m) = &t.motor {
+            // the torque checks are exact to a relative 1e-9
+            let over = |v: f64, limit: f64| v > limit + 1e-9 * limit.abs().max(1e-3);
+            if over(t.torque.max_nm, m.available_at_speed_nm) {
+                out.push(format!(
+                    "the motor cannot turn the cam at {} rpm (peak demand {}, {} available)",
+                    sig(t.rpm),
+                    mnm(t.torque.max_nm),
+                    mnm(m.available_at_speed_nm)
+                ));
+            }
+            if m.stalls {
+                out.push(format!(
+                    "the motor cannot start the cam (from standstill the peak demand is {}, {} \
+                     available)",
+                    mnm(m.peak_demand_nm),
+                    mnm(m.available_nm)
+                ));
+            }
+            if let Some(limit) = m.gearhead_limit_nm
+                && over(m.brake_nm, limit)
+            {
+                out.push(format!(
+                    "the springs drive the cam back through the gearhead with {}, above its {}",
+                    mnm(m.brake_nm),
+                    mnm(limit)
+                ));
             }
         }
+        out
+    }
+
+    /// The drive at the spec's speed in a few words when it works (`None` when it fails or
+    /// was not analysed).
+    fn drive_works(&self) -> Option<String> {
+        let t = self.torque.as_ref()?;
+        if !self.drive_failures().is_empty() {
+            return None;
+        }
+        let mnm = |v: f64| fx(v * 1e3, 2);
+        Some(match &t.motor {
+            Some(m) => format!(
+                "the drive works at {} rpm (peak {} of {} mN·m available, {}, contact everywhere)",
+                sig(t.rpm),
+                mnm(t.torque.max_nm),
+                mnm(m.available_at_speed_nm),
+                match m.gearhead_limit_nm {
+                    Some(l) => format!(
+                        "the springs' {} of the gearhead's {} mN·m",
+                        mnm(m.brake_nm),
+                        mnm(l)
+                    ),
+                    None => format!("the springs' {} mN·m (no gearhead limit)", mnm(m.brake_nm)),
+                }
+            ),
+            None => format!(
+                "contact holds at {} rpm (no [motor]: the drive torque is not checked against a motor)",
+                sig(t.rpm)
+            ),
+        })
+    }
+
+    /// One line: the overall verdict — ✓ only when every limit holds and the drive works at
+    /// the spec's speed (the motor turns and starts the cam, the gearhead takes both senses of
+    /// torque, the follower keeps contact); ✗ naming what fails; or that nothing was checked.
+    pub fn verdict(&self) -> String {
+        let drive = self.drive_failures();
+        let limits = match &self.verification {
+            None if self.torque.is_none() => {
+                return "not verified: no limits were checked for this design".into();
+            }
+            None => None,
+            Some(v) if v.checks.is_empty() => None,
+            Some(v) => Some(v),
+        };
+        let failed: Vec<String> = limits
+            .iter()
+            .flat_map(|v| v.checks.iter().filter(|c| !c.ok).map(|c| c.limit.clone()))
+            .collect();
+        if failed.is_empty() && drive.is_empty() {
+            let head = match limits {
+                Some(v) if v.checks.len() == 1 => "✓ the one limit holds".to_string(),
+                Some(v) => format!("✓ all {} limits hold", v.checks.len()),
+                None if self.verification.is_some() => "✓ no limits were set".to_string(),
+                None => "✓ no limits were checked".to_string(),
+            };
+            return match self.drive_works() {
+                Some(d) => format!("{head}, and {d}"),
+                None if limits.is_none() && self.verification.is_some() => {
+                    "no limits were set: nothing to verify".into()
+                }
+                None => head,
+            };
+        }
+        let mut parts = Vec::new();
+        if let Some(v) = limits
+            && !failed.is_empty()
+        {
+            parts.push(format!(
+                "{} of {} fail: {}",
+                failed.len(),
+                plural(v.checks.len(), "limit", "limits"),
+                failed.join(", ")
+            ));
+        }
+        parts.extend(drive);
+        format!("✗ {}", parts.join("; "))
     }
 
     /// The caveats the figures call for, followed by `notes`.
@@ -227,10 +349,18 @@ impl ReportData {
         }
         if let Some(m) = self.torque.as_ref().and_then(|t| t.motor.as_ref()) {
             if m.stalls {
+                let capped = m
+                    .gearhead_limit_nm
+                    .is_some_and(|l| (m.available_nm - l).abs() <= 1e-12);
                 out.push(format!(
                     "The motor cannot cover the peak torque demand: it stalls, short by {} \
-                     mN·m at standstill{}.",
+                     mN·m at standstill{}{}.",
                     fx(m.deficit_nm * 1e3, 2),
+                    if capped {
+                        " (where the gearhead's limit, not the motor, sets what is available)"
+                    } else {
+                        ""
+                    },
                     if m.stalls_mean {
                         ", and even the mean demand stalls it"
                     } else {
@@ -259,10 +389,10 @@ impl ReportData {
             out.push(format!(
                 "Limit not met: {} is {} {}, the bound is {} {} {}.",
                 c.limit,
-                sig(c.value),
+                markdown::check_figure(c.value, &c.unit),
                 c.unit,
                 c.relation.symbol(),
-                sig(c.bound),
+                markdown::check_figure(c.bound, &c.unit),
                 c.unit
             ));
         }

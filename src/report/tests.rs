@@ -254,7 +254,14 @@ fn report_filled_has_every_section_and_link() {
     // verification: one pass, one fail, the verdict names the failure
     assert!(md.contains("| ✓ |") && md.contains("| ✗ |"));
     assert!(md.contains("≤ 70.00 °"));
-    assert!(md.contains("**Verdict: ✗ 1 of 2 limits fail: peak motor torque.**"));
+    // the verdict names the failed limit and every failure of the drive
+    assert!(
+        md.contains("**Verdict: ✗ 1 of 2 limits fail: peak motor torque; the follower leaves the cam above 0 rpm, below the 10.00 rpm it runs at; the motor cannot turn the cam at 10.00 rpm (peak demand 489.00 mN·m, 100.00 mN·m available); the motor cannot start the cam"),
+        "{md}"
+    );
+    assert!(md.contains(
+        "the springs drive the cam back through the gearhead with 529.00 mN·m, above its 100.00 mN·m.**"
+    ));
     // the failed run is marked and shows no number
     assert!(md.contains("did not converge (runaway)"));
     assert!(md.contains("**The `paper` run did not converge**"));
@@ -454,4 +461,46 @@ fn report_verification_from_the_optimiser() {
     );
     assert!(md.contains("| stroke_mm | 10.00 mm | = 10.00 mm | ✓ |"));
     assert!(md.contains("binding limit"));
+}
+
+#[test]
+fn report_verdict_is_true_of_the_drive() {
+    // every limit holds, but the drive does not: ✗ naming it
+    let mut d = filled();
+    if let Some(v) = d.verification.as_mut() {
+        v.checks.retain(|c| c.ok);
+    }
+    let failing = d.verdict();
+    assert!(
+        failing.starts_with("✗ the follower leaves the cam above 0 rpm"),
+        "{failing}"
+    );
+    assert!(!failing.contains("limits fail"), "{failing}");
+    // a drive that works: ✓ with its figures
+    let t = d.torque.as_mut().unwrap();
+    t.separation.max_safe_rpm = Some(120.0);
+    t.torque.max_nm = 0.0998;
+    t.torque.min_nm = -0.08;
+    let m = t.motor.as_mut().unwrap();
+    m.stalls = false;
+    m.peak_demand_nm = 0.0999;
+    m.brake_nm = 0.08;
+    let ok = d.verdict();
+    assert_eq!(
+        ok,
+        "✓ the one limit holds, and the drive works at 10.00 rpm (peak 99.80 of 100.00 mN·m \
+         available, the springs' 80.00 of the gearhead's 100.00 mN·m, contact everywhere)"
+    );
+    // a brake above the gearhead's limit alone makes it ✗
+    d.torque.as_mut().unwrap().motor.as_mut().unwrap().brake_nm = 0.2;
+    assert_eq!(
+        d.verdict(),
+        "✗ the springs drive the cam back through the gearhead with 200.00 mN·m, above its 100.00 mN·m"
+    );
+    // no [motor]: contact is checked, the drive torque is said not to be
+    d.torque.as_mut().unwrap().motor = None;
+    assert!(
+        d.verdict()
+            .ends_with("(no [motor]: the drive torque is not checked against a motor)")
+    );
 }

@@ -159,6 +159,16 @@ fn example_outputs_show_no_float_noise() {
                     &std::fs::read_to_string(&path).unwrap(),
                     false,
                 )),
+                // the G-code's comments (its words are machine data)
+                Some("nc") => {
+                    let comments: String = std::fs::read_to_string(&path)
+                        .unwrap()
+                        .lines()
+                        .filter(|l| l.starts_with('('))
+                        .map(|l| format!("{l}\n"))
+                        .collect();
+                    hits.extend(noise(&source, &comments, false))
+                }
                 Some("svg") => hits.extend(noise(
                     &source,
                     &svg_text(&std::fs::read_to_string(&path).unwrap()),

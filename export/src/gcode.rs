@@ -190,9 +190,9 @@ pub fn program(table: &Table, params: &GcodeParams) -> Result<String, ExportErro
             mm(table.tolerance())
         ),
         format!(
-            "  chords {:.3e} mm, rounding {:.3e} mm; {} moves",
-            table.deviation() * 1e3,
-            rounding * 1e3,
+            "  chords {} mm, rounding {} mm; {} moves",
+            small_mm(table.deviation() * 1e3),
+            small_mm(rounding * 1e3),
             rows.len() - 1
         ),
         format!(
@@ -235,6 +235,16 @@ pub fn program(table: &Table, params: &GcodeParams) -> Result<String, ExportErro
     let _ = writeln!(p, "M30");
     let _ = writeln!(p, "%");
     Ok(p)
+}
+
+/// A small length in mm for a comment: four significant digits, plain (`0.0007394`, never
+/// the machine's `7.394e-4`); `0` for zero.
+fn small_mm(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return camdesign::LawError::format_number(v);
+    }
+    let mag = v.abs().log10().floor() as i32;
+    format!("{v:.*}", (3 - mag).clamp(0, 15) as usize)
 }
 
 #[cfg(test)]

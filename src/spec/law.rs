@@ -58,8 +58,9 @@ impl LawSection {
             return Err(invalid(
                 "law.advance_fraction",
                 format!(
-                    "{} must lie strictly between 0 and 1/jumps = {per:.6} of a revolution",
-                    show(a)
+                    "{} must lie strictly between 0 and 1/jumps = {} of a revolution",
+                    show(a),
+                    LawError::format_number(per)
                 ),
             ));
         }
@@ -73,9 +74,10 @@ impl LawSection {
             return Err(invalid(
                 "law.dwell_fraction",
                 format!(
-                    "{}: advance + dwell = {} leaves no rise in a jump of 1/jumps = {per:.6} revolution",
+                    "{}: advance + dwell = {} leaves no rise in a jump of 1/jumps = {} revolution",
                     show(w),
-                    LawError::format_number(a + w)
+                    LawError::format_number(a + w),
+                    LawError::format_number(per)
                 ),
             ));
         }

@@ -8,7 +8,7 @@
 (tool: wire or cutter radius 0.125 mm, spark gap 0.02 mm, offset 0.145 mm)
 (path: tool centre, offset normal to the surface at r_p = 10 mm)
 (tolerance: G1 moves within 0.001 mm of the exact offset path at r_p)
-(  chords 5.809e-4 mm, rounding 5.076e-6 mm; 727 moves)
+(  chords 0.0005809 mm, rounding 0.000005076 mm; 727 moves)
 (feed 20 mm/min along the path at r_p, as G93 inverse time)
 (safe Z 16.14500: 2 mm above the highest tool centre)
 (frame: origin on the cam axis; z = 0 the bottom face, +z toward the followers)

@@ -141,7 +141,8 @@ fn algorithm1_loop(
     mean
 }
 
-/// The design `camforge design examples/oscar-k1.toml` makes (fall 80°, fillets 0.15 mm).
+/// The straight-fall optimum of `examples/oscar-k1.toml`'s geometric limits (fall 80°, fillets
+/// 0.15 mm), what `camforge design` made of it before the example got the paper's drive.
 fn k1_design() -> CamLaw {
     let deg = |d: f64| d.to_radians();
     polyline(

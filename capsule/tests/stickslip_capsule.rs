@@ -641,8 +641,9 @@ fn settings_bound_the_work_per_revolution() {
 // refinement of step-sensitive runs
 // -------------------------------------------------------------------------------------------
 
-/// The design `camforge design examples/oscar-k1.toml` makes (the k = 1 law under the
-/// example's limits: fall 80°, fillets 0.15 mm), as `--emit-spec` writes it.
+/// The straight-fall optimum of `examples/oscar-k1.toml`'s geometric limits (the k = 1 law:
+/// fall 80°, fillets 0.15 mm), as `--emit-spec` wrote it before the example got the paper's
+/// drive (whose torque limits make its optimum a fall chain).
 fn k1_design() -> CamLaw {
     let deg = |d: f64| d.to_radians();
     polyline(

@@ -455,3 +455,45 @@ pub fn emitted_spec(src: &str, best: &RoundedDesign, command: &str) -> anyhow::R
     );
     Ok(format!("{head}{}", toml::to_string(&doc)?))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rounded_design_is_verified_and_free_of_float_noise() {
+        let spec = Spec::load(std::path::Path::new("examples/oscar-optimize.toml")).unwrap();
+        let p = problem(&spec).unwrap();
+        let r = solve(&spec, &p).unwrap();
+        let best = &r.per_jumps[r.best.unwrap()];
+        let rounded = round_design(&p, best);
+        assert!(rounded.verified(), "{:?}", rounded.checks);
+        let d = rounded.decimals.expect("a rounding verifies");
+        assert!(DESIGN_DECIMALS.contains(&d));
+        // every written figure has at most `d` decimals, and the text shows no binary tail
+        let text = emitted_spec(&spec.source, &rounded, "design").unwrap();
+        assert!(text.starts_with("# Written by `camforge design`"), "{text}");
+        for v in rounded
+            .points
+            .iter()
+            .flatten()
+            .chain(&rounded.blends_mm)
+            .chain([&rounded.preload_n])
+        {
+            let s = format!("{v}");
+            let decimals = s.split_once('.').map_or(0, |(_, f)| f.len());
+            assert!(decimals <= d as usize, "{s}");
+        }
+        assert!(
+            !text.contains("0000000") && !text.contains("9999999"),
+            "{text}"
+        );
+        // the rounding moves the optimum by no more than it may
+        let law = rounded.law.as_ref().unwrap();
+        let asymmetry = law.duty().asymmetry();
+        assert!((asymmetry - best.value.unwrap()).abs() < 1e-6);
+        // the spec it writes reads back to the same law
+        let again = Spec::parse(std::path::Path::new("design.toml"), text.clone()).unwrap();
+        assert_eq!(again.design.law.duty().asymmetry(), asymmetry);
+    }
+}

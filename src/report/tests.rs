@@ -504,3 +504,55 @@ fn report_verdict_is_true_of_the_drive() {
             .ends_with("(no [motor]: the drive torque is not checked against a motor)")
     );
 }
+
+#[test]
+fn law_table_of_the_papers_cam() {
+    // the paper's single-jump cam: rise, fall a = 0.085, dwell w = 0.005714, sharp
+    let p = camdesign::OscarParams {
+        jumps: 1,
+        stroke: 0.010,
+        advance_fraction: 0.085,
+        dwell_fraction: 0.005714,
+        blend: 0.0,
+        rise_law: camdesign::MotionLaw::Line,
+        fall_law: camdesign::MotionLaw::Line,
+    };
+    let law = camdesign::oscar(0.010, &p).unwrap();
+    let tau = std::f64::consts::TAU;
+    let rise = 1.0 - 0.085 - 0.005714;
+    let corners = [(0.0, 0.0), (rise * tau, 0.010), ((rise + 0.085) * tau, 0.0)];
+    let t = LawTable::new(&corners, &[0.0; 3], &[], &law, 0.009);
+    assert_eq!(t.corners.len(), 3);
+    assert_eq!(
+        [
+            t.corners[0].motion,
+            t.corners[1].motion,
+            t.corners[2].motion
+        ],
+        ["rise", "fall", "dwell"]
+    );
+    assert!(
+        (t.fall_span_deg - 0.085 * 360.0).abs() < 1e-9,
+        "{}",
+        t.fall_span_deg
+    );
+    assert!((t.dwell_span_deg - 0.005714 * 360.0).abs() < 1e-9);
+    assert!((t.rise_span_deg + t.fall_span_deg + t.dwell_span_deg - 360.0).abs() < 1e-9);
+    // the fall line's slope at r_in is the law's steepest fall
+    assert!((t.corners[1].steepest_deg - t.steepest_fall_deg).abs() < 1e-9);
+    assert!(
+        (t.steepest_fall_deg - 64.328).abs() < 1e-3,
+        "{}",
+        t.steepest_fall_deg
+    );
+    let mut d = minimal();
+    d.law_table = Some(t);
+    let md = render(&d);
+    clean(&md);
+    assert!(md.contains("## Law"), "{md}");
+    assert!(
+        md.contains("| 1 | 327.3430 | 10.0000 | 0 (sharp) | fall line | 30.600 | 64.328 |"),
+        "{md}"
+    );
+    assert!(md.contains("| fall span per revolution (exact) | 30.600 | ° |"));
+}

@@ -94,7 +94,8 @@ fn design_writes_every_file(tip_mm: f64) {
     ]);
     assert_eq!(a["law"]["sharp_corners"], 0, "{}", a["law"]);
     let dd = opt["asymmetry"].as_f64().unwrap();
-    assert!((a["duty"]["asymmetry"].as_f64().unwrap() - dd).abs() < 1e-9);
+    // the report analyses design.toml's rounding (6 to 9 decimals), which moves Δd by far less
+    assert!((a["duty"]["asymmetry"].as_f64().unwrap() - dd).abs() < 1e-6);
     // the line rise with fillets loses little against the cycloidal one (0.8753)
     assert!(dd > 0.87 && dd < 0.93, "{dd}");
     let report = std::fs::read_to_string(out_dir.join("report.md")).unwrap();

@@ -3,7 +3,8 @@
 //! well (the brake limit binds), the emitted spec loaded afresh, its motor torque sampled at
 //! 10⁶ angles per revolution and refined by golden-section search around the best samples;
 //! the brute-force peak drive and brake torques must meet the spec's limits with no
-//! tolerance, and agree with the verification's exact figures.
+//! tolerance, agree with the emitted law's exact figures, and with the verification's to the
+//! rounding of the emitted spec (a relative 1e-6).
 
 mod common;
 
@@ -114,6 +115,19 @@ fn optimise_and_brute_force(tag: &str, extra: &str) -> (f64, f64, serde_json::Va
         .expect("the emitted law drives");
     let drive = 1e3 * brute_max(&|t| motor(&model, d.bearing_loss, omega, t));
     let brake = 1e3 * brute_max(&|t| -motor(&model, d.bearing_loss, omega, t));
+    // the emitted spec is the optimum rounded (to 6–9 decimals) and verified again: its own
+    // exact extremes are what the brute force must reproduce, and they lie within the
+    // rounding's reach of the optimiser's
+    let (exact_drive, exact_brake) = model.peak_drive_and_brake(omega);
+    let (exact_drive, exact_brake) = (1e3 * exact_drive.value, -1e3 * exact_brake.value);
+    assert!(
+        (drive - exact_drive).abs() <= 1e-8 * exact_drive,
+        "drive: brute {drive} vs the emitted law's exact {exact_drive}"
+    );
+    assert!(
+        (brake - exact_brake).abs() <= 1e-8 * exact_brake.abs().max(1.0),
+        "brake: brute {brake} vs the emitted law's exact {exact_brake}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
     (drive, brake, v)
 }
@@ -126,7 +140,7 @@ fn torque_limited_design_meets_its_drive_limit_by_brute_force() {
     // the limit binds: the exact peak is the brute force's, and the brute force meets it
     assert!(drive <= 300.0, "brute-force peak {drive} mN·m > 300");
     assert!(
-        (drive - value).abs() <= 1e-8 * value,
+        (drive - value).abs() <= 1e-6 * value,
         "brute {drive} vs exact {value}"
     );
     assert!(value > 299.99, "the limit binds: {value}");
@@ -146,11 +160,11 @@ fn both_torque_limits_give_a_verified_design_that_meets_them_by_brute_force() {
     assert!(drive <= 300.0, "brute-force peak drive {drive} mN·m > 300");
     assert!(brake <= 500.0, "brute-force brake {brake} mN·m > 500");
     assert!(
-        (drive - dv).abs() <= 1e-8 * dv,
+        (drive - dv).abs() <= 1e-6 * dv,
         "drive: brute {drive} vs exact {dv}"
     );
     assert!(
-        (brake - bv).abs() <= 1e-8 * bv,
+        (brake - bv).abs() <= 1e-6 * bv,
         "brake: brute {brake} vs exact {bv}"
     );
     // the brake limit binds (the example's design brakes at about 640 mN·m)

@@ -490,7 +490,7 @@ mod tests {
         };
         let text = why_not_converged(&r);
         assert!(text.contains("after 200 revolutions"), "{text}");
-        assert!(text.contains("still changed by 2.00e-5 N"), "{text}");
+        assert!(text.contains("still changed by 2.0 × 10⁻⁵ N"), "{text}");
         assert!(!text.contains("kv-coulomb;"));
     }
 }

@@ -256,7 +256,14 @@ fn report_filled_has_every_section_and_link() {
     // verification: one pass, one fail, the verdict names the failure
     assert!(md.contains("| ✓ |") && md.contains("| ✗ |"));
     assert!(md.contains("≤ 70.00 °"));
-    assert!(md.contains("**Verdict: ✗ 1 of 2 limits fail: peak motor torque.**"));
+    // the verdict names the failed limit and every failure of the drive
+    assert!(
+        md.contains("**Verdict: ✗ 1 of 2 limits fail: peak motor torque; the follower leaves the cam above 0 rpm, below the 10.00 rpm it runs at; the motor cannot turn the cam at 10.00 rpm (peak demand 489.00 mN·m, 100.00 mN·m available); the motor cannot start the cam"),
+        "{md}"
+    );
+    assert!(md.contains(
+        "the springs drive the cam back through the gearhead with 529.00 mN·m, above its 100.00 mN·m.**"
+    ));
     // the failed run is marked and shows no number
     assert!(md.contains("did not converge (runaway)"));
     assert!(md.contains("**The `paper` run did not converge**"));
@@ -456,4 +463,98 @@ fn report_verification_from_the_optimiser() {
     );
     assert!(md.contains("| stroke_mm | 10.00 mm | = 10.00 mm | ✓ |"));
     assert!(md.contains("binding limit"));
+}
+
+#[test]
+fn report_verdict_is_true_of_the_drive() {
+    // every limit holds, but the drive does not: ✗ naming it
+    let mut d = filled();
+    if let Some(v) = d.verification.as_mut() {
+        v.checks.retain(|c| c.ok);
+    }
+    let failing = d.verdict();
+    assert!(
+        failing.starts_with("✗ the follower leaves the cam above 0 rpm"),
+        "{failing}"
+    );
+    assert!(!failing.contains("limits fail"), "{failing}");
+    // a drive that works: ✓ with its figures
+    let t = d.torque.as_mut().unwrap();
+    t.separation.max_safe_rpm = Some(120.0);
+    t.torque.max_nm = 0.0998;
+    t.torque.min_nm = -0.08;
+    let m = t.motor.as_mut().unwrap();
+    m.stalls = false;
+    m.peak_demand_nm = 0.0999;
+    m.brake_nm = 0.08;
+    let ok = d.verdict();
+    assert_eq!(
+        ok,
+        "✓ the one limit holds, and the drive works at 10.00 rpm (peak 99.80 of 100.00 mN·m \
+         available, the springs' 80.00 of the gearhead's 100.00 mN·m, contact everywhere)"
+    );
+    // a brake above the gearhead's limit alone makes it ✗
+    d.torque.as_mut().unwrap().motor.as_mut().unwrap().brake_nm = 0.2;
+    assert_eq!(
+        d.verdict(),
+        "✗ the springs drive the cam back through the gearhead with 200.00 mN·m, above its 100.00 mN·m"
+    );
+    // no [motor]: contact is checked, the drive torque is said not to be
+    d.torque.as_mut().unwrap().motor = None;
+    assert!(
+        d.verdict()
+            .ends_with("(no [motor]: the drive torque is not checked against a motor)")
+    );
+}
+
+#[test]
+fn law_table_of_the_papers_cam() {
+    // the paper's single-jump cam: rise, fall a = 0.085, dwell w = 0.005714, sharp
+    let p = camdesign::OscarParams {
+        jumps: 1,
+        stroke: 0.010,
+        advance_fraction: 0.085,
+        dwell_fraction: 0.005714,
+        blend: 0.0,
+        rise_law: camdesign::MotionLaw::Line,
+        fall_law: camdesign::MotionLaw::Line,
+    };
+    let law = camdesign::oscar(0.010, &p).unwrap();
+    let tau = std::f64::consts::TAU;
+    let rise = 1.0 - 0.085 - 0.005714;
+    let corners = [(0.0, 0.0), (rise * tau, 0.010), ((rise + 0.085) * tau, 0.0)];
+    let t = LawTable::new(&corners, &[0.0; 3], &[], &law, 0.009);
+    assert_eq!(t.corners.len(), 3);
+    assert_eq!(
+        [
+            t.corners[0].motion,
+            t.corners[1].motion,
+            t.corners[2].motion
+        ],
+        ["rise", "fall", "dwell"]
+    );
+    assert!(
+        (t.fall_span_deg - 0.085 * 360.0).abs() < 1e-9,
+        "{}",
+        t.fall_span_deg
+    );
+    assert!((t.dwell_span_deg - 0.005714 * 360.0).abs() < 1e-9);
+    assert!((t.rise_span_deg + t.fall_span_deg + t.dwell_span_deg - 360.0).abs() < 1e-9);
+    // the fall line's slope at r_in is the law's steepest fall
+    assert!((t.corners[1].steepest_deg - t.steepest_fall_deg).abs() < 1e-9);
+    assert!(
+        (t.steepest_fall_deg - 64.328).abs() < 1e-3,
+        "{}",
+        t.steepest_fall_deg
+    );
+    let mut d = minimal();
+    d.law_table = Some(t);
+    let md = render(&d);
+    clean(&md);
+    assert!(md.contains("## Law"), "{md}");
+    assert!(
+        md.contains("| 1 | 327.3430 | 10.0000 | 0 (sharp) | fall line | 30.600 | 64.328 |"),
+        "{md}"
+    );
+    assert!(md.contains("| fall span per revolution (exact) | 30.600 | ° |"));
 }

@@ -75,6 +75,11 @@ fn run(cli: Cli) -> anyhow::Result<()> {
     }
 }
 
+/// The allocator: the optimiser's LP solves allocate and free many small dense matrices, which
+/// the system allocator serves several times slower.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     // SIGINT and SIGTERM remove the temporaries of outputs being written; without the handler

@@ -6,7 +6,7 @@ use crate::json::ContactJson;
 
 /// The Hertz peak pressure of one slider over a revolution (sampled), with the exact largest
 /// value marked at its angle, the weaker material's yield onset and its allowable contact
-/// pressure as horizontal lines (MPa).
+/// pressure as horizontal lines (MPa; labels to 1 MPa, angles to 0.1°).
 pub fn contact_svg(c: &ContactJson) -> anyhow::Result<String> {
     let pts = decimate(
         clean(
@@ -40,8 +40,8 @@ pub fn contact_svg(c: &ContactJson) -> anyhow::Result<String> {
                 2,
                 &format!(
                     "p₀ of one slider (sampled); max {} MPa at {}° (exact)",
-                    num(c.max_pressure_mpa),
-                    num(c.max_pressure_at_deg)
+                    crate::format::to_resolution(c.max_pressure_mpa, 1.0),
+                    crate::format::to_resolution(c.max_pressure_at_deg, 0.1)
                 ),
             )?;
             for (v, color, label) in [
@@ -53,7 +53,7 @@ pub fn contact_svg(c: &ContactJson) -> anyhow::Result<String> {
                     vec![(0.0, v), (360.0, v)],
                     color,
                     1,
-                    &format!("{label} {} MPa", num(v)),
+                    &format!("{label} {} MPa", crate::format::to_resolution(v, 1.0)),
                 )?;
             }
             chart.draw_series(std::iter::once(Circle::new(

@@ -1,7 +1,8 @@
 //! Benchmarks of the convex core (one LP by the simplex method and by Clarabel, the sequential
 //! LP) and of a whole optimisation (`fall_chain_k1-3_torque_limited` is
 //! `examples/oscar-torque-limited.toml`'s problem), and of the proven bound on `Δd`
-//! (`asymmetry_bound/<family>/<k>`).
+//! (`asymmetry_bound/<family>/<k>`). With the `camforge` binary's allocator (mimalloc), so
+//! the times are the command's.
 
 use std::f64::consts::TAU;
 use std::hint::black_box;
@@ -11,6 +12,10 @@ use capsule::stickslip::WallParams;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use optimizer::lp::{Angles, JumpLp, solve_sequential};
 use optimizer::{Capsule, Family, JumpLaws, Limits, Objective, Problem, asymmetry_bound, optimize};
+
+/// The allocator of the `camforge` binary.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 fn jump_lp() -> JumpLp {
     JumpLp {

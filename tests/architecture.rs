@@ -68,7 +68,11 @@ const FLOORS: &[(&str, &[&[&str]])] = &[
     ),
     (
         "capsule",
-        &[&["error"], &["thrust", "stickslip"], &["sweep", "tissue"]],
+        &[
+            &["error"],
+            &["thrust", "stickslip"],
+            &["sweep", "tissue", "locomotion"],
+        ],
     ),
     (
         "export",

@@ -20,6 +20,7 @@
 //! ```
 
 mod error;
+pub mod locomotion;
 pub mod stickslip;
 pub mod sweep;
 mod thrust;

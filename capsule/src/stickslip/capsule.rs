@@ -293,7 +293,7 @@ impl WallBank for KvBank {
 /// `previous` the change before (NaN if none). The change must be within `tol`, and so must
 /// the change still to come when the changes shrink geometrically, `|Δ_r| / (1 − q)` with
 /// `q = |Δ_r| / |Δ_{r−1}|`; a change below `tol / 1000` passes outright (rounding floor).
-fn settled(change: f64, previous: f64, tol: f64) -> bool {
+pub(crate) fn settled(change: f64, previous: f64, tol: f64) -> bool {
     let d = change.abs();
     if !(d <= tol) {
         return false;

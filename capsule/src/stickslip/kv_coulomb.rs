@@ -7,7 +7,7 @@ use super::{MAX_EVENTS, WallContact, WallParams, WallSample, check_dt, invalid, 
 /// What every slider of a `kv-coulomb` run shares: the wall, the friction limits, the step
 /// and its precomputed relaxation factors.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct KvConsts {
+pub(crate) struct KvConsts {
     k: f64,
     c: f64,
     limit: f64,
@@ -24,13 +24,13 @@ pub(super) struct KvConsts {
 
 /// One slider's `kv-coulomb` state.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub(super) struct KvState {
+pub(crate) struct KvState {
     /// Slipping at the start of the next step.
-    pub(super) slip: bool,
+    pub(crate) slip: bool,
     /// Sign of the current slip (`±1`), 0 before the first slip.
-    pub(super) dir: f64,
+    pub(crate) dir: f64,
     /// `x_w`, m.
-    pub(super) x_wall: f64,
+    pub(crate) x_wall: f64,
 }
 
 /// Kelvin–Voigt wall with Coulomb friction for one slider, integrated exactly per step
@@ -97,13 +97,13 @@ impl KvCoulombWall {
     }
 
     /// The shared constants and the state (the capsule runner's arrays).
-    pub(super) fn parts(&self) -> (KvConsts, KvState) {
+    pub(crate) fn parts(&self) -> (KvConsts, KvState) {
         (self.consts, self.state)
     }
 
     /// A wall of the given constants and state with the slider at `x_slider` (the capsule
     /// runner's replay).
-    pub(super) fn from_parts(consts: KvConsts, state: KvState, x_slider: f64) -> KvCoulombWall {
+    pub(crate) fn from_parts(consts: KvConsts, state: KvState, x_slider: f64) -> KvCoulombWall {
         KvCoulombWall {
             consts,
             state,
@@ -256,7 +256,7 @@ impl KvConsts {
     /// and the step's exact means are returned. The one implementation of the step, used by
     /// [`KvCoulombWall`] and by the capsule runner alike (so that they agree bit for bit).
     #[inline]
-    pub(super) fn advance(&self, st: &mut KvState, v: f64) -> WallSample {
+    pub(crate) fn advance(&self, st: &mut KvState, v: f64) -> WallSample {
         let mut sums = StepSums::default();
         let mut rem = self.dt;
         // After a switch inside the step the new mode is consistent by construction: its
@@ -287,7 +287,7 @@ impl KvConsts {
 
     /// Slider velocity of a displacement step `dx` (m), m/s.
     #[inline]
-    pub(super) fn velocity(&self, dx: f64) -> f64 {
+    pub(crate) fn velocity(&self, dx: f64) -> f64 {
         dx * self.inv_dt
     }
 }

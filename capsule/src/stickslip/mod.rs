@@ -173,13 +173,13 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::CapsuleError;
 
-mod capsule;
+pub(crate) mod capsule;
 mod contact;
-mod kv_coulomb;
+pub(crate) mod kv_coulomb;
 mod outcome;
-mod paper;
+pub(crate) mod paper;
 mod params;
-mod samples;
+pub(crate) mod samples;
 mod settings;
 
 pub use crate::error::WallParameter;
@@ -291,7 +291,7 @@ pub enum TargetSign {
     RelativeVelocity,
 }
 
-fn check_dt(dt: f64) -> Result<(), CapsuleError> {
+pub(crate) fn check_dt(dt: f64) -> Result<(), CapsuleError> {
     if !(dt.is_finite() && dt > 0.0) {
         return Err(invalid("time step", dt, "must be a finite time above 0 s"));
     }

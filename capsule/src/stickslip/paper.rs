@@ -7,7 +7,7 @@ use super::{TargetSign, WallContact, WallParams, WallSample, check_dt, invalid, 
 
 /// What every slider of a `paper` run shares: the wall, the friction limits and the step.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct PaperConsts {
+pub(crate) struct PaperConsts {
     k: f64,
     c: f64,
     mu_s: f64,
@@ -22,20 +22,20 @@ pub(super) struct PaperConsts {
 
 /// One slider's Algorithm 1 state.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct PaperState {
+pub(crate) struct PaperState {
     /// SLIP (else STICK) from the next step on.
-    pub(super) slip: bool,
+    pub(crate) slip: bool,
     /// `x_w`, m.
-    pub(super) x_wall: f64,
+    pub(crate) x_wall: f64,
     /// `v_w`, m/s.
-    pub(super) v_wall: f64,
+    pub(crate) v_wall: f64,
     /// `F_w`, N.
-    pub(super) f_wall: f64,
+    pub(crate) f_wall: f64,
 }
 
 impl PaperConsts {
     /// Checks the inputs and precomputes the relaxation factors.
-    pub(super) fn new(
+    pub(crate) fn new(
         params: &WallParams,
         dt: f64,
         target: TargetSign,
@@ -57,7 +57,7 @@ impl PaperConsts {
     }
 
     /// The documented initial state: STICK (SLIP when `mu_s N = 0`), `x_w = v_w = F_w = 0`.
-    pub(super) fn initial(&self) -> PaperState {
+    pub(crate) fn initial(&self) -> PaperState {
         PaperState {
             // STICK needs |F_w| < mu_s N: no force meets that when mu_s N = 0
             slip: self.mu_s == 0.0,
@@ -71,7 +71,7 @@ impl PaperConsts {
     /// what the step reports. The one implementation of the step, used by [`PaperWall`] and
     /// by the capsule runner alike (so that they agree bit for bit).
     #[inline(always)]
-    pub(super) fn advance(&self, st: PaperState, dx: f64) -> (PaperState, WallSample) {
+    pub(crate) fn advance(&self, st: PaperState, dx: f64) -> (PaperState, WallSample) {
         let v_s = dx * self.inv_dt;
         let alpha = if v_s >= 0.0 {
             self.alpha_ret
@@ -164,7 +164,7 @@ impl PaperWall {
 
     /// A wall of the given constants and state with the slider at `x_slider` (the capsule
     /// runner's replay).
-    pub(super) fn from_parts(consts: PaperConsts, state: PaperState, x_slider: f64) -> PaperWall {
+    pub(crate) fn from_parts(consts: PaperConsts, state: PaperState, x_slider: f64) -> PaperWall {
         PaperWall {
             consts,
             state,

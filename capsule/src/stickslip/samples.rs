@@ -9,12 +9,12 @@ use camdesign::{CamLaw, LiftCurve};
 /// instead of searching them; every value is [`CamLaw::h`]'s, bit for bit (the same
 /// reduction of θ, the same segment, the same evaluation).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub(super) struct SliderCursor {
+pub(crate) struct SliderCursor {
     segment: usize,
 }
 
 /// The law's segment starts (`s`, m), as [`CamLaw::locate`] searches them.
-pub(super) fn segment_starts(law: &CamLaw) -> Vec<f64> {
+pub(crate) fn segment_starts(law: &CamLaw) -> Vec<f64> {
     law.segments().iter().map(|g| g.start()).collect()
 }
 
@@ -22,7 +22,7 @@ impl SliderCursor {
     /// Lift `h(θ)`, m, for `θ` in `(−2π, 2π)` (any other angle is reduced by
     /// `rem_euclid`, as `CamLaw::h` does). `starts` is [`segment_starts`] of `law`.
     #[inline]
-    pub(super) fn h(&mut self, law: &CamLaw, starts: &[f64], theta: f64) -> f64 {
+    pub(crate) fn h(&mut self, law: &CamLaw, starts: &[f64], theta: f64) -> f64 {
         // θ.rem_euclid(2π) without the division: for |θ| < 2π, θ % 2π = θ exactly
         let t = if theta.abs() < TAU {
             if theta < 0.0 { theta + TAU } else { theta }
@@ -49,7 +49,7 @@ impl SliderCursor {
 /// One revolution of every slider's displacement, sample-major:
 /// `x[j · n + i] = h(θ_j − φ_i)` at the angles `theta` (increasing) and phases `phi` (`n` of
 /// them), each slider walking the segments in order.
-pub(super) fn displacement_table(law: &CamLaw, theta: &[f64], phi: &[f64]) -> Vec<f64> {
+pub(crate) fn displacement_table(law: &CamLaw, theta: &[f64], phi: &[f64]) -> Vec<f64> {
     let starts = segment_starts(law);
     let n = phi.len();
     let mut cursors = vec![SliderCursor::default(); n];

@@ -11,7 +11,9 @@ use std::process::ExitCode;
 use camforge::error::ErrorClass;
 use clap::{Parser, Subcommand};
 
-use cli::args::{DesignArgs, FitTissueArgs, OptimizeArgs, SimulateArgs, SweepKind, TorqueArgs};
+use cli::args::{
+    DesignArgs, FitTissueArgs, LocomoteArgs, OptimizeArgs, SimulateArgs, SweepKind, TorqueArgs,
+};
 use cli::commands;
 
 /// Spring-loaded face cams for phase-shifted sliders (OSCAR capsule robots and kin).
@@ -42,6 +44,8 @@ pub enum Command {
     Torque(TorqueArgs),
     /// Viscoelastic stick–slip thrust of the capsule (the paper's model or kv-coulomb).
     Simulate(SimulateArgs),
+    /// The free capsule: its speed at the load, the speed–load curve and the stall load.
+    Locomote(LocomoteArgs),
     /// The best manufacturable law under the spec's limits, verified.
     Optimize(OptimizeArgs),
     /// Identify the wall (k, c, taus, friction limits) from a single-slider force recording.
@@ -70,6 +74,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Sweep(kind) => commands::sweep(&kind),
         Command::Torque(args) => commands::torque(&args),
         Command::Simulate(args) => commands::simulate(&args),
+        Command::Locomote(args) => commands::locomote(&args),
         Command::Optimize(args) => commands::optimize(&args),
         Command::FitTissue(args) => commands::fit_tissue(&args),
     }

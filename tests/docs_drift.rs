@@ -883,6 +883,18 @@ fn json_docs_name_every_key_the_reports_have() {
             "720",
         ]),
     ];
+    let locomotions = [json(&[
+        "locomote",
+        "examples/oscar-k1.toml",
+        "--json",
+        "--steps-per-rev",
+        "360",
+        "--curve",
+        "2",
+        "--target-mm-s",
+        "3",
+    ])];
+    assert!(locomotions[0]["models"]["kv-coulomb"]["curve"][0].is_object());
     let optima = [json(&["optimize", "examples/oscar-k1.toml", "--json"])];
     assert!(optima[0]["law"].is_object());
     let fits = [json(&[
@@ -894,6 +906,7 @@ fn json_docs_name_every_key_the_reports_have() {
     drift.extend(json_drift(&json_md, "## `analyze --json`", &analyses));
     drift.extend(json_drift(&json_md, "## `torque --json`", &torques));
     drift.extend(json_drift(&json_md, "## `simulate --json`", &simulations));
+    drift.extend(json_drift(&json_md, "## `locomote --json`", &locomotions));
     drift.extend(json_drift(&json_md, "## `optimize --json`", &optima));
     drift.extend(json_drift(&json_md, "## `fit-tissue --json`", &fits));
     assert!(

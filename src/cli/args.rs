@@ -72,6 +72,35 @@ pub struct SimulateArgs {
     pub trace: Option<PathBuf>,
 }
 
+/// Options of `camforge locomote`.
+#[derive(Debug, clap::Args)]
+pub struct LocomoteArgs {
+    /// The TOML spec file.
+    pub spec: PathBuf,
+    /// Constant load on the capsule, N (default: `[load]` drag plus tether; the viscous drag
+    /// is kept).
+    #[arg(long)]
+    pub load_n: Option<f64>,
+    /// Points of the speed–load curve from 0 to the stall load (2 to 200; default none).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(2..=200))]
+    pub curve: Option<u32>,
+    /// Find the cam speed at which the capsule moves at this speed, mm/s.
+    #[arg(long)]
+    pub target_mm_s: Option<f64>,
+    /// Length to travel for the time reported, mm (the paper's colon: 1600).
+    #[arg(long, default_value_t = 1600.0)]
+    pub length_mm: f64,
+    /// Cam speed, rpm (default: `[drive] speed_rpm`).
+    #[arg(long)]
+    pub rpm: Option<f64>,
+    /// Time steps per revolution to start the step check from (as `simulate`'s).
+    #[arg(long, default_value_t = 3600, value_parser = clap::value_parser!(u32).range(12..=1_000_000))]
+    pub steps_per_rev: u32,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
 /// Options of `camforge optimize`.
 #[derive(Debug, clap::Args)]
 pub struct OptimizeArgs {

@@ -86,6 +86,27 @@ pub fn simulate(a: &SimulateArgs) -> anyhow::Result<()> {
     }
 }
 
+/// `locomote`.
+pub fn locomote(a: &LocomoteArgs) -> anyhow::Result<()> {
+    let spec = Spec::load(&a.spec)?;
+    let options = pipeline::LocomoteOptions {
+        load_n: a.load_n,
+        curve: a.curve.map_or(0, |c| c as usize),
+        target_mm_s: a.target_mm_s,
+        length_mm: a.length_mm,
+        rpm: a.rpm,
+        steps_per_rev: a.steps_per_rev as usize,
+    };
+    let spinner = Spinner::start("running the free capsule");
+    let report = pipeline::locomote(&spec, &options)?;
+    drop(spinner);
+    if a.json {
+        output::print(&to_pretty(&report)?)
+    } else {
+        output::print(&text::locomote(&report))
+    }
+}
+
 /// `optimize`: the report, then the emitted spec; an infeasible problem exits 3 after its
 /// report is printed.
 pub fn optimize(a: &OptimizeArgs) -> anyhow::Result<()> {

@@ -395,6 +395,75 @@ pub fn simulate(r: &SimulateReport) -> String {
     o
 }
 
+/// `camforge locomote`.
+pub fn locomote(r: &camforge::json::LocomoteReport) -> String {
+    let f = |v: Option<f64>, unit: &str, digits: usize| {
+        v.map_or("—".to_string(), |v| format!("{v:.digits$} {unit}"))
+    };
+    let mut o = format!(
+        "camforge locomote: {} — {} rpm, load {:.4} N (+ {:.4} N per mm/s), capsule {} g\n\n\
+         kinematic                    {:.4} mm/s, {:.4} mm per revolution\n",
+        r.name,
+        r.rpm,
+        r.load_n,
+        r.viscous_n_per_mm_s,
+        r.mass_g,
+        r.kinematic_speed_mm_s,
+        r.kinematic_mm_per_rev
+    );
+    for (name, m) in [
+        ("kv-coulomb", &r.models.kv_coulomb),
+        ("paper", &r.models.paper),
+    ] {
+        o += &format!(
+            "\n{name}: {} after {} revolutions at {} steps\n",
+            m.status, m.revolutions, m.steps_per_rev
+        );
+        o += &format!(
+            "  speed                      {}, {} ({} of kinematic)\n",
+            f(m.speed_mm_s, "mm/s", 4),
+            f(m.mm_per_rev, "mm per revolution", 4),
+            m.speed_ratio.map_or("—".into(), |v| format!("{v:.4}"))
+        );
+        o += &format!(
+            "  slip fraction              {}\n",
+            m.slip_fraction.map_or("—".into(), |v| format!("{v:.4}"))
+        );
+        o += &format!(
+            "  stall load                 {} (± {:.4} N); clamped thrust {}\n",
+            f(m.stall_load_n, "N", 4),
+            m.stall_tolerance_n,
+            f(m.clamped_thrust_n, "N", 4)
+        );
+        o += &format!(
+            "  power                      {}; efficiency {}\n",
+            f(m.power_mw, "mW", 4),
+            m.efficiency.map_or("—".into(), |v| format!("{v:.4}"))
+        );
+        o += &format!(
+            "  {:.0} mm in                 {}\n",
+            r.length_mm,
+            f(m.traverse_time_min, "min", 2)
+        );
+        for p in &m.curve {
+            o += &format!(
+                "    load {:.4} N → {}\n",
+                p.load_n,
+                f(p.speed_mm_s, "mm/s", 4)
+            );
+        }
+        if let Some(t) = &m.target {
+            o += &format!(
+                "  target speed needs         {} ({}); the motor gives up to {}\n",
+                f(t.rpm, "rpm", 3),
+                f(t.speed_mm_s, "mm/s", 4),
+                f(t.motor_max_rpm, "rpm", 3)
+            );
+        }
+    }
+    o
+}
+
 /// `camforge fit-tissue`.
 pub fn fit(r: &FitReport) -> String {
     format!(

@@ -4,6 +4,7 @@
 pub mod analysis;
 pub mod design;
 pub mod fit;
+pub mod locomote;
 pub mod optimize;
 pub mod simulate;
 pub mod torque;
@@ -11,6 +12,7 @@ pub mod torque;
 pub use self::analysis::*;
 pub use self::design::{DesignSummary, WrittenFile};
 pub use self::fit::FitReport;
+pub use self::locomote::LocomoteReport;
 pub use self::optimize::*;
 pub use self::simulate::SimulateReport;
 pub use self::torque::*;

@@ -3,6 +3,7 @@
 
 pub mod analyze;
 pub mod design;
+pub mod locomote;
 pub mod optimize;
 pub mod simulate;
 pub mod sweep;
@@ -11,6 +12,7 @@ pub mod torque;
 
 pub use self::analyze::analyze;
 pub use self::design::{DesignOutput, design, export, write_design};
+pub use self::locomote::{LocomoteOptions, locomote};
 pub use self::optimize::{ParetoLimit, emitted_spec, optimize, optimize_run, pareto};
 pub use self::simulate::{SimulateOptions, simulate, simulate_run, write_trace};
 pub use self::sweep::{SweepMap, SweepOptions, sweep};

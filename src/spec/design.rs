@@ -69,6 +69,10 @@ pub struct Design {
     pub bearing_loss: f64,
     /// Operating cam speed as given, rpm.
     pub speed_rpm: f64,
+    /// The load the free capsule pulls (`[load]`), SI.
+    pub load: capsule::locomotion::Load,
+    /// The capsule's mass (`[capsule] mass_g`), kg (0: quasi-static).
+    pub capsule_mass: f64,
     /// Why the starting law cannot be followed by the tip, when `[optimize]` will replace it.
     pub starting_undercut: Option<String>,
     /// The optimisation problem, when `[optimize]` is given.

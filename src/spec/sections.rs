@@ -25,6 +25,9 @@ pub struct SpecFile {
     /// The operating speed.
     #[serde(default)]
     pub drive: DriveSection,
+    /// The load the free capsule pulls (used by `locomote`).
+    #[serde(default)]
+    pub load: LoadSection,
     /// What to optimise (used by `optimize` and `design`).
     pub optimize: Option<OptimizeSection>,
     /// The limits of the optimisation.
@@ -216,6 +219,8 @@ pub struct CapsuleSection {
     pub contact_inner_radius_mm: Option<f64>,
     /// Outer edge of the tip footprint, mm (default `r_p`).
     pub contact_outer_radius_mm: Option<f64>,
+    /// The capsule's mass, g (default 0: the free capsule is quasi-static).
+    pub mass_g: Option<f64>,
 }
 
 /// Law families.
@@ -358,4 +363,20 @@ impl Default for DriveSection {
     fn default() -> Self {
         DriveSection { speed_rpm: 10.0 }
     }
+}
+
+/// `[load]`: what the free capsule pulls (`locomote`); every part defaults to 0.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LoadSection {
+    /// Constant drag, N (any finite force; negative pushes the capsule on).
+    pub drag_n: f64,
+    /// Viscous drag, N per mm/s of capsule speed (≥ 0).
+    pub viscous_n_per_mm_s: f64,
+    /// Tether tension at its free end `F_0`, N (≥ 0).
+    pub tether_base_n: f64,
+    /// Angle the tether wraps over the bends, degrees (≥ 0).
+    pub tether_wrap_deg: f64,
+    /// Tether–wall friction coefficient `μ_t` (≥ 0): `F = F_0 e^{μ_t θ}`.
+    pub tether_friction: f64,
 }

@@ -9,6 +9,9 @@ use camdesign::LawError;
 /// The most space-filling starts `[optimize] starts` may ask for (per jump count).
 pub const MAX_STARTS: i64 = 100_000;
 
+/// The largest tether tension at the capsule `[load]` may make, N (a capsule pulls about 1 N).
+pub const MAX_TETHER_N: f64 = 1000.0;
+
 impl SpecFile {
     /// Checks every value and builds the SI design. `stem` names a design without `name`.
     pub fn validate(&self, stem: &str) -> Result<Design, Invalid> {
@@ -142,6 +145,11 @@ impl SpecFile {
                 format!("{} rpm must lie in (0, 100000]", show(speed)),
             ));
         }
+        let capsule_mass = match c.mass_g {
+            Some(g) => finite_at_least("capsule.mass_g", g, 0.0, "g")? / 1000.0,
+            None => 0.0,
+        };
+        let load = self.load()?;
         let pitch_radius = m(rp);
         let (law, law_kind) = self.law.build(pitch_radius)?;
         // With [optimize], the starting law is only a start: an undercut there is reported by
@@ -171,6 +179,8 @@ impl SpecFile {
             motor,
             bearing_loss,
             speed_rpm: speed,
+            load,
+            capsule_mass,
             starting_undercut,
             problem: None,
             search: optimizer::SearchSettings::default(),
@@ -186,6 +196,45 @@ impl SpecFile {
 }
 
 impl SpecFile {
+    /// The load of `[load]`, SI: each part in its range, and a tether whose capstan tension
+    /// `F_0 e^{μ_t θ}` stays finite.
+    fn load(&self) -> Result<capsule::locomotion::Load, Invalid> {
+        let l = &self.load;
+        if !l.drag_n.is_finite() {
+            return Err(invalid(
+                "load.drag_n",
+                format!("{} N must be a finite force", show(l.drag_n)),
+            ));
+        }
+        let load = capsule::locomotion::Load {
+            drag: l.drag_n,
+            // N per mm/s = 1000 N·s/m
+            viscous: finite_at_least(
+                "load.viscous_n_per_mm_s",
+                l.viscous_n_per_mm_s,
+                0.0,
+                "N/(mm/s)",
+            )? * 1000.0,
+            tether_base: finite_at_least("load.tether_base_n", l.tether_base_n, 0.0, "N")?,
+            tether_wrap: finite_at_least("load.tether_wrap_deg", l.tether_wrap_deg, 0.0, "°")?
+                .to_radians(),
+            tether_friction: finite_at_least("load.tether_friction", l.tether_friction, 0.0, "")?,
+        };
+        let t = load.tether();
+        if !(t.is_finite() && t <= MAX_TETHER_N) {
+            return Err(invalid(
+                "load.tether_wrap_deg",
+                format!(
+                    "{}° with tether_friction {} gives a tether tension of {} N at the capsule, more than {MAX_TETHER_N} N: check the wrap angle and the friction",
+                    show(l.tether_wrap_deg),
+                    show(l.tether_friction),
+                    show(t)
+                ),
+            ));
+        }
+        Ok(load)
+    }
+
     fn export_settings(&self, d: &Design) -> Result<Option<ExportSettings>, Invalid> {
         let e = &self.export;
         let tol = e.chordal_tolerance_mm;

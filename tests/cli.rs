@@ -537,6 +537,8 @@ fn design_writes_every_file_and_never_a_partial_directory() {
         "torque.svg",
         "duty-map.svg",
         "ripple-map.svg",
+        "locomotion.json",
+        "speed-load.svg",
     ] {
         assert!(out.join(f).is_file(), "{f} missing");
     }

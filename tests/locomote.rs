@@ -136,3 +136,51 @@ fn locomote_bad_input_exits_2_with_the_reason() {
     }
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// `design` writes the free capsule of the optimum: `locomotion.json` is `locomote --json
+/// --curve 8` of the written `design.toml`, the plot exists and the report has its line.
+#[test]
+fn design_writes_the_locomotion_of_the_optimum() {
+    let dir = std::env::temp_dir().join(format!("camforge-locodesign-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = dir.join("out");
+    camforge_ok(&[
+        "design",
+        "examples/oscar-k1.toml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let written: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("locomotion.json")).unwrap())
+            .unwrap();
+    let again = json(&[
+        "locomote",
+        out.join("design.toml").to_str().unwrap(),
+        "--json",
+        "--curve",
+        "8",
+    ]);
+    let kv = |v: &serde_json::Value, k: &str| v["models"]["kv-coulomb"][k].clone();
+    // the written spec rounds the optimum's corners: the same figures to far below the step
+    // check's tolerance
+    for k in ["speed_mm_s", "stall_load_n"] {
+        let (a, b) = (
+            kv(&written, k).as_f64().unwrap(),
+            kv(&again, k).as_f64().unwrap(),
+        );
+        assert!((a - b).abs() <= 1e-4 * a.abs(), "{k}: {a} vs {b}");
+    }
+    assert_eq!(kv(&written, "curve").as_array().unwrap().len(), 8);
+    let svg = std::fs::read_to_string(out.join("speed-load.svg")).unwrap();
+    assert!(
+        svg.contains("kv-coulomb (simulated; stall"),
+        "{}",
+        &svg[..200]
+    );
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        report.contains("Free capsule at 10.00 rpm") && report.contains("(speed-load.svg)"),
+        "{report}"
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}

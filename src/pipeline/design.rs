@@ -450,6 +450,52 @@ pub fn build(spec: &Spec, optimise: bool, progress: &dyn Fn(&str)) -> anyhow::Re
         .into_bytes(),
     ));
     data.viscoelastic = vec![kv, paper];
+    progress("running the free capsule");
+    let gait = super::locomote::locomote_design(
+        spec,
+        &d,
+        &super::locomote::LocomoteOptions {
+            curve: 8,
+            ..Default::default()
+        },
+    )?;
+    files.push(file(
+        "locomotion.json",
+        serde_json::to_string_pretty(&gait)?.into_bytes(),
+    ));
+    let curve = |m: &crate::json::locomote::ModelLocomotion| -> Vec<(f64, f64)> {
+        m.curve
+            .iter()
+            .map(|p| (p.load_n, p.speed_mm_s.map_or(f64::NAN, |v| v * 1e-3)))
+            .collect()
+    };
+    let (kv_curve, paper_curve) = (curve(&gait.models.kv_coulomb), curve(&gait.models.paper));
+    files.push(file(
+        "speed-load.svg",
+        plots::speed_load_svg(&[
+            plots::SpeedLoad {
+                label: "kv-coulomb",
+                points: &kv_curve,
+                stall_n: gait.models.kv_coulomb.stall_load_n,
+            },
+            plots::SpeedLoad {
+                label: "paper",
+                points: &paper_curve,
+                stall_n: gait.models.paper.stall_load_n,
+            },
+        ])?
+        .into_bytes(),
+    ));
+    data.files.push(FileLink {
+        label: "Free capsule: speed, stall load and speed–load curve of both wall models (JSON)"
+            .into(),
+        path: "locomotion.json".into(),
+    });
+    data.files.push(FileLink {
+        label: "Free capsule: speed against load (plot)".into(),
+        path: "speed-load.svg".into(),
+    });
+    data.notes.push(crate::report::locomotion::line(&gait));
     progress("exporting DXF, STL, STEP, the machining table and G-code");
     export_files(spec, &d, &mut files, &mut data)?;
     let report = crate::report::render(&data);

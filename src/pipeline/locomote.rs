@@ -7,12 +7,12 @@ use capsule::locomotion::{Gait, Load, LocomotionSettings, locomote as run_gait, 
 use capsule::stickslip::{StickSlipSettings, WallModel, simulate_capsule};
 
 use super::simulate::check_work;
-use super::torque::{TorqueOptions, torque};
+use super::torque::{TorqueOptions, analyse};
 use crate::error::BadArgument;
 use crate::json::locomote::{
     CurvePoint, LocomoteModels, LocomoteReport, ModelLocomotion, TargetSpeed,
 };
-use crate::spec::Spec;
+use crate::spec::{Design, Spec};
 
 /// What `camforge locomote`'s flags set.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -61,7 +61,16 @@ fn finite(v: f64) -> Option<f64> {
 /// the clamped thrust beside it, the curve and the cam speed for a target speed. The models
 /// and the curve's points run in parallel.
 pub fn locomote(spec: &Spec, options: &LocomoteOptions) -> anyhow::Result<LocomoteReport> {
-    let d = &spec.design;
+    locomote_design(spec, &spec.design, options)
+}
+
+/// [`locomote`] of a design `d` of the spec (the optimum, in `design`); errors are located in
+/// the spec.
+pub fn locomote_design(
+    spec: &Spec,
+    d: &Design,
+    options: &LocomoteOptions,
+) -> anyhow::Result<LocomoteReport> {
     let rpm = d.speed(options.rpm)?;
     check_work(d.sliders, options.steps_per_rev)?;
     if let Some(f) = options.load_n
@@ -105,12 +114,14 @@ pub fn locomote(spec: &Spec, options: &LocomoteOptions) -> anyhow::Result<Locomo
     };
     let motor_power = |rpm: f64| -> Option<f64> {
         d.loads?;
-        let t = torque(
+        let (t, _) = analyse(
             spec,
+            d,
             &TorqueOptions {
                 rpm: Some(rpm),
                 samples: 360,
             },
+            false,
         )
         .ok()?;
         Some(t.torque.mean_nm * rpm * std::f64::consts::TAU / 60.0)
@@ -157,12 +168,14 @@ pub fn locomote(spec: &Spec, options: &LocomoteOptions) -> anyhow::Result<Locomo
             )
             .map(|(rpm, speed)| {
                 let motor_max_rpm = rpm.and_then(|r| {
-                    let t = torque(
+                    let (t, _) = analyse(
                         spec,
+                        d,
                         &TorqueOptions {
                             rpm: Some(r),
                             samples: 360,
                         },
+                        false,
                     )
                     .ok()?;
                     t.motor?.operating_rpm

@@ -17,9 +17,11 @@
 //! Text is emitted as SVG `<text>` (no font libraries); its layout is estimated, so long
 //! labels may overlap slightly in some viewers.
 
+mod locomotion;
 mod maps;
 mod theta;
 
+pub use self::locomotion::{SpeedLoad, speed_load_svg};
 pub use self::maps::{RIPPLE_CV_CAP, duty_map_svg, ripple_map_svg};
 pub use self::theta::{kinematics_svg, slope_svg, thrust_svg, torque_svg, torque_without_assist};
 

@@ -11,6 +11,7 @@
 //! separation and failed limits. The output is deterministic (no dates), so it can be a
 //! golden file.
 
+pub mod locomotion;
 pub mod markdown;
 pub mod verification;
 

@@ -16,7 +16,8 @@ pub struct StallLoad {
     /// Half the width of the last bracket, N.
     pub tolerance_n: f64,
     /// Every run the bisection made converged (a run that drives the capsule back without
-    /// bound counts as backward and as settled).
+    /// bound counts as backward and as settled); `false`: it stopped at the first that did
+    /// not, and `load_n` is no stall load.
     pub converged: bool,
     /// Runs made.
     pub runs: usize,
@@ -37,7 +38,8 @@ fn settled(g: &Gait) -> bool {
 /// wall's holding capacity `n L_s`, on the sign of the distance per revolution, to
 /// `tolerance_n` (N, > 0). Every step is a full run with its step check
 /// ([`locomote`]); the speed falls with the load, so the sign changes once. When the capsule
-/// does not move forward unloaded the stall load is 0.
+/// does not move forward unloaded the stall load is 0. The search stops at the first run that
+/// does not settle (`converged = false`, the bracket so far).
 pub fn stall_load(
     law: &CamLaw,
     wall: &WallParams,
@@ -56,7 +58,7 @@ pub fn stall_load(
     let zero = at(0.0)?;
     let mut converged = settled(&zero);
     let mut runs = 1;
-    if !forward(&zero) {
+    if !converged || !forward(&zero) {
         return Ok(StallLoad {
             load_n: 0.0,
             tolerance_n: 0.0,
@@ -70,6 +72,10 @@ pub fn stall_load(
         let g = at(mid)?;
         runs += 1;
         converged &= settled(&g);
+        if !converged {
+            // a verdict from a gait that did not settle is no verdict: stop here
+            break;
+        }
         if forward(&g) {
             lo = mid;
         } else {

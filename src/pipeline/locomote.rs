@@ -262,12 +262,16 @@ pub fn locomote_design(
 /// The cam speed (rpm) at which the gait moves at `v` (m/s), and the speed it gives there:
 /// from the distance per revolution at the spec's speed, `ω = 2π v / D`, corrected twice by
 /// the distance per revolution found at the last guess (`D` is nearly independent of the cam
-/// speed). `None` when the gait does not move forward.
+/// speed). `None` when the gait does not move forward or did not settle at the spec's speed.
 fn target_speed(
     v: f64,
     at_spec: &Gait,
     run: &dyn Fn(f64) -> Result<Gait, capsule::CapsuleError>,
 ) -> Result<(Option<f64>, Option<f64>), capsule::CapsuleError> {
+    if !at_spec.converged {
+        // no distance per revolution to start from
+        return Ok((None, None));
+    }
     let mut d = at_spec.distance_per_rev_m;
     let mut out = (None, None);
     for _ in 0..3 {

@@ -18,10 +18,12 @@
 //! labels may overlap slightly in some viewers.
 
 mod contact;
+mod locomotion;
 mod maps;
 mod theta;
 
 pub use self::contact::contact_svg;
+pub use self::locomotion::{SpeedLoad, speed_load_svg};
 pub use self::maps::{RIPPLE_CV_CAP, duty_map_svg, ripple_map_svg};
 pub use self::theta::{kinematics_svg, slope_svg, thrust_svg, torque_svg, torque_without_assist};
 

@@ -13,6 +13,7 @@
 
 mod contact;
 pub mod law;
+pub mod locomotion;
 pub mod markdown;
 pub mod verification;
 

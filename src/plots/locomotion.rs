@@ -49,6 +49,8 @@ pub fn speed_load_svg(curves: &[SpeedLoad<'_>]) -> anyhow::Result<String> {
             .y_desc("mean speed (mm/s)")
             .label_style((FONT, LABEL_SIZE))
             .axis_desc_style((FONT, LABEL_SIZE))
+            .x_label_formatter(&|v| super::tick(*v))
+            .y_label_formatter(&|v| super::tick(*v))
             .draw()?;
         let paper = GREY.stroke_width(1);
         chart

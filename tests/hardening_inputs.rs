@@ -51,18 +51,40 @@ fn variant(s: &Scratch, name: &str, from: &str, to: &str) -> String {
 }
 
 #[test]
-fn gcode_zero_feed_keeps_significant_digits() {
+fn gcode_zero_feed_is_refused_and_the_slowest_feed_keeps_significant_digits() {
+    // the case's 1e-7 mm/min: refused, naming the key and the range
+    let err = bad_input(&["export", &case("gcode-zero-feed"), "--out", "unused"]);
+    assert!(
+        err.ends_with(
+            ":33:1: key `export.feed_mm_per_min`: 1e-7 mm/min must lie in [0.01, 10000] mm/min, the feeds a machine cuts at\n"
+        ),
+        "{err}"
+    );
+    // above the range too
     let s = Scratch::new("feed");
+    let fast = variant(
+        &s,
+        "gcode-zero-feed",
+        "feed_mm_per_min = 1e-7",
+        "feed_mm_per_min = 10001",
+    );
+    let err = bad_input(&["export", &fast, "--out", "unused"]);
+    assert!(
+        err.contains("key `export.feed_mm_per_min`: 10001 mm/min must lie in"),
+        "{err}"
+    );
+    // the slowest feed taken: every F word keeps five significant digits
+    let slow = variant(
+        &s,
+        "gcode-zero-feed",
+        "feed_mm_per_min = 1e-7",
+        "feed_mm_per_min = 0.01",
+    );
     let out = s.0.join("o");
-    camforge_ok(&[
-        "export",
-        &case("gcode-zero-feed"),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    camforge_ok(&["export", &slow, "--out", out.to_str().unwrap()]);
     let nc = std::fs::read_to_string(out.join("machining.nc")).unwrap();
     assert!(
-        nc.contains("(feed 0.0000001 mm/min along the path at r_p"),
+        nc.contains("(feed 0.01 mm/min along the path at r_p"),
         "{nc}"
     );
     let mut words = 0;

@@ -32,8 +32,11 @@ pub const MAX_PATH_TOLERANCE_MM: f64 = 0.1;
 pub const MIN_FIT_TOLERANCE_MM: f64 = 0.000001;
 /// Coarsest arc-spline fit tolerance, mm: the export's [`export::smooth::MAX_FIT_TOLERANCE`].
 pub const MAX_FIT_TOLERANCE_MM: f64 = 0.1;
-/// Fastest feed, mm/min.
-pub const MAX_FEED_MM_PER_MIN: f64 = 100_000.0;
+/// Slowest feed, mm/min: below it a wire EDM or a mill is not cutting but standing (and the
+/// G-code's inverse-time words would need more digits than a control reads).
+pub const MIN_FEED_MM_PER_MIN: f64 = 0.01;
+/// Fastest feed, mm/min: 10 m/min, beyond any cutting feed on a part this size.
+pub const MAX_FEED_MM_PER_MIN: f64 = 10_000.0;
 
 /// Smallest stroke, mm (1 µm): no tool cuts less, and a smaller one (down to a subnormal
 /// number) leaves the optimiser's figures without meaning.

@@ -161,7 +161,24 @@ fn spec_export_settings_are_checked_at_load_in_spec_units() {
     assert_eq!(e.message, "0.00001 mm must lie from 0.0001 mm to 0.1 mm");
     let e = err(&with("[export]\nfeed_mm_per_min = 0.0\n"));
     assert_eq!(e.key.as_deref(), Some("export.feed_mm_per_min"));
-    assert!(e.message.starts_with("0 mm/min must be above 0"), "{e}");
+    assert!(
+        e.message
+            .starts_with("0 mm/min must lie in [0.01, 10000] mm/min"),
+        "{e}"
+    );
+    for (feed, ok) in [
+        (0.0099, false),
+        (0.01, true),
+        (10_000.0, true),
+        (10_000.5, false),
+    ] {
+        let r = parse(
+            Path::new("s.toml"),
+            &with(&format!("[export]\nfeed_mm_per_min = {feed:?}\n")),
+            "s",
+        );
+        assert_eq!(r.is_ok(), ok, "feed {feed}");
+    }
     let src = with("[export]\npath_tolerance_mm = 0.0001\nfeed_mm_per_min = 60\n");
     let ex = parse(Path::new("s.toml"), &src, "s")
         .unwrap()

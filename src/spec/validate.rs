@@ -307,11 +307,11 @@ impl SpecFile {
             ));
         }
         let feed = e.feed_mm_per_min;
-        if !(feed.is_finite() && feed > 0.0 && feed <= MAX_FEED_MM_PER_MIN) {
+        if !(feed.is_finite() && (MIN_FEED_MM_PER_MIN..=MAX_FEED_MM_PER_MIN).contains(&feed)) {
             return Err(invalid(
                 "export.feed_mm_per_min",
                 format!(
-                    "{} mm/min must be above 0 and at most {MAX_FEED_MM_PER_MIN} mm/min",
+                    "{} mm/min must lie in [{MIN_FEED_MM_PER_MIN}, {MAX_FEED_MM_PER_MIN}] mm/min, the feeds a machine cuts at",
                     show(feed)
                 ),
             ));

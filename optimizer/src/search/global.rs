@@ -375,7 +375,6 @@ pub(super) fn run(search: &Search, starts: Option<usize>, reach: Reach) -> Globa
         .collect();
     let space = &spaces[0];
     let step_of = |sp: &Space| 0.5 / (starts.max(1) as f64).powf(1.0 / sp.dims() as f64);
-    let step = step_of(space);
     let mut runs: Vec<(u8, usize, Vec<f64>, f64)> = Vec::new();
     for (si, (&mask, sp)) in sets.iter().zip(&spaces).enumerate() {
         let di = distinct
@@ -444,8 +443,7 @@ pub(super) fn run(search: &Search, starts: Option<usize>, reach: Reach) -> Globa
         .par_iter()
         .map(|(mask, si, p)| {
             let sp = &spaces[*si];
-            let step = if *si == 0 { step } else { step_of(sp) };
-            finish(search, sp, (*mask, active), p, 0.25 * step, scan)
+            finish(search, sp, (*mask, active), p, 0.25 * step_of(sp), scan)
         })
         .collect();
     for (s, n) in finished {

@@ -191,11 +191,6 @@ impl<'a> Search<'a> {
             && l.min_yield_margin.is_none()
     }
 
-    /// The least preload the limits allow, N.
-    fn preload_min_bound(&self) -> f64 {
-        self.problem.limits.preload_min
-    }
-
     /// The preload in the limits' range with the least exact peak drive torque for `law`
     /// (see [`Search::exact_preload`]): golden-section search on the convex peak, to
     /// `1e-12` of the range, the lower preload on ties.
@@ -830,7 +825,7 @@ impl<'a> Search<'a> {
         let fillet = u.get(3).copied().unwrap_or(0.0).clamp(0.0, 1.0);
         let exact = self.exact_preload();
         let preload = if exact {
-            self.preload_min_bound()
+            self.problem.limits.preload_min
         } else {
             self.preload_of(pu)
         };
